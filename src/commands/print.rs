@@ -1,0 +1,10 @@
+//! `ribbonfab print`.
+
+use super::{Context, Outcome};
+use crate::error::{Error, Result};
+use std::path::Path;
+
+/// Run `ribbonfab print`. Not built yet: returns an error rather than writing anything.
+pub fn run(_spec: &Path, _out: Option<&Path>, _ctx: &Context) -> Result<Outcome> {
+    Err(Error::Solver("`print` is not implemented yet".into()))
+}

@@ -1,0 +1,1 @@
+//! Latex route: radial strips, ribbon outline, kerf, SVG and DXF.

@@ -1,0 +1,75 @@
+//! Typed errors. Every variant that comes from user input names the offending key (as the
+//! user wrote it, e.g. `ribbon.width_mm`), the value, and what would be accepted, so the CLI
+//! can print one line that tells the user what to change.
+
+use std::path::PathBuf;
+
+/// The library's error type.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// The file is not valid TOML, has an unknown key, or a value of the wrong type.
+    #[error("{path}: {message}")]
+    Parse { path: String, message: String },
+
+    /// A value is outside its allowed range.
+    #[error("`{key}` = {value} is not allowed: {allowed}")]
+    Invalid {
+        key: String,
+        value: String,
+        allowed: String,
+    },
+
+    /// A required key is absent.
+    #[error("missing `{key}`: {hint}")]
+    Missing { key: String, hint: String },
+
+    /// Two keys contradict each other.
+    #[error("`{first}` and `{second}` conflict: {why}")]
+    Conflict {
+        first: String,
+        second: String,
+        why: String,
+    },
+
+    /// A printer, material or laser profile could not be found or read.
+    #[error("{kind} profile `{name}`: {message}")]
+    Profile {
+        kind: String,
+        name: String,
+        message: String,
+    },
+
+    /// Reading or writing a file failed.
+    #[error("{}: {source}", path.display())]
+    Io {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+
+    /// The solver could not produce a result (bad mesh, non-finite state, ...).
+    #[error("solver: {0}")]
+    Solver(String),
+}
+
+impl Error {
+    /// Shorthand for [`Error::Invalid`].
+    pub fn invalid(key: &str, value: impl std::fmt::Display, allowed: impl Into<String>) -> Self {
+        Error::Invalid {
+            key: key.to_string(),
+            value: value.to_string(),
+            allowed: allowed.into(),
+        }
+    }
+
+    /// Shorthand for [`Error::Io`].
+    pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
+        Error::Io {
+            path: path.into(),
+            source,
+        }
+    }
+}
+
+/// Result alias used throughout the crate.
+pub type Result<T, E = Error> = std::result::Result<T, E>;

@@ -1,0 +1,23 @@
+//! ribbonfab: fabricate and predict MCP-frustrated ribbons.
+//!
+//! Two data flows, each one way:
+//! - fabrication: [`spec`] -> plan ([`print::plan`] or [`cut::plan`]) -> paths -> emitters
+//!   (G-code, SVG, DXF);
+//! - prediction: [`spec`] -> reference tensors -> mesh -> solve -> measurements ([`shell`])
+//!   -> report.
+//!
+//! The physics is in Siéfert, Levin & Sharon, "Euclidean frustrated ribbons"; equation labels
+//! in the docs refer to that paper.
+
+pub mod commands;
+pub mod cut;
+pub mod error;
+pub mod io;
+pub mod print;
+pub mod profile;
+pub mod shell;
+pub mod spec;
+pub mod theory;
+
+pub use error::{Error, Result};
+pub use spec::Spec;

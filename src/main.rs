@@ -1,0 +1,85 @@
+//! The `ribbonfab` command line: argument parsing only; the work is in the library.
+
+use clap::{Parser, Subcommand};
+use ribbonfab::commands::{self, Context, Outcome};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(
+    name = "ribbonfab",
+    version,
+    about = "Fabricate and predict MCP-frustrated ribbons"
+)]
+struct Cli {
+    /// Folder holding printers/, materials/ and lasers/ profiles (searched first).
+    #[arg(long, global = true, value_name = "DIR")]
+    profiles: Option<PathBuf>,
+    /// No progress bars; only warnings and errors.
+    #[arg(long, short, global = true)]
+    quiet: bool,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Write MK3S G-code for the PLA bilayer of SPEC.
+    Print {
+        spec: PathBuf,
+        /// Output G-code file.
+        #[arg(short, long, value_name = "FILE")]
+        output: PathBuf,
+    },
+    /// Write laser files (strips.svg/dxf, ribbon.svg/dxf) for the latex route of SPEC.
+    Cut {
+        spec: PathBuf,
+        /// Output folder.
+        #[arg(short, long, value_name = "DIR")]
+        output: PathBuf,
+    },
+    /// Predict the actuated shape of SPEC with the thin-shell solver.
+    Predict {
+        spec: PathBuf,
+        /// Print the result as JSON on stdout.
+        #[arg(long)]
+        json: bool,
+        /// Also write the actuated mesh (PLY, OBJ) into this folder.
+        #[arg(short, long, value_name = "DIR")]
+        output: Option<PathBuf>,
+    },
+}
+
+fn show(outcome: Outcome) {
+    for w in outcome.warnings {
+        eprintln!("warning: {w}");
+    }
+    for line in outcome.summary {
+        println!("{line}");
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let ctx = Context {
+        profiles_dir: cli.profiles,
+        quiet: cli.quiet,
+    };
+    let result = match &cli.command {
+        Command::Print { spec, output } => commands::print::run(spec, Some(output), &ctx),
+        Command::Cut { spec, output } => commands::cut::run(spec, Some(output), &ctx),
+        Command::Predict { spec, json, output } => {
+            commands::predict::run_with(spec, output.as_deref(), *json, &ctx)
+        }
+    };
+    match result {
+        Ok(outcome) => {
+            show(outcome);
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

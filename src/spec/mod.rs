@@ -1,0 +1,227 @@
+//! The ribbon spec: parse a TOML file ([`raw`]), validate every value ([`validate`]) and
+//! hand the rest of the crate typed, unit-named values ([`Spec`]).
+//!
+//! The ribbon is the paper's curved strip (eq. abbb): mid-radius R, width w, polar
+//! coordinates `R - w/2 <= R + u <= R + w/2`, `-theta0/2 <= theta <= theta0/2` (or a closed
+//! ring), reference metric `diag(1, (R+u)^2)` and reference curvature `diag(kappa, 0)`.
+
+pub mod raw;
+mod validate;
+
+pub use validate::{validate, Warning};
+
+use crate::error::{Error, Result};
+use std::path::{Path, PathBuf};
+
+/// Angular extent of the ribbon.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Span {
+    /// An open arc of opening angle theta0 (radians, in (0, 2 pi)).
+    Arc { opening_rad: f64 },
+    /// A closed ring (periodic in theta).
+    Closed,
+}
+
+impl Span {
+    /// The angle covered: theta0 for an arc, 2 pi for a ring.
+    pub fn angle_rad(&self) -> f64 {
+        match *self {
+            Span::Arc { opening_rad } => opening_rad,
+            Span::Closed => std::f64::consts::TAU,
+        }
+    }
+    pub fn is_closed(&self) -> bool {
+        matches!(self, Span::Closed)
+    }
+}
+
+/// The validated target ribbon.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Ribbon {
+    /// R: radius of the midline in the flat reference state.
+    pub mid_radius_mm: f64,
+    /// w: width, across the ribbon.
+    pub width_mm: f64,
+    pub span: Span,
+    /// t: total thickness of the actuated bilayer, when the spec gives it.
+    pub thickness_mm: Option<f64>,
+    /// kappa: target radial reference curvature.
+    pub kappa_per_mm: f64,
+    /// nu, when the spec gives it (else the material's).
+    pub poisson: Option<f64>,
+    /// Y, when the spec gives it (else the material's). Only scales the energy.
+    pub young_mpa: Option<f64>,
+}
+
+impl Ribbon {
+    /// kappa * w, the total radial rotation angle.
+    pub fn kappa_w(&self) -> f64 {
+        self.kappa_per_mm * self.width_mm
+    }
+    pub fn inner_radius_mm(&self) -> f64 {
+        self.mid_radius_mm - 0.5 * self.width_mm
+    }
+    pub fn outer_radius_mm(&self) -> f64 {
+        self.mid_radius_mm + 0.5 * self.width_mm
+    }
+}
+
+/// Validated `[print]` settings (profile-dependent checks happen when the plan is made).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PrintSettings {
+    pub printer: String,
+    pub material: String,
+    pub passive_layer_mm: f64,
+    pub active_layer_mm: f64,
+    pub active_layers: Option<u32>,
+    pub centre_mm: Option<[f64; 2]>,
+    pub extrusion_width_mm: Option<f64>,
+    pub nozzle_temp_c: Option<f64>,
+    pub bed_temp_c: Option<f64>,
+    pub print_speed_mm_s: Option<f64>,
+    pub first_layer_speed_mm_s: Option<f64>,
+    pub active_strain: Option<f64>,
+    pub passive_strain: Option<f64>,
+}
+
+/// Validated `[cut]` settings.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CutSettings {
+    pub laser: String,
+    pub active: String,
+    pub passive: String,
+    pub strip_pitch_deg: Option<f64>,
+    pub r_min_mm: Option<f64>,
+    pub r_max_mm: Option<f64>,
+    pub frame_radius_mm: Option<f64>,
+    pub active_thickness_mm: Option<f64>,
+    pub passive_thickness_mm: Option<f64>,
+}
+
+/// Initial state of the shell solve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Initial {
+    /// The flat arc (the paper's default).
+    Flat,
+    /// The paper's toroidal ansatz with lambda = 1.
+    Toroidal,
+    /// A flat arc pre-overcurved by lambda(kappa w) (eq. lambda).
+    Overcurved,
+    /// A flat arc with a periodic out-of-plane perturbation of `lobes` lobes (facet nucleation).
+    Lobes {
+        lobes: u32,
+        /// Out-of-plane amplitude; `None` lets the solver pick a fraction of the width.
+        amplitude_mm: Option<f64>,
+    },
+}
+
+/// Which curvature the prediction uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Route {
+    /// The target kappa of `[ribbon]`.
+    Target,
+    /// The kappa the chosen PLA layers give (Timoshenko).
+    Print,
+    /// The latex strain profile kappa(r).
+    Cut,
+}
+
+/// Validated `[solver]` settings.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SolverSettings {
+    pub target_triangles: usize,
+    pub mesh_size_mm: Option<f64>,
+    pub tolerance: f64,
+    pub max_iterations: usize,
+    pub initial: Initial,
+    pub tolerance_overcurvature: Option<f64>,
+    pub route: Option<Route>,
+    pub young_mpa: Option<f64>,
+}
+
+impl Default for SolverSettings {
+    fn default() -> Self {
+        SolverSettings {
+            target_triangles: 3500,
+            mesh_size_mm: None,
+            tolerance: 1e-8,
+            max_iterations: 200,
+            initial: Initial::Flat,
+            tolerance_overcurvature: None,
+            route: None,
+            young_mpa: None,
+        }
+    }
+}
+
+/// A validated spec.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Spec {
+    pub name: String,
+    pub ribbon: Ribbon,
+    pub print: Option<PrintSettings>,
+    pub cut: Option<CutSettings>,
+    pub solver: SolverSettings,
+    /// Where the spec came from (profiles are looked up next to it).
+    pub source: Option<PathBuf>,
+}
+
+/// Parse TOML text into the raw structs; `origin` names the source in messages. The message
+/// names the dotted key (`print.active_layers`) and the line where toml saw the problem.
+pub fn parse_str(text: &str, origin: &str) -> Result<raw::SpecFile> {
+    toml::from_str::<raw::SpecFile>(text).map_err(|e| {
+        let mut message = e.message().trim().to_string();
+        if let Some(span) = e.span() {
+            let start = span.start.min(text.len());
+            let line_no = text[..start].matches('\n').count() + 1;
+            let line = text.lines().nth(line_no - 1).unwrap_or("").trim();
+            if let Some((key, _)) = line.split_once('=') {
+                let table = text[..start]
+                    .lines()
+                    .rev()
+                    .map(str::trim)
+                    .find(|l| l.starts_with('[') && l.ends_with(']'))
+                    .map(|l| l.trim_matches(|c| c == '[' || c == ']').trim().to_string());
+                let key = key.trim();
+                let dotted = match table {
+                    Some(t) => format!("{t}.{key}"),
+                    None => key.to_string(),
+                };
+                message = format!("`{dotted}`: {message}");
+            }
+            message = format!("{message} (line {line_no})");
+        }
+        Error::Parse {
+            path: origin.to_string(),
+            message,
+        }
+    })
+}
+
+impl Spec {
+    /// Parse and validate TOML text. Warnings (e.g. a thickness that the layers override)
+    /// are returned beside the spec.
+    pub fn from_str_with_warnings(text: &str, origin: &str) -> Result<(Spec, Vec<Warning>)> {
+        let raw = parse_str(text, origin)?;
+        validate(&raw, origin)
+    }
+
+    /// Parse and validate TOML text, dropping warnings.
+    pub fn parse(text: &str) -> Result<Spec> {
+        Self::from_str_with_warnings(text, "<spec>").map(|(s, _)| s)
+    }
+
+    /// Read, parse and validate a spec file.
+    pub fn load(path: &Path) -> Result<(Spec, Vec<Warning>)> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let (mut spec, w) = Self::from_str_with_warnings(&text, &path.display().to_string())?;
+        spec.source = Some(path.to_path_buf());
+        if spec.name.is_empty() {
+            spec.name = path
+                .file_stem()
+                .map(|s| s.to_string_lossy().to_string())
+                .unwrap_or_else(|| "ribbon".into());
+        }
+        Ok((spec, w))
+    }
+}

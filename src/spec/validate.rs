@@ -1,0 +1,436 @@
+//! Range checks that need nothing but the spec itself. Checks that need a profile (bed size,
+//! layer limits, temperatures) live with the plan that loads the profile.
+
+use super::raw::{self, InitialToml};
+use super::{CutSettings, Initial, PrintSettings, Ribbon, Route, SolverSettings, Span, Spec};
+use crate::error::{Error, Result};
+
+/// A non-fatal remark about the spec, printed by the CLI.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Warning(pub String);
+
+impl std::fmt::Display for Warning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+/// A finite number strictly inside (lo, hi) or within [lo, hi] as flagged.
+pub(crate) fn check_range(
+    key: &str,
+    v: f64,
+    lo: f64,
+    hi: f64,
+    lo_incl: bool,
+    hi_incl: bool,
+    unit: &str,
+) -> Result<f64> {
+    let lo_ok = if lo_incl { v >= lo } else { v > lo };
+    let hi_ok = if hi_incl { v <= hi } else { v < hi };
+    if !v.is_finite() || !lo_ok || !hi_ok {
+        let l = if lo_incl { "[" } else { "(" };
+        let h = if hi_incl { "]" } else { ")" };
+        let hi_s = if hi.is_infinite() {
+            "inf".to_string()
+        } else {
+            format!("{hi}")
+        };
+        return Err(Error::invalid(
+            key,
+            v,
+            format!("expected a finite value in {l}{lo}, {hi_s}{h}{unit}"),
+        ));
+    }
+    Ok(v)
+}
+
+fn positive(key: &str, v: f64, unit: &str) -> Result<f64> {
+    check_range(key, v, 0.0, f64::INFINITY, false, false, unit)
+}
+
+fn name_ok(key: &str, v: &str) -> Result<String> {
+    let ok = !v.is_empty()
+        && v.chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_' || c == '.')
+        && !v.starts_with('.');
+    if !ok {
+        return Err(Error::invalid(
+            key,
+            format!("{v:?}"),
+            "a profile name of letters, digits, '-', '_' (the file name without .toml)",
+        ));
+    }
+    Ok(v.to_string())
+}
+
+/// Validate a parsed spec file.
+pub fn validate(raw: &raw::SpecFile, origin: &str) -> Result<(Spec, Vec<Warning>)> {
+    let mut warnings = Vec::new();
+    let r = raw.ribbon.as_ref().ok_or_else(|| Error::Missing {
+        key: "ribbon".into(),
+        hint: format!("{origin} needs a [ribbon] table with mid_radius_mm, width_mm, kappa_per_mm and opening_deg or closed = true"),
+    })?;
+    let need = |k: &str, v: Option<f64>| {
+        v.ok_or_else(|| Error::Missing {
+            key: format!("ribbon.{k}"),
+            hint: "required".into(),
+        })
+    };
+    let radius = positive(
+        "ribbon.mid_radius_mm",
+        need("mid_radius_mm", r.mid_radius_mm)?,
+        " mm",
+    )?;
+    let width = need("width_mm", r.width_mm)?;
+    if !width.is_finite() || width <= 0.0 {
+        return Err(Error::invalid(
+            "ribbon.width_mm",
+            width,
+            "expected a finite width > 0 mm",
+        ));
+    }
+    if width >= 2.0 * radius {
+        return Err(Error::invalid(
+            "ribbon.width_mm",
+            width,
+            format!(
+                "the width must be less than 2 x mid_radius_mm = {} mm (the inner edge would reach the centre)",
+                2.0 * radius
+            ),
+        ));
+    }
+    let span = match (r.closed, r.opening_deg) {
+        (Some(true), Some(_)) => {
+            return Err(Error::Conflict {
+                first: "ribbon.closed".into(),
+                second: "ribbon.opening_deg".into(),
+                why: "a closed ring has no opening angle; remove one of them".into(),
+            })
+        }
+        (Some(true), None) => Span::Closed,
+        (_, Some(deg)) => {
+            let d = check_range("ribbon.opening_deg", deg, 0.0, 360.0, false, false, " deg")
+                .map_err(|_| {
+                    Error::invalid(
+                        "ribbon.opening_deg",
+                        deg,
+                        "expected an opening in (0, 360) deg; use `closed = true` for a full ring",
+                    )
+                })?;
+            Span::Arc {
+                opening_rad: d.to_radians(),
+            }
+        }
+        (_, None) => {
+            return Err(Error::Missing {
+                key: "ribbon.opening_deg".into(),
+                hint: "give the arc's opening angle, or `closed = true` for a ring".into(),
+            })
+        }
+    };
+    let kappa = match (r.kappa_per_mm, r.kappa_w) {
+        (Some(_), Some(_)) => {
+            return Err(Error::Conflict {
+                first: "ribbon.kappa_per_mm".into(),
+                second: "ribbon.kappa_w".into(),
+                why: "give the curvature one way only".into(),
+            })
+        }
+        (Some(k), None) => check_range(
+            "ribbon.kappa_per_mm",
+            k,
+            0.0,
+            4.0 * std::f64::consts::PI / width,
+            false,
+            true,
+            " 1/mm (kappa * w up to 4 pi)",
+        )?,
+        (None, Some(kw)) => {
+            check_range(
+                "ribbon.kappa_w",
+                kw,
+                0.0,
+                4.0 * std::f64::consts::PI,
+                false,
+                true,
+                " rad",
+            )?;
+            kw / width
+        }
+        (None, None) => return Err(Error::Missing {
+            key: "ribbon.kappa_per_mm".into(),
+            hint:
+                "give the radial reference curvature as kappa_per_mm or as kappa_w = kappa * width"
+                    .into(),
+        }),
+    };
+    let thickness = match r.thickness_mm {
+        Some(t) => {
+            let t = positive("ribbon.thickness_mm", t, " mm")?;
+            if t >= width {
+                return Err(Error::invalid(
+                    "ribbon.thickness_mm",
+                    t,
+                    format!("a thin ribbon needs thickness < width ({width} mm)"),
+                ));
+            }
+            Some(t)
+        }
+        None => None,
+    };
+    let poisson = r
+        .poisson
+        .map(|p| check_range("ribbon.poisson", p, 0.0, 0.5, true, true, ""))
+        .transpose()?;
+    let young = r
+        .young_mpa
+        .map(|y| positive("ribbon.young_mpa", y, " MPa"))
+        .transpose()?;
+    let ribbon = Ribbon {
+        mid_radius_mm: radius,
+        width_mm: width,
+        span,
+        thickness_mm: thickness,
+        kappa_per_mm: kappa,
+        poisson,
+        young_mpa: young,
+    };
+
+    let print = raw.print.as_ref().map(validate_print).transpose()?;
+    let cut = raw.cut.as_ref().map(validate_cut).transpose()?;
+    let solver = match &raw.solver {
+        Some(s) => validate_solver(s)?,
+        None => SolverSettings::default(),
+    };
+    if let (Some(p), Some(t)) = (&print, thickness) {
+        if let Some(n) = p.active_layers {
+            let layers = p.passive_layer_mm + n as f64 * p.active_layer_mm;
+            if (layers - t).abs() > 1e-9 {
+                warnings.push(Warning(format!(
+                    "ribbon.thickness_mm = {t} mm disagrees with the printed layers ({} + {n} x {} = {layers:.3} mm); the print uses {layers:.3} mm",
+                    p.passive_layer_mm, p.active_layer_mm
+                )));
+            }
+        }
+    }
+    Ok((
+        Spec {
+            name: raw.name.clone().unwrap_or_default(),
+            ribbon,
+            print,
+            cut,
+            solver,
+            source: None,
+        },
+        warnings,
+    ))
+}
+
+fn validate_print(p: &raw::PrintToml) -> Result<PrintSettings> {
+    let passive = positive(
+        "print.passive_layer_mm",
+        p.passive_layer_mm.unwrap_or(0.15),
+        " mm",
+    )?;
+    let active = positive(
+        "print.active_layer_mm",
+        p.active_layer_mm.unwrap_or(0.05),
+        " mm",
+    )?;
+    let layers = match p.active_layers {
+        Some(n) if !(1..=50).contains(&n) => {
+            return Err(Error::invalid(
+                "print.active_layers",
+                n,
+                "expected an integer in [1, 50]; omit it to derive it from kappa",
+            ))
+        }
+        Some(n) => Some(n as u32),
+        None => None,
+    };
+    let centre = match &p.centre_mm {
+        None => None,
+        Some(v) if v.len() == 2 && v.iter().all(|x| x.is_finite()) => Some([v[0], v[1]]),
+        Some(v) => {
+            return Err(Error::invalid(
+                "print.centre_mm",
+                format!("{v:?}"),
+                "expected two finite numbers [x, y] in mm",
+            ))
+        }
+    };
+    let strain = |key: &str, v: Option<f64>| -> Result<Option<f64>> {
+        v.map(|s| {
+            check_range(
+                key,
+                s,
+                -0.9,
+                0.0,
+                true,
+                true,
+                " (a shrink strain is negative)",
+            )
+        })
+        .transpose()
+    };
+    Ok(PrintSettings {
+        printer: name_ok(
+            "print.printer",
+            p.printer.as_deref().unwrap_or("prusa-mk3s"),
+        )?,
+        material: name_ok("print.material", p.material.as_deref().unwrap_or("pla"))?,
+        passive_layer_mm: passive,
+        active_layer_mm: active,
+        active_layers: layers,
+        centre_mm: centre,
+        extrusion_width_mm: p
+            .extrusion_width_mm
+            .map(|w| positive("print.extrusion_width_mm", w, " mm"))
+            .transpose()?,
+        nozzle_temp_c: p
+            .nozzle_temp_c
+            .map(|t| positive("print.nozzle_temp_c", t, " C"))
+            .transpose()?,
+        bed_temp_c: p
+            .bed_temp_c
+            .map(|t| check_range("print.bed_temp_c", t, 0.0, f64::INFINITY, true, false, " C"))
+            .transpose()?,
+        print_speed_mm_s: p
+            .print_speed_mm_s
+            .map(|v| positive("print.print_speed_mm_s", v, " mm/s"))
+            .transpose()?,
+        first_layer_speed_mm_s: p
+            .first_layer_speed_mm_s
+            .map(|v| positive("print.first_layer_speed_mm_s", v, " mm/s"))
+            .transpose()?,
+        active_strain: strain("print.active_strain", p.active_strain)?,
+        passive_strain: strain("print.passive_strain", p.passive_strain)?,
+    })
+}
+
+fn validate_cut(c: &raw::CutToml) -> Result<CutSettings> {
+    let opt_pos = |key: &str, v: Option<f64>| v.map(|x| positive(key, x, " mm")).transpose();
+    let pitch = c
+        .strip_pitch_deg
+        .map(|d| check_range("cut.strip_pitch_deg", d, 0.0, 90.0, false, true, " deg"))
+        .transpose()?;
+    let r_min = opt_pos("cut.r_min_mm", c.r_min_mm)?;
+    let r_max = opt_pos("cut.r_max_mm", c.r_max_mm)?;
+    if let (Some(a), Some(b)) = (r_min, r_max) {
+        if a >= b {
+            return Err(Error::Conflict {
+                first: "cut.r_min_mm".into(),
+                second: "cut.r_max_mm".into(),
+                why: format!("r_min_mm = {a} must be less than r_max_mm = {b}"),
+            });
+        }
+    }
+    Ok(CutSettings {
+        laser: name_ok("cut.laser", c.laser.as_deref().unwrap_or("generic"))?,
+        active: name_ok("cut.active", c.active.as_deref().unwrap_or("latex"))?,
+        passive: name_ok("cut.passive", c.passive.as_deref().unwrap_or("latex"))?,
+        strip_pitch_deg: pitch,
+        r_min_mm: r_min,
+        r_max_mm: r_max,
+        frame_radius_mm: opt_pos("cut.frame_radius_mm", c.frame_radius_mm)?,
+        active_thickness_mm: opt_pos("cut.active_thickness_mm", c.active_thickness_mm)?,
+        passive_thickness_mm: opt_pos("cut.passive_thickness_mm", c.passive_thickness_mm)?,
+    })
+}
+
+fn validate_solver(s: &raw::SolverToml) -> Result<SolverSettings> {
+    let mut out = SolverSettings::default();
+    if let Some(n) = s.target_triangles {
+        if !(50..=2_000_000).contains(&n) {
+            return Err(Error::invalid(
+                "solver.target_triangles",
+                n,
+                "expected an integer in [50, 2000000]",
+            ));
+        }
+        out.target_triangles = n as usize;
+    }
+    if let Some(h) = s.mesh_size_mm {
+        if s.target_triangles.is_some() {
+            return Err(Error::Conflict {
+                first: "solver.target_triangles".into(),
+                second: "solver.mesh_size_mm".into(),
+                why: "give the mesh resolution one way only".into(),
+            });
+        }
+        out.mesh_size_mm = Some(positive("solver.mesh_size_mm", h, " mm")?);
+    }
+    if let Some(t) = s.tolerance {
+        out.tolerance = check_range("solver.tolerance", t, 0.0, 1.0, false, false, "")?;
+    }
+    if let Some(n) = s.max_iterations {
+        if !(1..=100_000).contains(&n) {
+            return Err(Error::invalid(
+                "solver.max_iterations",
+                n,
+                "expected an integer in [1, 100000]",
+            ));
+        }
+        out.max_iterations = n as usize;
+    }
+    if let Some(t) = s.tolerance_overcurvature {
+        out.tolerance_overcurvature = Some(check_range(
+            "solver.tolerance_overcurvature",
+            t,
+            0.0,
+            0.5,
+            false,
+            true,
+            " (relative)",
+        )?);
+    }
+    if let Some(y) = s.young_mpa {
+        out.young_mpa = Some(positive("solver.young_mpa", y, " MPa")?);
+    }
+    out.route = match s.route.as_deref() {
+        None => None,
+        Some("target") => Some(Route::Target),
+        Some("print") => Some(Route::Print),
+        Some("cut") => Some(Route::Cut),
+        Some(o) => {
+            return Err(Error::invalid(
+                "solver.route",
+                format!("{o:?}"),
+                "expected \"target\", \"print\" or \"cut\"",
+            ))
+        }
+    };
+    out.initial = match &s.initial {
+        None => Initial::Flat,
+        Some(InitialToml::Name(n)) => match n.as_str() {
+            "flat" => Initial::Flat,
+            "toroidal" => Initial::Toroidal,
+            "overcurved" => Initial::Overcurved,
+            o => {
+                return Err(Error::invalid(
+                    "solver.initial",
+                    format!("{o:?}"),
+                    "expected \"flat\", \"toroidal\", \"overcurved\" or { lobes = n }",
+                ))
+            }
+        },
+        Some(InitialToml::Lobes(l)) => {
+            if !(1..=64).contains(&l.lobes) {
+                return Err(Error::invalid(
+                    "solver.initial.lobes",
+                    l.lobes,
+                    "expected an integer in [1, 64]",
+                ));
+            }
+            let a = l
+                .amplitude_mm
+                .map(|a| positive("solver.initial.amplitude_mm", a, " mm"))
+                .transpose()?;
+            Initial::Lobes {
+                lobes: l.lobes as u32,
+                amplitude_mm: a,
+            }
+        }
+    };
+    Ok(out)
+}

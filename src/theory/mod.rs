@@ -1,0 +1,11 @@
+//! The paper's closed forms. Each function cites the equation it implements; the labels
+//! are those of `euclidean-frustrated-ribbons.tex`.
+
+pub mod facets;
+pub mod latex;
+pub mod overcurvature;
+pub mod timoshenko;
+
+pub use facets::{facet_angle_rad, predicted_sides};
+pub use overcurvature::overcurvature;
+pub use timoshenko::{Bilayer, Layer};
