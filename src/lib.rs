@@ -13,6 +13,7 @@ pub mod commands;
 pub mod cut;
 pub mod error;
 pub mod io;
+pub mod predict;
 pub mod print;
 pub mod profile;
 pub mod shell;

@@ -5,6 +5,7 @@ pub mod facets;
 pub mod latex;
 pub mod overcurvature;
 pub mod timoshenko;
+pub mod transitions;
 
 pub use facets::{facet_angle_rad, predicted_sides};
 pub use overcurvature::overcurvature;

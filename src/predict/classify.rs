@@ -1,0 +1,128 @@
+//! Regime from the solved shape itself (the paper's Fig. 2a categories).
+//!
+//! Faceted ribbons are piecewise tubular: bending energy concentrates at the corners between
+//! sections (Fig. 4d), so the bending-energy density profile along theta has sharp peaks.
+//! Toroidal ribbons bend smoothly: the profile is flat (up to the ends of an arc). We bin the
+//! per-face bending density along theta, find peaks that stand well above the profile's
+//! median, and call the shape
+//! - toroidal: no corner;
+//! - faceted: corners, and bending dominates the energy (stretching is confined to the
+//!   corners);
+//! - intermediate: corners on a shape whose energy is still mostly stretching (an overcurved
+//!   torus with localised defects).
+
+use crate::theory::transitions::Regime;
+
+/// Per-face data the classifier needs.
+#[derive(Debug, Clone, Copy)]
+pub struct FaceSample {
+    /// theta coordinate of the face centroid (rad), in [-theta0/2, theta0/2] or [0, 2 pi).
+    pub theta_rad: f64,
+    /// Reference area of the face (mm^2).
+    pub area_mm2: f64,
+    /// Bending energy density (any consistent unit).
+    pub bending_density: f64,
+}
+
+/// What the classifier found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Classification {
+    pub regime: Regime,
+    /// Number of tubular sections (None when toroidal).
+    pub facets: Option<usize>,
+    /// theta of each corner (rad).
+    pub corners_rad: Vec<f64>,
+    /// Area-weighted bending density per theta bin (for plots).
+    pub profile: Vec<f64>,
+}
+
+/// A peak must exceed the median bin by this factor to be a corner.
+pub const PEAK_RATIO: f64 = 3.0;
+
+/// Classify a solved ribbon.
+///
+/// `span_rad` is theta0 (arc) or 2 pi (ring); `theta_min_rad` is where the span starts;
+/// `bins` the number of theta bins (use about the mesh's theta resolution);
+/// `stretching`/`bending` are the total energy parts.
+pub fn classify(
+    faces: &[FaceSample],
+    theta_min_rad: f64,
+    span_rad: f64,
+    closed: bool,
+    bins: usize,
+    stretching: f64,
+    bending: f64,
+) -> Classification {
+    let bins = bins.max(8);
+    let mut wsum = vec![0.0; bins];
+    let mut asum = vec![0.0; bins];
+    for f in faces {
+        let mut x = (f.theta_rad - theta_min_rad) / span_rad;
+        if closed {
+            x = x.rem_euclid(1.0);
+        }
+        let k = ((x * bins as f64).floor() as isize).clamp(0, bins as isize - 1) as usize;
+        wsum[k] += f.bending_density * f.area_mm2;
+        asum[k] += f.area_mm2;
+    }
+    let profile: Vec<f64> = wsum
+        .iter()
+        .zip(&asum)
+        .map(|(w, a)| if *a > 0.0 { w / a } else { 0.0 })
+        .collect();
+    let mut sorted = profile.clone();
+    sorted.sort_by(|a, b| a.total_cmp(b));
+    let median = sorted[bins / 2];
+    let peak_floor = PEAK_RATIO * median.max(1e-300);
+    // An arc's free ends carry their own boundary layer: ignore peaks in the end bins.
+    let guard = if closed { 0 } else { (bins / 40).max(1) };
+    let at = |i: isize| -> f64 {
+        if closed {
+            profile[i.rem_euclid(bins as isize) as usize]
+        } else if i < 0 || i >= bins as isize {
+            f64::NEG_INFINITY
+        } else {
+            profile[i as usize]
+        }
+    };
+    let mut corners = Vec::new();
+    for i in guard..bins - guard {
+        let v = profile[i];
+        let ii = i as isize;
+        // A strict maximum over a +-2 bin window (ties broken towards the lower index).
+        let is_max = (-2..=2isize).filter(|d| *d != 0).all(|d| {
+            if d < 0 {
+                v >= at(ii + d)
+            } else {
+                v > at(ii + d)
+            }
+        });
+        if v > peak_floor && is_max {
+            corners.push(theta_min_rad + (i as f64 + 0.5) / bins as f64 * span_rad);
+        }
+    }
+    if corners.is_empty() {
+        return Classification {
+            regime: Regime::Toroidal,
+            facets: None,
+            corners_rad: corners,
+            profile,
+        };
+    }
+    let sections = if closed {
+        corners.len().max(1)
+    } else {
+        corners.len() + 1
+    };
+    let regime = if bending >= stretching {
+        Regime::Faceted
+    } else {
+        Regime::Intermediate
+    };
+    Classification {
+        regime,
+        facets: Some(sections),
+        corners_rad: corners,
+        profile,
+    }
+}

@@ -1,0 +1,3 @@
+//! Predictions users act on: the regime of a solved ribbon, beside the paper's analytic model.
+
+pub mod classify;
