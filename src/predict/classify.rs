@@ -86,8 +86,7 @@ pub fn classify(
         }
     };
     let mut corners = Vec::new();
-    for i in guard..bins - guard {
-        let v = profile[i];
+    for (i, &v) in profile.iter().enumerate().take(bins - guard).skip(guard) {
         let ii = i as isize;
         // A strict maximum over a +-2 bin window (ties broken towards the lower index).
         let is_max = (-2..=2isize).filter(|d| *d != 0).all(|d| {
