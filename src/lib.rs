@@ -16,6 +16,7 @@ pub mod io;
 pub mod predict;
 pub mod print;
 pub mod profile;
+pub mod report;
 pub mod shell;
 pub mod spec;
 pub mod theory;

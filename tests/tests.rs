@@ -3,5 +3,6 @@
 
 mod classify;
 mod common;
+mod report;
 mod spec;
 mod theory;

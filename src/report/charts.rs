@@ -1,0 +1,161 @@
+//! The report's charts: lambda(kappa w) with the analytic line (eq. lambda) and the phase
+//! diagram on the (R t kappa^2, kappa w) plane with the calibrated regime regions.
+
+use super::plot::{Axis, Chart, Scale};
+use crate::theory::overcurvature;
+use crate::theory::transitions::{boundary_x, Calibration, Regime};
+use std::f64::consts::PI;
+
+/// A solver result placed on a chart.
+#[derive(Debug, Clone)]
+pub struct Point {
+    pub kappa_w: f64,
+    pub rtk2: f64,
+    pub lambda: Option<f64>,
+    pub regime: Option<Regime>,
+    pub label: String,
+}
+
+/// Colour of a regime (the paper's Fig. 2a: blue, orange, green).
+pub fn regime_colour(r: Regime) -> &'static str {
+    match r {
+        Regime::Toroidal => "#1f77b4",
+        Regime::Intermediate => "#ff7f0e",
+        Regime::Faceted => "#2ca02c",
+    }
+}
+
+/// lambda against kappa w: the analytic curve and the given solver points.
+pub fn lambda_chart(points: &[Point]) -> String {
+    let max_kw = points
+        .iter()
+        .map(|p| p.kappa_w)
+        .fold(2.0 * PI, f64::max)
+        .min(4.0 * PI);
+    let mut c = Chart::new(
+        "Overcurvature lambda(kappa w)",
+        Axis {
+            min: 0.0,
+            max: max_kw * 1.05,
+            scale: Scale::Linear,
+            label: "kappa w (rad)".into(),
+        },
+        Axis {
+            min: 0.0,
+            max: 2.2,
+            scale: Scale::Linear,
+            label: "lambda".into(),
+        },
+        640.0,
+        420.0,
+    );
+    let curve: Vec<(f64, f64)> = (0..=400)
+        .map(|i| {
+            let x = max_kw * 1.05 * i as f64 / 400.0;
+            (x, overcurvature(x))
+        })
+        .collect();
+    c.line(&curve, "black", 1.5, Some("eq. (lambda)"));
+    let solved: Vec<(f64, f64)> = points
+        .iter()
+        .filter_map(|p| p.lambda.map(|l| (p.kappa_w, l)))
+        .collect();
+    c.markers(&solved, "#d62728", 5.0, Some("solver"));
+    for p in points {
+        if let Some(l) = p.lambda {
+            c.note(p.kappa_w, l, &format!("{} ({:.4})", p.label, l));
+        }
+    }
+    c.finish().to_string()
+}
+
+/// The phase diagram: kappa w against R t kappa^2 (log-log), regions from the calibrated
+/// boundary, and the given points coloured by their solved regime.
+pub fn phase_chart(cal: &Calibration, points: &[Point]) -> String {
+    let (ymin, ymax) = (0.05, 4.0 * PI * 1.2);
+    let mut xmin: f64 = 1e-4;
+    let mut xmax: f64 = 1e2;
+    for p in points {
+        if p.rtk2 > 0.0 {
+            xmin = xmin.min(p.rtk2 / 3.0);
+            xmax = xmax.max(p.rtk2 * 3.0);
+        }
+    }
+    let mut c = Chart::new(
+        "Phase diagram",
+        Axis {
+            min: xmin,
+            max: xmax,
+            scale: Scale::Log10,
+            label: "R t kappa^2".into(),
+        },
+        Axis {
+            min: ymin,
+            max: ymax,
+            scale: Scale::Log10,
+            label: "kappa w".into(),
+        },
+        640.0,
+        480.0,
+    );
+    let ys: Vec<f64> = (0..=200)
+        .map(|i| ymin * (ymax / ymin).powf(i as f64 / 200.0))
+        .collect();
+    let lo: Vec<(f64, f64)> = ys
+        .iter()
+        .map(|&y| (boundary_x(cal, y) / cal.band, y))
+        .collect();
+    let hi: Vec<(f64, f64)> = ys
+        .iter()
+        .map(|&y| (boundary_x(cal, y) * cal.band, y))
+        .collect();
+    // Faceted: left of the low edge; toroidal: right of the high edge.
+    let mut faceted = vec![(xmin, ymin)];
+    faceted.extend(lo.iter().map(|&(x, y)| (x.max(xmin), y)));
+    faceted.push((xmin, ymax));
+    let mut band: Vec<(f64, f64)> = lo.clone();
+    band.extend(hi.iter().rev().cloned());
+    let mut toroidal: Vec<(f64, f64)> = hi.iter().map(|&(x, y)| (x.min(xmax), y)).collect();
+    toroidal.push((xmax, ymax));
+    toroidal.push((xmax, ymin));
+    c.region(
+        &faceted,
+        regime_colour(Regime::Faceted),
+        0.25,
+        Some("faceted"),
+    );
+    c.region(
+        &band,
+        regime_colour(Regime::Intermediate),
+        0.25,
+        Some("intermediate"),
+    );
+    c.region(
+        &toroidal,
+        regime_colour(Regime::Toroidal),
+        0.25,
+        Some("toroidal"),
+    );
+    for r in [Regime::Toroidal, Regime::Intermediate, Regime::Faceted] {
+        let pts: Vec<(f64, f64)> = points
+            .iter()
+            .filter(|p| p.regime == Some(r))
+            .map(|p| (p.rtk2, p.kappa_w))
+            .collect();
+        if !pts.is_empty() {
+            c.markers(&pts, regime_colour(r), 5.0, None);
+        }
+    }
+    let unsolved: Vec<(f64, f64)> = points
+        .iter()
+        .filter(|p| p.regime.is_none())
+        .map(|p| (p.rtk2, p.kappa_w))
+        .collect();
+    c.markers(&unsolved, "white", 5.0, None);
+    if points.len() <= 12 {
+        for p in points {
+            c.note(p.rtk2, p.kappa_w, &p.label);
+        }
+    }
+    c.finish().to_string()
+}

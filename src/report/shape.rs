@@ -1,0 +1,233 @@
+//! The actuated shape in three orthographic views (top, front, side), faces flat-shaded and
+//! coloured by bending-energy density, with a colour bar and a scale bar in mm. Painter's
+//! algorithm per view (faces sorted back to front), so any SVG viewer shows it right.
+
+use svg::node::element::{Group, Line, Polygon, Rectangle, Text};
+use svg::Document;
+
+/// A triangle mesh with one scalar per face.
+pub struct ShapeView<'a> {
+    pub positions_mm: &'a [[f64; 3]],
+    pub faces: &'a [[usize; 3]],
+    pub face_value: &'a [f64],
+    pub value_label: &'a str,
+}
+
+/// Viridis-like colour map on [0, 1].
+pub fn colour_map(t: f64) -> [f64; 3] {
+    const STOPS: [[f64; 3]; 5] = [
+        [0.267, 0.005, 0.329],
+        [0.231, 0.322, 0.545],
+        [0.129, 0.569, 0.549],
+        [0.369, 0.788, 0.384],
+        [0.993, 0.906, 0.144],
+    ];
+    let t = if t.is_finite() {
+        t.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let x = t * 4.0;
+    let i = (x.floor() as usize).min(3);
+    let f = x - i as f64;
+    let (a, b) = (STOPS[i], STOPS[i + 1]);
+    [
+        a[0] + f * (b[0] - a[0]),
+        a[1] + f * (b[1] - a[1]),
+        a[2] + f * (b[2] - a[2]),
+    ]
+}
+
+fn hex(c: [f64; 3]) -> String {
+    let q = |v: f64| (v.clamp(0.0, 1.0) * 255.0).round() as u8;
+    format!("#{:02x}{:02x}{:02x}", q(c[0]), q(c[1]), q(c[2]))
+}
+
+fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+/// Render the three views. Colours are scaled to the 98th percentile of the face values so
+/// that one corner does not wash out the rest.
+pub fn shape_svg(v: &ShapeView, title: &str) -> String {
+    let panel = 300.0;
+    let pad = 20.0;
+    let (width, height) = (3.0 * panel + 4.0 * pad, panel + 150.0);
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    for p in v.positions_mm {
+        for k in 0..3 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    let extent = (0..3).map(|k| hi[k] - lo[k]).fold(1e-9, f64::max);
+    let scale = (panel - 20.0) / extent;
+    let mut vals: Vec<f64> = v
+        .face_value
+        .iter()
+        .cloned()
+        .filter(|x| x.is_finite())
+        .collect();
+    vals.sort_by(|a, b| a.total_cmp(b));
+    let vmax = if vals.is_empty() {
+        1.0
+    } else {
+        vals[((vals.len() - 1) as f64 * 0.98) as usize].max(1e-300)
+    };
+    // (horizontal axis, vertical axis, depth axis, name); the eye looks along -depth.
+    let views: [(usize, usize, usize, &str); 3] = [
+        (0, 1, 2, "top (x-y)"),
+        (0, 2, 1, "front (x-z)"),
+        (1, 2, 0, "side (y-z)"),
+    ];
+    let mut doc = Document::new()
+        .set("xmlns", "http://www.w3.org/2000/svg")
+        .set("width", width)
+        .set("height", height)
+        .set("viewBox", (0, 0, width as i64, height as i64))
+        .add(
+            Rectangle::new()
+                .set("width", "100%")
+                .set("height", "100%")
+                .set("fill", "white"),
+        )
+        .add(
+            Text::new(title)
+                .set("x", pad)
+                .set("y", 22)
+                .set("font-family", "sans-serif")
+                .set("font-size", 15)
+                .set("font-weight", "bold"),
+        );
+    for (vi, &(ha, va, da, name)) in views.iter().enumerate() {
+        let ox = pad + vi as f64 * (panel + pad);
+        let oy = 40.0;
+        let cx = 0.5 * (lo[ha] + hi[ha]);
+        let cy = 0.5 * (lo[va] + hi[va]);
+        let to_px = |p: [f64; 3]| {
+            (
+                ox + panel / 2.0 + (p[ha] - cx) * scale,
+                oy + panel / 2.0 - (p[va] - cy) * scale,
+            )
+        };
+        let mut order: Vec<(f64, usize)> = v
+            .faces
+            .iter()
+            .enumerate()
+            .map(|(i, f)| {
+                let d = f.iter().map(|&k| v.positions_mm[k][da]).sum::<f64>() / 3.0;
+                (d, i)
+            })
+            .collect();
+        // Back to front: smaller depth first (the viewer sits at +depth). Ties by index.
+        order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let mut g = Group::new()
+            .set("stroke-width", 0.2)
+            .set("stroke-linejoin", "round");
+        for (_, i) in order {
+            let f = v.faces[i];
+            let p = [
+                v.positions_mm[f[0]],
+                v.positions_mm[f[1]],
+                v.positions_mm[f[2]],
+            ];
+            let n = cross(sub(p[1], p[0]), sub(p[2], p[0]));
+            let len = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt().max(1e-300);
+            let shade = 0.45 + 0.55 * (n[da] / len).abs();
+            let c = colour_map(v.face_value[i] / vmax);
+            let col = hex([c[0] * shade, c[1] * shade, c[2] * shade]);
+            let pts = p
+                .iter()
+                .map(|&q| {
+                    let (a, b) = to_px(q);
+                    format!("{a:.1},{b:.1}")
+                })
+                .collect::<Vec<_>>()
+                .join(" ");
+            g = g.add(
+                Polygon::new()
+                    .set("points", pts)
+                    .set("fill", col.clone())
+                    .set("stroke", col),
+            );
+        }
+        doc = doc
+            .add(
+                Rectangle::new()
+                    .set("x", ox)
+                    .set("y", oy)
+                    .set("width", panel)
+                    .set("height", panel)
+                    .set("fill", "#f7f7f7")
+                    .set("stroke", "#999"),
+            )
+            .add(g)
+            .add(
+                Text::new(name)
+                    .set("x", ox + 6.0)
+                    .set("y", oy + 16.0)
+                    .set("font-family", "sans-serif")
+                    .set("font-size", 12),
+            );
+    }
+    // Scale bar: a round length near a quarter of the panel.
+    let target_mm = (panel / 4.0) / scale;
+    let mag = 10f64.powf(target_mm.log10().floor());
+    let bar_mm = [1.0, 2.0, 5.0, 10.0]
+        .iter()
+        .map(|m| m * mag)
+        .rfind(|b| *b <= target_mm)
+        .unwrap_or(mag);
+    let y0 = 40.0 + panel + 30.0;
+    doc = doc
+        .add(
+            Line::new()
+                .set("x1", pad)
+                .set("x2", pad + bar_mm * scale)
+                .set("y1", y0)
+                .set("y2", y0)
+                .set("stroke", "black")
+                .set("stroke-width", 3),
+        )
+        .add(
+            Text::new(format!("{bar_mm} mm"))
+                .set("x", pad)
+                .set("y", y0 + 18.0)
+                .set("font-family", "sans-serif")
+                .set("font-size", 12),
+        );
+    // Colour bar.
+    let bx = pad + panel + pad;
+    let bw = 2.0 * panel;
+    let mut bar = Group::new();
+    for i in 0..64 {
+        let t = i as f64 / 63.0;
+        bar = bar.add(
+            Rectangle::new()
+                .set("x", format!("{:.2}", bx + t * bw * 63.0 / 64.0))
+                .set("y", y0 - 8.0)
+                .set("width", format!("{:.2}", bw / 64.0 + 0.5))
+                .set("height", 14)
+                .set("fill", hex(colour_map(t))),
+        );
+    }
+    doc = doc.add(bar).add(
+        Text::new(format!(
+            "0 .. {vmax:.3e}  {} (98th percentile)",
+            v.value_label
+        ))
+        .set("x", bx)
+        .set("y", y0 + 26.0)
+        .set("font-family", "sans-serif")
+        .set("font-size", 12),
+    );
+    doc.to_string()
+}
