@@ -17,8 +17,10 @@ pub mod predict;
 pub mod print;
 pub mod profile;
 pub mod report;
+pub mod scene;
 pub mod shell;
 pub mod spec;
+pub mod sweep;
 pub mod theory;
 
 pub use error::{Error, Result};

@@ -1,3 +1,4 @@
 //! Predictions users act on: the regime of a solved ribbon, beside the paper's analytic model.
 
+pub mod analytic;
 pub mod classify;

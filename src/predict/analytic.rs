@@ -1,0 +1,76 @@
+//! The paper's analytic predictions for one ribbon, side by side with the solver's.
+
+use crate::spec::Span;
+use crate::theory::transitions::{self, Calibration, Regime};
+use crate::theory::{facet_angle_rad, overcurvature};
+use serde::Serialize;
+
+/// Prefactors of the transition laws (eq. trans1, eq. trans2) fitted to solver sweeps;
+/// see `docs/calibration.md` for the sweep and the fit.
+pub const CALIBRATION: Calibration = Calibration {
+    c1: 1.0,
+    c2: 1.0,
+    band: 2.0,
+};
+
+/// The analytic model's view of a ribbon.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Analytic {
+    /// kappa w.
+    pub kappa_w: f64,
+    /// R t kappa^2, the phase diagram's other axis.
+    pub rtk2: f64,
+    /// eq. (lambda).
+    pub lambda: f64,
+    /// eq. (theta).
+    pub theta_c_rad: f64,
+    pub theta_c_deg: f64,
+    /// theta0/theta_c (arc) or 2 pi/theta_c (ring), unrounded.
+    pub sides: f64,
+    /// eq. (trans1): w1 = c1 (t R / kappa)^(1/3).
+    pub transition_width_small_mm: f64,
+    /// eq. (trans2): w = c2 t R kappa.
+    pub transition_width_large_mm: f64,
+    pub regime: Regime,
+}
+
+/// Evaluate the analytic model.
+pub fn analytic(
+    mid_radius_mm: f64,
+    width_mm: f64,
+    thickness_mm: f64,
+    kappa_per_mm: f64,
+    span: Span,
+) -> Analytic {
+    let kw = kappa_per_mm * width_mm;
+    let rtk2 = mid_radius_mm * thickness_mm * kappa_per_mm * kappa_per_mm;
+    let tc = facet_angle_rad(mid_radius_mm, width_mm);
+    let cal = CALIBRATION;
+    Analytic {
+        kappa_w: kw,
+        rtk2,
+        lambda: overcurvature(kw),
+        theta_c_rad: tc,
+        theta_c_deg: tc.to_degrees(),
+        sides: span.angle_rad() / tc,
+        transition_width_small_mm: transitions::transition_width_small_mm(
+            &cal,
+            thickness_mm,
+            mid_radius_mm,
+            kappa_per_mm,
+        ),
+        transition_width_large_mm: transitions::transition_width_large_mm(
+            &cal,
+            thickness_mm,
+            mid_radius_mm,
+            kappa_per_mm,
+        ),
+        regime: transitions::regime(&cal, rtk2, kw),
+    }
+}
+
+/// How far the ribbon sits from the regime boundary: `ln(X / X_b)` (0 on the boundary,
+/// positive toward toroidal). The nucleation strategy uses it.
+pub fn boundary_distance(a: &Analytic) -> f64 {
+    (a.rtk2 / transitions::boundary_x(&CALIBRATION, a.kappa_w)).ln()
+}

@@ -1,0 +1,218 @@
+//! Scenes: one or more ribbons and the outputs wanted from them.
+//!
+//! ```toml
+//! name = "regimes"
+//! outputs = ["predict", "report"]   # any of "gcode", "cut", "predict", "report"
+//!
+//! [[ribbons]]
+//! spec = "half-ring.toml"            # a spec file, relative to the scene file
+//!
+//! [[ribbons]]                        # or a spec inline
+//! name = "thin-ring"
+//! [ribbons.ribbon]
+//! mid_radius_mm = 30.0
+//! # ...
+//! ```
+//!
+//! A scene computes exactly what its outputs need: a cut-only scene never meshes or solves;
+//! a prediction is cached under the output folder by a content hash of everything the solve
+//! depends on ([`cache`]), so changing only print settings reuses it.
+
+pub mod cache;
+pub mod run;
+
+use crate::error::{Error, Result};
+use crate::spec::raw::{CutToml, PrintToml, RibbonToml, SolverToml, SpecFile};
+use crate::spec::{self, Spec};
+use serde::Deserialize;
+use std::path::{Path, PathBuf};
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SceneToml {
+    name: Option<String>,
+    outputs: Option<Vec<String>>,
+    ribbons: Option<Vec<SceneRibbonToml>>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SceneRibbonToml {
+    spec: Option<String>,
+    name: Option<String>,
+    ribbon: Option<RibbonToml>,
+    print: Option<PrintToml>,
+    cut: Option<CutToml>,
+    solver: Option<SolverToml>,
+}
+
+/// What a scene can produce.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Output {
+    Gcode,
+    Cut,
+    Predict,
+    Report,
+}
+
+impl Output {
+    fn parse(s: &str) -> Option<Output> {
+        Some(match s {
+            "gcode" => Output::Gcode,
+            "cut" => Output::Cut,
+            "predict" | "prediction" => Output::Predict,
+            "report" => Output::Report,
+            _ => return None,
+        })
+    }
+}
+
+/// A validated scene.
+#[derive(Debug, Clone)]
+pub struct Scene {
+    pub name: String,
+    pub outputs: Vec<Output>,
+    pub ribbons: Vec<Spec>,
+    pub source: PathBuf,
+    pub warnings: Vec<String>,
+}
+
+impl Scene {
+    pub fn wants(&self, o: Output) -> bool {
+        self.outputs.contains(&o)
+    }
+
+    /// Read and validate a scene file.
+    pub fn load(path: &Path) -> Result<Scene> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let origin = path.display().to_string();
+        let raw: SceneToml = toml::from_str(&text).map_err(|e| Error::Parse {
+            path: origin.clone(),
+            message: e.message().to_string(),
+        })?;
+        let dir = path.parent().unwrap_or(Path::new("."));
+        let outputs_raw = raw.outputs.ok_or_else(|| Error::Missing {
+            key: "outputs".into(),
+            hint: "list what the scene should produce, e.g. outputs = [\"gcode\", \"predict\", \"report\"]".into(),
+        })?;
+        let mut outputs = Vec::new();
+        for o in &outputs_raw {
+            let v = Output::parse(o).ok_or_else(|| {
+                Error::invalid(
+                    "outputs",
+                    format!("{o:?}"),
+                    "each output is one of \"gcode\", \"cut\", \"predict\", \"report\"",
+                )
+            })?;
+            if !outputs.contains(&v) {
+                outputs.push(v);
+            }
+        }
+        if outputs.is_empty() {
+            return Err(Error::invalid("outputs", "[]", "at least one output"));
+        }
+        outputs.sort();
+        let list = raw.ribbons.unwrap_or_default();
+        if list.is_empty() {
+            return Err(Error::Missing {
+                key: "ribbons".into(),
+                hint: "add at least one [[ribbons]] entry (spec = \"file.toml\" or inline tables)"
+                    .into(),
+            });
+        }
+        let mut ribbons = Vec::new();
+        let mut warnings = Vec::new();
+        for (i, r) in list.into_iter().enumerate() {
+            let key = format!("ribbons[{i}]");
+            let inline =
+                r.ribbon.is_some() || r.print.is_some() || r.cut.is_some() || r.solver.is_some();
+            let mut s = match (&r.spec, inline) {
+                (Some(_), true) => {
+                    return Err(Error::Conflict {
+                        first: format!("{key}.spec"),
+                        second: format!("{key}.ribbon"),
+                        why: "give either a spec file or inline tables".into(),
+                    })
+                }
+                (Some(p), false) => {
+                    let sp = dir.join(p);
+                    let (s, w) = Spec::load(&sp)?;
+                    warnings.extend(w.into_iter().map(|w| format!("{}: {w}", sp.display())));
+                    s
+                }
+                (None, true) => {
+                    let file = SpecFile {
+                        name: r.name.clone(),
+                        ribbon: r.ribbon,
+                        print: r.print,
+                        cut: r.cut,
+                        solver: r.solver,
+                    };
+                    let (mut s, w) = spec::validate(&file, &format!("{origin} {key}"))?;
+                    warnings.extend(w.into_iter().map(|w| format!("{key}: {w}")));
+                    s.source = Some(path.to_path_buf());
+                    s
+                }
+                (None, false) => {
+                    return Err(Error::Missing {
+                        key: format!("{key}.spec"),
+                        hint: "each ribbon needs spec = \"file.toml\" or a [ribbons.ribbon] table"
+                            .into(),
+                    })
+                }
+            };
+            if let Some(n) = r.name {
+                s.name = n;
+            }
+            if s.name.is_empty() {
+                s.name = format!("ribbon-{}", i + 1);
+            }
+            if !s
+                .name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
+            {
+                return Err(Error::invalid(
+                    &format!("{key}.name"),
+                    format!("{:?}", s.name),
+                    "letters, digits, '-' and '_' (it names the output folder)",
+                ));
+            }
+            if ribbons.iter().any(|o: &Spec| o.name == s.name) {
+                return Err(Error::invalid(
+                    &format!("{key}.name"),
+                    format!("{:?}", s.name),
+                    "ribbon names must be unique within a scene",
+                ));
+            }
+            ribbons.push(s);
+        }
+        let name = raw.name.unwrap_or_else(|| {
+            path.file_stem()
+                .map(|s| s.to_string_lossy().to_string())
+                .unwrap_or_else(|| "scene".into())
+        });
+        let scene = Scene {
+            name,
+            outputs,
+            ribbons,
+            source: path.to_path_buf(),
+            warnings,
+        };
+        if scene.wants(Output::Gcode) && !scene.ribbons.iter().any(|r| r.print.is_some()) {
+            return Err(Error::invalid(
+                "outputs",
+                "\"gcode\"",
+                "no ribbon in the scene has a [print] table",
+            ));
+        }
+        if scene.wants(Output::Cut) && !scene.ribbons.iter().any(|r| r.cut.is_some()) {
+            return Err(Error::invalid(
+                "outputs",
+                "\"cut\"",
+                "no ribbon in the scene has a [cut] table",
+            ));
+        }
+        Ok(scene)
+    }
+}

@@ -1,0 +1,63 @@
+//! Transition slopes from sweep rows.
+//!
+//! For each kappa w of the grid the rows are ordered by X = R t kappa^2; the boundary X_b is
+//! the geometric mean of the largest X still faceted and the smallest X above it that is
+//! not. A least-squares line through (ln kappa w, ln X_b) gives the slope: the paper
+//! predicts 3 for kappa w < 1 (eq. trans1) and 1 for kappa w ~ 1 (eq. trans2).
+
+use super::row::Row;
+
+/// A boundary point on the phase plane.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BoundaryPoint {
+    pub kappa_w: f64,
+    pub rtk2: f64,
+}
+
+/// The faceted / non-faceted boundary for each kappa w that shows both regimes.
+pub fn boundary(rows: &[Row]) -> Vec<BoundaryPoint> {
+    let mut kws: Vec<f64> = rows.iter().map(|r| r.kappa_w).collect();
+    kws.sort_by(|a, b| a.total_cmp(b));
+    kws.dedup();
+    let mut out = Vec::new();
+    for kw in kws {
+        let mut line: Vec<&Row> = rows.iter().filter(|r| r.kappa_w == kw).collect();
+        line.sort_by(|a, b| a.rtk2.total_cmp(&b.rtk2));
+        let last_faceted = line.iter().rposition(|r| r.regime == "faceted");
+        if let Some(i) = last_faceted {
+            if let Some(next) = line.get(i + 1) {
+                out.push(BoundaryPoint {
+                    kappa_w: kw,
+                    rtk2: (line[i].rtk2 * next.rtk2).sqrt(),
+                });
+            }
+        }
+    }
+    out
+}
+
+/// Least-squares slope of ln X_b against ln kappa w, with the number of points used.
+pub fn slope(points: &[BoundaryPoint]) -> Option<(f64, usize)> {
+    if points.len() < 2 {
+        return None;
+    }
+    let n = points.len() as f64;
+    let xs: Vec<f64> = points.iter().map(|p| p.kappa_w.ln()).collect();
+    let ys: Vec<f64> = points.iter().map(|p| p.rtk2.ln()).collect();
+    let mx = xs.iter().sum::<f64>() / n;
+    let my = ys.iter().sum::<f64>() / n;
+    let sxx: f64 = xs.iter().map(|x| (x - mx).powi(2)).sum();
+    let sxy: f64 = xs.iter().zip(&ys).map(|(x, y)| (x - mx) * (y - my)).sum();
+    if sxx <= 0.0 {
+        return None;
+    }
+    Some((sxy / sxx, points.len()))
+}
+
+/// Slopes below and above kappa w = `split` (the paper's two laws).
+pub fn slopes(rows: &[Row], split: f64) -> (Option<(f64, usize)>, Option<(f64, usize)>) {
+    let b = boundary(rows);
+    let lo: Vec<BoundaryPoint> = b.iter().copied().filter(|p| p.kappa_w < split).collect();
+    let hi: Vec<BoundaryPoint> = b.iter().copied().filter(|p| p.kappa_w >= split).collect();
+    (slope(&lo), slope(&hi))
+}

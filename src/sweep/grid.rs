@@ -1,0 +1,261 @@
+//! The sweep file: a base ribbon and a grid over kappa w and R t kappa^2 (or width).
+//!
+//! ```toml
+//! name = "phase"
+//! [base]
+//! mid_radius_mm = 60.0
+//! width_mm = 10.0
+//! opening_deg = 180.0      # or closed = true
+//! poisson = 0.5
+//! [solver]
+//! target_triangles = 1200
+//! [grid]
+//! kappa_w = { from = 0.3, to = 6.0, count = 6, log = true }   # or a list [0.5, 1.0]
+//! rtk2 = { from = 1e-3, to = 1.0, count = 7, log = true }
+//! ```
+//! Each point sets kappa = kappa_w / w and t = rtk2 / (R kappa^2).
+
+use crate::error::{Error, Result};
+use crate::spec::raw::SolverToml;
+use crate::spec::{SolverSettings, Span};
+use serde::Deserialize;
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SweepToml {
+    name: Option<String>,
+    base: BaseToml,
+    solver: Option<SolverToml>,
+    grid: GridToml,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct BaseToml {
+    mid_radius_mm: f64,
+    width_mm: f64,
+    opening_deg: Option<f64>,
+    closed: Option<bool>,
+    poisson: f64,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct GridToml {
+    kappa_w: Axis,
+    rtk2: Axis,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(untagged)]
+enum Axis {
+    List(Vec<f64>),
+    Range {
+        from: f64,
+        to: f64,
+        count: usize,
+        #[serde(default)]
+        log: bool,
+    },
+}
+
+impl Axis {
+    fn values(&self, key: &str) -> Result<Vec<f64>> {
+        let v = match self {
+            Axis::List(v) => v.clone(),
+            Axis::Range {
+                from,
+                to,
+                count,
+                log,
+            } => {
+                if *count == 0 || *count > 10_000 {
+                    return Err(Error::invalid(
+                        &format!("{key}.count"),
+                        count,
+                        "expected 1..=10000",
+                    ));
+                }
+                if *log && (*from <= 0.0 || *to <= 0.0) {
+                    return Err(Error::invalid(
+                        &format!("{key}.from"),
+                        from,
+                        "a log range needs from > 0 and to > 0",
+                    ));
+                }
+                (0..*count)
+                    .map(|i| {
+                        let s = if *count == 1 {
+                            0.0
+                        } else {
+                            i as f64 / (*count - 1) as f64
+                        };
+                        if *log {
+                            from * (to / from).powf(s)
+                        } else {
+                            from + (to - from) * s
+                        }
+                    })
+                    .collect()
+            }
+        };
+        if v.is_empty() || v.iter().any(|x| !x.is_finite() || *x <= 0.0) {
+            return Err(Error::invalid(
+                key,
+                format!("{v:?}"),
+                "expected positive finite values",
+            ));
+        }
+        Ok(v)
+    }
+}
+
+/// One grid point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SweepPoint {
+    /// Index in the full (unsharded) grid: row-major over (kappa_w, rtk2).
+    pub index: usize,
+    pub kappa_w: f64,
+    pub rtk2: f64,
+    pub mid_radius_mm: f64,
+    pub width_mm: f64,
+    pub thickness_mm: f64,
+    pub kappa_per_mm: f64,
+    pub poisson: f64,
+    pub span: Span,
+}
+
+/// A validated sweep.
+#[derive(Debug, Clone)]
+pub struct Sweep {
+    pub name: String,
+    pub points: Vec<SweepPoint>,
+    pub solver: SolverSettings,
+}
+
+impl Sweep {
+    /// Parse and validate sweep TOML.
+    pub fn parse(text: &str, origin: &str) -> Result<Sweep> {
+        let raw: SweepToml = toml::from_str(text).map_err(|e| Error::Parse {
+            path: origin.into(),
+            message: e.message().to_string(),
+        })?;
+        let b = &raw.base;
+        if !(b.mid_radius_mm.is_finite() && b.mid_radius_mm > 0.0) {
+            return Err(Error::invalid(
+                "base.mid_radius_mm",
+                b.mid_radius_mm,
+                "expected > 0 mm",
+            ));
+        }
+        if !(b.width_mm.is_finite() && b.width_mm > 0.0 && b.width_mm < 2.0 * b.mid_radius_mm) {
+            return Err(Error::invalid(
+                "base.width_mm",
+                b.width_mm,
+                format!("expected 0 < w < 2R = {} mm", 2.0 * b.mid_radius_mm),
+            ));
+        }
+        if !(0.0..=0.5).contains(&b.poisson) {
+            return Err(Error::invalid(
+                "base.poisson",
+                b.poisson,
+                "expected [0, 0.5]",
+            ));
+        }
+        let span = match (b.closed, b.opening_deg) {
+            (Some(true), None) => Span::Closed,
+            (Some(true), Some(_)) => {
+                return Err(Error::Conflict {
+                    first: "base.closed".into(),
+                    second: "base.opening_deg".into(),
+                    why: "a ring has no opening".into(),
+                })
+            }
+            (_, Some(d)) if d > 0.0 && d < 360.0 => Span::Arc {
+                opening_rad: d.to_radians(),
+            },
+            (_, Some(d)) => {
+                return Err(Error::invalid(
+                    "base.opening_deg",
+                    d,
+                    "expected (0, 360) deg",
+                ))
+            }
+            (_, None) => {
+                return Err(Error::Missing {
+                    key: "base.opening_deg".into(),
+                    hint: "or closed = true".into(),
+                })
+            }
+        };
+        let solver = match &raw.solver {
+            Some(s) => {
+                let f = crate::spec::raw::SpecFile {
+                    ribbon: Some(crate::spec::raw::RibbonToml {
+                        mid_radius_mm: Some(b.mid_radius_mm),
+                        width_mm: Some(b.width_mm),
+                        opening_deg: Some(90.0),
+                        kappa_w: Some(1.0),
+                        ..Default::default()
+                    }),
+                    solver: Some(s.clone()),
+                    ..Default::default()
+                };
+                crate::spec::validate(&f, origin)?.0.solver
+            }
+            None => SolverSettings::default(),
+        };
+        let kws = raw.grid.kappa_w.values("grid.kappa_w")?;
+        let xs = raw.grid.rtk2.values("grid.rtk2")?;
+        let mut points = Vec::new();
+        for &kw in &kws {
+            for &x in &xs {
+                let kappa = kw / b.width_mm;
+                let t = x / (b.mid_radius_mm * kappa * kappa);
+                points.push(SweepPoint {
+                    index: points.len(),
+                    kappa_w: kw,
+                    rtk2: x,
+                    mid_radius_mm: b.mid_radius_mm,
+                    width_mm: b.width_mm,
+                    thickness_mm: t,
+                    kappa_per_mm: kappa,
+                    poisson: b.poisson,
+                    span,
+                });
+            }
+        }
+        Ok(Sweep {
+            name: raw.name.unwrap_or_else(|| "sweep".into()),
+            points,
+            solver,
+        })
+    }
+}
+
+/// `--shard K/N`: every N-th point starting at K (0-based).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shard {
+    pub k: usize,
+    pub n: usize,
+}
+
+impl std::str::FromStr for Shard {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Shard> {
+        let bad = || Error::invalid("--shard", s, "expected K/N with 0 <= K < N, e.g. 0/4");
+        let (k, n) = s.split_once('/').ok_or_else(bad)?;
+        let k: usize = k.trim().parse().map_err(|_| bad())?;
+        let n: usize = n.trim().parse().map_err(|_| bad())?;
+        if n == 0 || k >= n {
+            return Err(bad());
+        }
+        Ok(Shard { k, n })
+    }
+}
+
+impl Shard {
+    pub fn contains(&self, index: usize) -> bool {
+        index % self.n == self.k
+    }
+}

@@ -1,0 +1,11 @@
+//! Sweeps: a grid of ribbons solved in parallel, one CSV row per point as it finishes
+//! (resumable), sharded across machines with `--shard K/N`, joined with `merge`, and the
+//! phase diagram drawn from the rows. [`fit`] extracts the transition slopes.
+
+pub mod fit;
+pub mod grid;
+pub mod row;
+pub mod runner;
+
+pub use grid::{Shard, Sweep, SweepPoint};
+pub use row::Row;

@@ -1,0 +1,145 @@
+//! One CSV row per sweep point, written as soon as the point finishes.
+
+use crate::error::{Error, Result};
+
+/// The CSV header (column order is the file format).
+pub const HEADER: &str = "index,kappa_w,rtk2,mid_radius_mm,width_mm,thickness_mm,kappa_per_mm,poisson,closed,converged,stop,iterations,triangles,wall_s,lambda,energy_stretching,energy_bending,energy_total,regime,facets,analytic_regime,analytic_lambda,analytic_sides";
+
+/// A finished sweep point.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Row {
+    pub index: usize,
+    pub kappa_w: f64,
+    pub rtk2: f64,
+    pub mid_radius_mm: f64,
+    pub width_mm: f64,
+    pub thickness_mm: f64,
+    pub kappa_per_mm: f64,
+    pub poisson: f64,
+    pub closed: bool,
+    pub converged: bool,
+    pub stop: String,
+    pub iterations: usize,
+    pub triangles: usize,
+    pub wall_s: f64,
+    pub lambda: Option<f64>,
+    pub energy_stretching: f64,
+    pub energy_bending: f64,
+    pub energy_total: f64,
+    pub regime: String,
+    pub facets: Option<usize>,
+    pub analytic_regime: String,
+    pub analytic_lambda: f64,
+    pub analytic_sides: f64,
+}
+
+fn f(v: f64) -> String {
+    // Shortest round-trip representation: parsing gives the same bits back.
+    format!("{v:?}")
+}
+
+impl Row {
+    pub fn to_csv(&self) -> String {
+        [
+            self.index.to_string(),
+            f(self.kappa_w),
+            f(self.rtk2),
+            f(self.mid_radius_mm),
+            f(self.width_mm),
+            f(self.thickness_mm),
+            f(self.kappa_per_mm),
+            f(self.poisson),
+            self.closed.to_string(),
+            self.converged.to_string(),
+            self.stop.replace(',', ";"),
+            self.iterations.to_string(),
+            self.triangles.to_string(),
+            format!("{:.3}", self.wall_s),
+            self.lambda.map(f).unwrap_or_default(),
+            f(self.energy_stretching),
+            f(self.energy_bending),
+            f(self.energy_total),
+            self.regime.clone(),
+            self.facets.map(|n| n.to_string()).unwrap_or_default(),
+            self.analytic_regime.clone(),
+            f(self.analytic_lambda),
+            f(self.analytic_sides),
+        ]
+        .join(",")
+    }
+
+    pub fn from_csv(line: &str) -> Result<Row> {
+        let c: Vec<&str> = line.trim_end().split(',').collect();
+        let bad = |what: &str| Error::Parse {
+            path: "csv".into(),
+            message: format!("bad {what} in row {line:?}"),
+        };
+        if c.len() != HEADER.split(',').count() {
+            return Err(bad("column count"));
+        }
+        let num = |i: usize| {
+            c[i].parse::<f64>()
+                .map_err(|_| bad(HEADER.split(',').nth(i).unwrap_or("")))
+        };
+        let int = |i: usize| {
+            c[i].parse::<usize>()
+                .map_err(|_| bad(HEADER.split(',').nth(i).unwrap_or("")))
+        };
+        let boolean = |i: usize| c[i].parse::<bool>().map_err(|_| bad("bool"));
+        Ok(Row {
+            index: int(0)?,
+            kappa_w: num(1)?,
+            rtk2: num(2)?,
+            mid_radius_mm: num(3)?,
+            width_mm: num(4)?,
+            thickness_mm: num(5)?,
+            kappa_per_mm: num(6)?,
+            poisson: num(7)?,
+            closed: boolean(8)?,
+            converged: boolean(9)?,
+            stop: c[10].to_string(),
+            iterations: int(11)?,
+            triangles: int(12)?,
+            wall_s: num(13)?,
+            lambda: if c[14].is_empty() {
+                None
+            } else {
+                Some(num(14)?)
+            },
+            energy_stretching: num(15)?,
+            energy_bending: num(16)?,
+            energy_total: num(17)?,
+            regime: c[18].to_string(),
+            facets: if c[19].is_empty() {
+                None
+            } else {
+                Some(int(19)?)
+            },
+            analytic_regime: c[20].to_string(),
+            analytic_lambda: num(21)?,
+            analytic_sides: num(22)?,
+        })
+    }
+}
+
+/// Read the rows of a CSV file, skipping the header and any line that does not parse
+/// (a row cut short by a crash): those points are simply run again.
+pub fn read_rows(text: &str) -> Vec<Row> {
+    text.lines()
+        .filter(|l| !l.starts_with("index,") && !l.trim().is_empty())
+        .filter_map(|l| Row::from_csv(l).ok())
+        .collect()
+}
+
+/// The whole CSV text for `rows`, sorted by index.
+pub fn write_rows(rows: &[Row]) -> String {
+    let mut rows = rows.to_vec();
+    rows.sort_by_key(|r| r.index);
+    let mut s = String::from(HEADER);
+    s.push('\n');
+    for r in rows {
+        s.push_str(&r.to_csv());
+        s.push('\n');
+    }
+    s
+}

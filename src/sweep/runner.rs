@@ -1,0 +1,92 @@
+//! Run the points of a sweep (or of one shard) in parallel, appending each finished row.
+
+use super::grid::{Shard, Sweep, SweepPoint};
+use super::row::{self, Row};
+use crate::error::{Error, Result};
+use rayon::prelude::*;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+/// The CSV a sweep (or shard) writes into `dir`.
+pub fn csv_path(dir: &Path, sweep: &Sweep, shard: Option<Shard>) -> PathBuf {
+    match shard {
+        None => dir.join(format!("{}.csv", sweep.name)),
+        Some(s) => dir.join(format!("{}.shard-{}-of-{}.csv", sweep.name, s.k, s.n)),
+    }
+}
+
+/// What a run did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunSummary {
+    pub csv: PathBuf,
+    pub ran: usize,
+    pub skipped: usize,
+    pub failed: Vec<(usize, String)>,
+}
+
+/// Run every point of `sweep` in `shard` that `csv` does not hold yet. `solve` computes one
+/// row; it runs in parallel.
+pub fn run(
+    sweep: &Sweep,
+    dir: &Path,
+    shard: Option<Shard>,
+    solve: &(dyn Fn(&SweepPoint) -> Result<Row> + Sync),
+) -> Result<RunSummary> {
+    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    let csv = csv_path(dir, sweep, shard);
+    let done: Vec<Row> = std::fs::read_to_string(&csv)
+        .map(|t| row::read_rows(&t))
+        .unwrap_or_default();
+    // Rewrite the file clean (drops a partial last line), then append to it.
+    crate::io::write_atomic(&csv, row::write_rows(&done).as_bytes())?;
+    let todo: Vec<&SweepPoint> = sweep
+        .points
+        .iter()
+        .filter(|p| shard.is_none_or(|s| s.contains(p.index)))
+        .filter(|p| !done.iter().any(|r| r.index == p.index))
+        .collect();
+    let file = std::fs::OpenOptions::new()
+        .append(true)
+        .open(&csv)
+        .map_err(|e| Error::io(&csv, e))?;
+    let file = Mutex::new(file);
+    let failed = Mutex::new(Vec::new());
+    todo.par_iter().for_each(|p| match solve(p) {
+        Ok(r) => {
+            let mut f = file.lock().unwrap_or_else(|e| e.into_inner());
+            let _ = writeln!(f, "{}", r.to_csv());
+            let _ = f.flush();
+        }
+        Err(e) => failed
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .push((p.index, e.to_string())),
+    });
+    let mut failed = failed.into_inner().unwrap_or_default();
+    failed.sort();
+    // Leave the file sorted by index so that reruns and merges are byte-stable.
+    let rows = row::read_rows(&std::fs::read_to_string(&csv).map_err(|e| Error::io(&csv, e))?);
+    crate::io::write_atomic(&csv, row::write_rows(&rows).as_bytes())?;
+    Ok(RunSummary {
+        csv,
+        ran: todo.len() - failed.len(),
+        skipped: done.len(),
+        failed,
+    })
+}
+
+/// Join shard CSVs into one (rows by index; a point present twice keeps its first row).
+pub fn merge(inputs: &[PathBuf], output: &Path) -> Result<usize> {
+    let mut rows: Vec<Row> = Vec::new();
+    for p in inputs {
+        let t = std::fs::read_to_string(p).map_err(|e| Error::io(p, e))?;
+        for r in row::read_rows(&t) {
+            if !rows.iter().any(|o| o.index == r.index) {
+                rows.push(r);
+            }
+        }
+    }
+    crate::io::write_atomic(output, row::write_rows(&rows).as_bytes())?;
+    Ok(rows.len())
+}
