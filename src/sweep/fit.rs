@@ -36,8 +36,15 @@ pub fn boundary(rows: &[Row]) -> Vec<BoundaryPoint> {
     out
 }
 
-/// Least-squares slope of ln X_b against ln kappa w, with the number of points used.
-pub fn slope(points: &[BoundaryPoint]) -> Option<(f64, usize)> {
+/// A fitted slope and how many boundary points it rests on.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SlopeFit {
+    pub slope: f64,
+    pub points: usize,
+}
+
+/// Least-squares slope of ln X_b against ln kappa w.
+pub fn slope(points: &[BoundaryPoint]) -> Option<SlopeFit> {
     if points.len() < 2 {
         return None;
     }
@@ -51,11 +58,14 @@ pub fn slope(points: &[BoundaryPoint]) -> Option<(f64, usize)> {
     if sxx <= 0.0 {
         return None;
     }
-    Some((sxy / sxx, points.len()))
+    Some(SlopeFit {
+        slope: sxy / sxx,
+        points: points.len(),
+    })
 }
 
 /// Slopes below and above kappa w = `split` (the paper's two laws).
-pub fn slopes(rows: &[Row], split: f64) -> (Option<(f64, usize)>, Option<(f64, usize)>) {
+pub fn slopes(rows: &[Row], split: f64) -> (Option<SlopeFit>, Option<SlopeFit>) {
     let b = boundary(rows);
     let lo: Vec<BoundaryPoint> = b.iter().copied().filter(|p| p.kappa_w < split).collect();
     let hi: Vec<BoundaryPoint> = b.iter().copied().filter(|p| p.kappa_w >= split).collect();
