@@ -3,6 +3,8 @@
 
 mod classify;
 mod common;
+mod props;
 mod report;
 mod spec;
+mod sweep;
 mod theory;

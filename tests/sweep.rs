@@ -1,0 +1,143 @@
+//! Sweep mechanics: grid, resumable CSV, shard + merge equal to the unsharded run, slopes.
+
+use ribbonfab::sweep::row::{read_rows, Row};
+use ribbonfab::sweep::{fit, runner, Shard, Sweep, SweepPoint};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+const SWEEP: &str = r#"
+name = "mini"
+[base]
+mid_radius_mm = 60.0
+width_mm = 10.0
+opening_deg = 180.0
+poisson = 0.5
+[grid]
+kappa_w = [0.2, 0.4, 0.8, 2.0, 4.0]
+rtk2 = { from = 1e-4, to = 10.0, count = 11, log = true }
+"#;
+
+/// A stand-in solver that classifies by a known boundary X_b = kw^3 (kw < 1) or kw (kw >= 1),
+/// so the slope fit has a known answer. The rows are deterministic (wall_s = 0).
+fn fake(p: &SweepPoint) -> ribbonfab::Result<Row> {
+    let xb = if p.kappa_w < 1.0 {
+        p.kappa_w.powi(3)
+    } else {
+        p.kappa_w
+    };
+    let regime = if p.rtk2 < xb { "faceted" } else { "toroidal" };
+    Ok(Row {
+        index: p.index,
+        kappa_w: p.kappa_w,
+        rtk2: p.rtk2,
+        mid_radius_mm: p.mid_radius_mm,
+        width_mm: p.width_mm,
+        thickness_mm: p.thickness_mm,
+        kappa_per_mm: p.kappa_per_mm,
+        poisson: p.poisson,
+        closed: false,
+        converged: true,
+        stop: "gradient".into(),
+        iterations: 1,
+        triangles: 100,
+        wall_s: 0.0,
+        lambda: Some(1.0),
+        energy_stretching: p.rtk2,
+        energy_bending: 1.0 / 3.0,
+        energy_total: p.rtk2 + 1.0 / 3.0,
+        regime: regime.into(),
+        facets: None,
+        analytic_regime: "toroidal".into(),
+        analytic_lambda: 1.0,
+        analytic_sides: 3.5,
+    })
+}
+
+fn tmp(tag: &str) -> std::path::PathBuf {
+    crate::common::tempdir(tag)
+}
+
+#[test]
+fn grid_sets_thickness_from_rtk2() {
+    let s = Sweep::parse(SWEEP, "mini").unwrap();
+    assert_eq!(s.points.len(), 55);
+    for p in &s.points {
+        let x = p.mid_radius_mm * p.thickness_mm * p.kappa_per_mm.powi(2);
+        assert!((x / p.rtk2 - 1.0).abs() < 1e-12);
+        assert!((p.kappa_per_mm * p.width_mm / p.kappa_w - 1.0).abs() < 1e-12);
+    }
+}
+
+#[test]
+fn rows_round_trip_through_csv() {
+    let s = Sweep::parse(SWEEP, "mini").unwrap();
+    let r = fake(&s.points[7]).unwrap();
+    assert_eq!(Row::from_csv(&r.to_csv()).unwrap(), r);
+}
+
+#[test]
+fn shards_merged_equal_the_unsharded_run_and_reruns_skip() {
+    let s = Sweep::parse(SWEEP, "mini").unwrap();
+    let whole = tmp("sweep-whole");
+    let calls = AtomicUsize::new(0);
+    let counting = |p: &SweepPoint| {
+        calls.fetch_add(1, Ordering::SeqCst);
+        fake(p)
+    };
+    let sum = runner::run(&s, &whole, None, &counting).unwrap();
+    assert_eq!((sum.ran, sum.skipped), (55, 0));
+    // A re-run does nothing.
+    let sum = runner::run(&s, &whole, None, &counting).unwrap();
+    assert_eq!((sum.ran, sum.skipped), (0, 55));
+    assert_eq!(calls.load(Ordering::SeqCst), 55);
+    // Resume after a crash: drop half the rows and cut the last one in half.
+    let text = std::fs::read_to_string(&sum.csv).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    let mut partial = lines[..30].join("\n");
+    partial.push('\n');
+    partial.push_str(&lines[30][..lines[30].len() / 2]);
+    std::fs::write(&sum.csv, partial).unwrap();
+    let sum = runner::run(&s, &whole, None, &counting).unwrap();
+    assert_eq!((sum.ran, sum.skipped), (26, 29));
+    let whole_text = std::fs::read_to_string(&sum.csv).unwrap();
+    assert_eq!(whole_text, text, "resumed run gives the same file");
+
+    let sharded = tmp("sweep-shards");
+    let mut parts = Vec::new();
+    for k in 0..3 {
+        let sh: Shard = format!("{k}/3").parse().unwrap();
+        let r = runner::run(&s, &sharded, Some(sh), &fake).unwrap();
+        assert_eq!(r.ran, (0..55).filter(|i| i % 3 == k).count());
+        parts.push(r.csv);
+    }
+    let merged = sharded.join("merged.csv");
+    assert_eq!(runner::merge(&parts, &merged).unwrap(), 55);
+    assert_eq!(std::fs::read_to_string(&merged).unwrap(), text);
+}
+
+#[test]
+fn bad_shards_are_refused() {
+    for s in ["3/3", "1", "a/b", "0/0", "-1/2"] {
+        assert!(s.parse::<Shard>().is_err(), "{s}");
+    }
+}
+
+#[test]
+fn slope_fit_recovers_the_two_laws() {
+    let s = Sweep::parse(
+        &SWEEP
+            .replace(
+                "kappa_w = [0.2, 0.4, 0.8, 2.0, 4.0]",
+                "kappa_w = { from = 0.05, to = 8.0, count = 12, log = true }",
+            )
+            .replace("count = 11", "count = 61")
+            .replace("from = 1e-4", "from = 1e-5"),
+        "fit",
+    )
+    .unwrap();
+    let rows: Vec<Row> = s.points.iter().map(|p| fake(p).unwrap()).collect();
+    let (lo, hi) = fit::slopes(&rows, 1.0);
+    let (lo, hi) = (lo.unwrap(), hi.unwrap());
+    assert!((lo.slope - 3.0).abs() < 0.15, "{lo:?}");
+    assert!((hi.slope - 1.0).abs() < 0.15, "{hi:?}");
+    let _ = read_rows("");
+}
