@@ -134,6 +134,9 @@ pub struct SolverSettings {
     pub tolerance: f64,
     pub max_iterations: usize,
     pub initial: Initial,
+    /// True when the spec names no `initial`: the prediction then chooses the initial
+    /// states itself (one flat solve, plus lobed seeds near or in the faceted regime).
+    pub auto_initial: bool,
     pub tolerance_overcurvature: Option<f64>,
     pub route: Option<Route>,
     pub young_mpa: Option<f64>,
@@ -147,6 +150,7 @@ impl Default for SolverSettings {
             tolerance: 1e-8,
             max_iterations: 200,
             initial: Initial::Flat,
+            auto_initial: true,
             tolerance_overcurvature: None,
             route: None,
             young_mpa: None,

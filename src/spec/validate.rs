@@ -400,6 +400,7 @@ fn validate_solver(s: &raw::SolverToml) -> Result<SolverSettings> {
             ))
         }
     };
+    out.auto_initial = s.initial.is_none();
     out.initial = match &s.initial {
         None => Initial::Flat,
         Some(InitialToml::Name(n)) => match n.as_str() {
