@@ -3,7 +3,7 @@
 use crate::spec::Span;
 use crate::theory::transitions::{self, Calibration, Regime};
 use crate::theory::{facet_angle_rad, overcurvature};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Prefactors of the transition laws (eq. trans1, eq. trans2) fitted to solver sweeps;
 /// see `docs/calibration.md` for the sweep and the fit.
@@ -14,7 +14,7 @@ pub const CALIBRATION: Calibration = Calibration {
 };
 
 /// The analytic model's view of a ribbon.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Analytic {
     /// kappa w.
     pub kappa_w: f64,

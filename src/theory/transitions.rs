@@ -25,7 +25,7 @@ pub struct Calibration {
 }
 
 /// The paper's regimes (Fig. 2a).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Regime {
     Toroidal,
