@@ -2,5 +2,6 @@
 //! its own module.
 
 mod common;
+mod cut;
 mod spec;
 mod theory;

@@ -71,7 +71,10 @@ pub struct Circle {
 pub enum Edge {
     Line(Line),
     /// An arc, traversed counter-clockwise (`reversed = false`) or clockwise.
-    Arc { arc: Arc, reversed: bool },
+    Arc {
+        arc: Arc,
+        reversed: bool,
+    },
 }
 
 impl Edge {

@@ -12,7 +12,7 @@
 
 use crate::error::{Error, Result};
 use crate::profile::{Laser, Material, ProfileSet};
-use crate::spec::{CutSettings, Ribbon, Spec, Span};
+use crate::spec::{CutSettings, Ribbon, Span, Spec};
 use crate::theory::latex::LatexCurvature;
 use crate::theory::timoshenko::{Bilayer, Layer};
 use std::f64::consts::{FRAC_PI_2, TAU};
@@ -184,11 +184,13 @@ fn check_laser(name: &str, l: &Laser) -> Result<()> {
             l.hairline_mm
         )));
     }
-    if !(l.bed_x_mm.is_finite() && l.bed_x_mm > 0.0 && l.bed_y_mm.is_finite() && l.bed_y_mm > 0.0)
-    {
+    if !(l.bed_x_mm.is_finite() && l.bed_x_mm > 0.0 && l.bed_y_mm.is_finite() && l.bed_y_mm > 0.0) {
         return Err(bad("bed_x_mm and bed_y_mm must be > 0 mm".into()));
     }
-    for (k, c) in [("cut_colour", &l.cut_colour), ("score_colour", &l.score_colour)] {
+    for (k, c) in [
+        ("cut_colour", &l.cut_colour),
+        ("score_colour", &l.score_colour),
+    ] {
         if !colour_ok(c) {
             return Err(bad(format!("{k} = {c:?} must be #RRGGBB")));
         }
@@ -233,9 +235,7 @@ pub fn plan(spec: &Spec, profiles: &ProfileSet) -> Result<Plan> {
         return Err(Error::invalid(
             "ribbon.width_mm",
             ribbon.width_mm,
-            format!(
-                "the inner cut (R - w/2 - kerf/2 = {need_lo:.3} mm) must stay off the centre"
-            ),
+            format!("the inner cut (R - w/2 - kerf/2 = {need_lo:.3} mm) must stay off the centre"),
         ));
     }
     // Default margin: half a width (the paper's example: 50..70 mm around 55..65 mm), but
