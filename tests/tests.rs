@@ -3,6 +3,7 @@
 
 mod classify;
 mod common;
+mod cut;
 mod props;
 mod report;
 mod spec;

@@ -1,0 +1,424 @@
+//! One prediction, end to end: choose the curvature the fabrication route really produces,
+//! build the shell problem, pick the initial states (facet nucleation only where it can
+//! matter), solve them in parallel, keep the lowest energy, classify it, and set it beside
+//! the analytic model.
+
+use super::analytic::{analytic, boundary_distance, Analytic, CALIBRATION};
+use super::classify::{classify, FaceSample};
+use crate::error::{Error, Result};
+use crate::profile::ProfileSet;
+use crate::scene::cache::{Hasher, CACHE_VERSION};
+use crate::shell::{self, Kappa, Problem, SolveOptions, Solution};
+use crate::spec::{Initial, Route, Span, Spec};
+use crate::theory::transitions::Regime;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// Everything a solve depends on, resolved from a spec and its profiles.
+#[derive(Debug, Clone)]
+pub struct Inputs {
+    pub name: String,
+    pub problem: Problem,
+    pub options: SolveOptions,
+    pub route: Route,
+    pub kappa_target_per_mm: f64,
+    /// The initial states to try (one unless nucleation is needed).
+    pub candidates: Vec<Initial>,
+    pub analytic: Analytic,
+}
+
+/// The route a spec's prediction uses when `[solver] route` is not given: the fabrication
+/// route the spec describes, else the target.
+pub fn default_route(spec: &Spec) -> Route {
+    match (&spec.print, &spec.cut) {
+        (Some(_), None) => Route::Print,
+        (None, Some(_)) => Route::Cut,
+        (Some(_), Some(_)) => Route::Print,
+        (None, None) => Route::Target,
+    }
+}
+
+/// Resolve a spec into solve inputs. Warnings say how far the fabricated curvature is from
+/// the target and which defaults were taken.
+pub fn inputs(spec: &Spec, profiles: &ProfileSet) -> Result<(Inputs, Vec<String>)> {
+    let mut warnings = Vec::new();
+    let r = &spec.ribbon;
+    let route = spec.solver.route.unwrap_or_else(|| default_route(spec));
+    if spec.print.is_some() && spec.cut.is_some() && spec.solver.route.is_none() {
+        warnings.push(
+            "the spec has both [print] and [cut]; the prediction uses the print route (set solver.route = \"cut\" for the other)".into(),
+        );
+    }
+    let (kappa, thickness_mm, material_poisson) = match route {
+        Route::Target => {
+            let t = r.thickness_mm.ok_or_else(|| Error::Missing {
+                key: "ribbon.thickness_mm".into(),
+                hint: "a prediction without a [print] or [cut] route needs the actuated thickness t".into(),
+            })?;
+            (Kappa::Constant(r.kappa_per_mm), t, None)
+        }
+        Route::Print => {
+            if spec.print.is_none() {
+                return Err(Error::Missing {
+                    key: "print".into(),
+                    hint: "solver.route = \"print\" needs a [print] table".into(),
+                });
+            }
+            let (plan, _) = crate::print::plan::make(spec, profiles)?;
+            let p = spec.print.as_ref().map(|p| p.material.clone()).unwrap_or_default();
+            let mat = profiles.material(&p)?;
+            (Kappa::Constant(plan.kappa_per_mm()), plan.thickness_mm(), Some(mat.poisson))
+        }
+        Route::Cut => {
+            let c = spec.cut.as_ref().ok_or_else(|| Error::Missing {
+                key: "cut".into(),
+                hint: "solver.route = \"cut\" needs a [cut] table".into(),
+            })?;
+            let lc = crate::cut::latex_curvature(spec, profiles)?;
+            let t = lc.bilayer.thickness_mm();
+            let mat = profiles.material(&c.active)?;
+            (Kappa::Latex(lc), t, Some(mat.poisson))
+        }
+    };
+    let poisson = match (r.poisson, material_poisson) {
+        (Some(p), _) => p,
+        (None, Some(p)) => p,
+        (None, None) => {
+            return Err(Error::Missing {
+                key: "ribbon.poisson".into(),
+                hint: "give the Poisson ratio nu (or a [print]/[cut] route whose material has one)".into(),
+            })
+        }
+    };
+    let kappa_mid = kappa.at(r.mid_radius_mm, 0.0);
+    if route != Route::Target {
+        let rel = (kappa_mid - r.kappa_per_mm) / r.kappa_per_mm;
+        if rel.abs() > 0.01 {
+            warnings.push(format!(
+                "the {} route gives kappa = {kappa_mid:.4} /mm at the midline, {:+.1}% from the target {:.4} /mm",
+                if route == Route::Print { "print" } else { "cut" },
+                100.0 * rel,
+                r.kappa_per_mm
+            ));
+        }
+    }
+    let problem = Problem {
+        mid_radius_mm: r.mid_radius_mm,
+        width_mm: r.width_mm,
+        span: r.span,
+        thickness_mm,
+        poisson,
+        kappa,
+    };
+    let options = SolveOptions::from(&spec.solver);
+    let an = analytic(r.mid_radius_mm, r.width_mm, thickness_mm, kappa_mid, r.span);
+    let candidates = if spec.solver.auto_initial {
+        nucleation_candidates(&an, r.span)
+    } else {
+        vec![spec.solver.initial]
+    };
+    Ok((
+        Inputs {
+            name: spec.name.clone(),
+            problem,
+            options,
+            route,
+            kappa_target_per_mm: r.kappa_per_mm,
+            candidates,
+            analytic: an,
+        },
+        warnings,
+    ))
+}
+
+/// Facets are a nucleation problem (the paper seeded n0 = 3..7 lobes and kept the lowest
+/// energy). Deep in the toroidal regime one flat solve is enough; near the boundary or in
+/// the faceted regime, add lobed seeds around the predicted number of sides.
+pub fn nucleation_candidates(an: &Analytic, span: Span) -> Vec<Initial> {
+    let mut c = vec![Initial::Flat];
+    // Two band widths on the toroidal side of the boundary: no facets expected.
+    if boundary_distance(an) > 2.0 * CALIBRATION.band.ln() {
+        return c;
+    }
+    let n = an.sides.round().max(1.0) as i64;
+    let (lo, hi) = match span {
+        Span::Closed => ((n - 2).max(2), n + 2),
+        Span::Arc { .. } => ((n - 1).max(1), n + 1),
+    };
+    for lobes in lo..=hi {
+        c.push(Initial::Lobes {
+            lobes: lobes as u32,
+            amplitude_mm: None,
+        });
+    }
+    c
+}
+
+/// Content hash of everything the solve depends on (and nothing else: print speeds,
+/// temperatures or laser colours do not change it).
+pub fn cache_key(i: &Inputs) -> String {
+    let mut h = Hasher::default();
+    h.field("version", &CACHE_VERSION.to_string());
+    let p = &i.problem;
+    h.f64("R", p.mid_radius_mm)
+        .f64("w", p.width_mm)
+        .f64("t", p.thickness_mm)
+        .f64("nu", p.poisson);
+    match p.span {
+        Span::Arc { opening_rad } => h.f64("theta0", opening_rad),
+        Span::Closed => h.field("span", "closed"),
+    };
+    match p.kappa {
+        Kappa::Constant(k) => h.f64("kappa", k),
+        Kappa::Latex(l) => h
+            .f64("rmin", l.profile.r_min_mm)
+            .f64("rmax", l.profile.r_max_mm)
+            .f64("eps0", l.profile.eps0)
+            .f64("gain", l.bilayer.gain_per_mm()),
+    };
+    let o = &i.options;
+    h.field("tri", &o.target_triangles.to_string())
+        .f64("h", o.mesh_size_mm.unwrap_or(-1.0))
+        .f64("tol", o.tolerance)
+        .field("maxit", &o.max_iterations.to_string())
+        .field("convexify", &format!("{:?}", o.convexify))
+        .f64("exact_below", o.exact_below);
+    h.field("candidates", &format!("{:?}", i.candidates));
+    h.hex()
+}
+
+/// The energy parts.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct EnergyRecord {
+    pub stretching: f64,
+    pub bending: f64,
+    pub total: f64,
+}
+
+/// One tried initial state.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Attempt {
+    pub initial: String,
+    pub converged: bool,
+    pub energy_total: f64,
+    pub facets: Option<usize>,
+}
+
+/// The curvature the solve used.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct KappaRecord {
+    pub route: String,
+    pub target_per_mm: f64,
+    /// At the inner edge, the midline and the outer edge.
+    pub used_per_mm: [f64; 3],
+    /// (used at the midline - target) / target.
+    pub relative_to_target: f64,
+}
+
+/// What `predict --json` prints (and the cache stores).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Record {
+    pub name: String,
+    pub converged: bool,
+    pub stop: String,
+    pub iterations: usize,
+    pub gradient_norm: f64,
+    pub triangles: usize,
+    pub wall_s: f64,
+    pub energy: EnergyRecord,
+    pub overcurvature: Option<f64>,
+    pub cross_section_curvature_per_mm: f64,
+    pub facets: Option<usize>,
+    pub regime: Regime,
+    pub corners_deg: Vec<f64>,
+    pub thickness_mm: f64,
+    pub poisson: f64,
+    pub kappa: KappaRecord,
+    pub analytic: Analytic,
+    pub attempts: Vec<Attempt>,
+}
+
+/// The actuated mesh, as cached for pictures.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MeshRecord {
+    pub positions_mm: Vec<[f64; 3]>,
+    pub faces: Vec<[usize; 3]>,
+    pub coords: Vec<[f64; 2]>,
+    pub stretching_density: Vec<f64>,
+    pub bending_density: Vec<f64>,
+}
+
+/// A finished prediction.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Prediction {
+    pub record: Record,
+    pub mesh: MeshRecord,
+}
+
+fn initial_name(i: &Initial) -> String {
+    match i {
+        Initial::Flat => "flat".into(),
+        Initial::Toroidal => "toroidal".into(),
+        Initial::Overcurved => "overcurved".into(),
+        Initial::Lobes { lobes, .. } => format!("lobes={lobes}"),
+    }
+}
+
+/// Classify a solution's shape.
+pub fn classify_solution(sol: &Solution, span: Span) -> super::classify::Classification {
+    let m = &sol.mesh;
+    let faces: Vec<FaceSample> = m
+        .faces
+        .iter()
+        .enumerate()
+        .map(|(k, f)| {
+            let th = f.iter().map(|&v| m.coords[v][1]).sum::<f64>() / 3.0;
+            // Reference areas are near uniform by construction; the classifier only needs
+            // relative weights, so the actuated area serves.
+            let p = |i: usize| m.positions[f[i]];
+            let a = sub(p(1), p(0));
+            let b = sub(p(2), p(0));
+            let c = cross(a, b);
+            FaceSample {
+                theta_rad: th,
+                area_mm2: 0.5 * (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt(),
+                bending_density: m.bending_density[k],
+            }
+        })
+        .collect();
+    let (theta_min, closed) = match span {
+        Span::Arc { opening_rad } => (-0.5 * opening_rad, false),
+        Span::Closed => (0.0, true),
+    };
+    let th_bins = {
+        let mut ths: Vec<f64> = m.coords.iter().map(|c| c[1]).collect();
+        ths.sort_by(|a, b| a.total_cmp(b));
+        ths.dedup();
+        ths.len().max(16)
+    };
+    classify(
+        &faces,
+        theta_min,
+        span.angle_rad(),
+        closed,
+        th_bins,
+        sol.energy.stretching,
+        sol.energy.bending,
+    )
+}
+
+fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+/// Solve every candidate (in parallel), keep the lowest total energy.
+pub fn predict(
+    i: &Inputs,
+    progress: Option<&(dyn Fn(shell::Progress) + Sync)>,
+) -> Result<Prediction> {
+    let start = std::time::Instant::now();
+    let results: Vec<(Initial, Result<Solution>)> = i
+        .candidates
+        .par_iter()
+        .map(|c| {
+            let mut o = i.options.clone();
+            o.initial = *c;
+            (*c, shell::solve_with_progress(&i.problem, &o, progress))
+        })
+        .collect();
+    let mut attempts = Vec::new();
+    let mut best: Option<(Initial, Solution)> = None;
+    let mut first_err = None;
+    for (c, r) in results {
+        match r {
+            Ok(sol) => {
+                attempts.push(Attempt {
+                    initial: initial_name(&c),
+                    converged: sol.converged,
+                    energy_total: sol.energy.total,
+                    facets: sol.facets,
+                });
+                let better = match &best {
+                    None => true,
+                    // Prefer converged solutions, then the lower energy (ties: first tried).
+                    Some((_, b)) => {
+                        (sol.converged && !b.converged)
+                            || (sol.converged == b.converged && sol.energy.total < b.energy.total)
+                    }
+                };
+                if better {
+                    best = Some((c, sol));
+                }
+            }
+            Err(e) => {
+                if first_err.is_none() {
+                    first_err = Some(e);
+                }
+            }
+        }
+    }
+    let (_, sol) = match best {
+        Some(b) => b,
+        None => return Err(first_err.unwrap_or_else(|| Error::Solver("no initial state".into()))),
+    };
+    let cls = classify_solution(&sol, i.problem.span);
+    let p = &i.problem;
+    let w2 = 0.5 * p.width_mm;
+    let used = [
+        p.kappa.at(p.mid_radius_mm, -w2),
+        p.kappa.at(p.mid_radius_mm, 0.0),
+        p.kappa.at(p.mid_radius_mm, w2),
+    ];
+    let record = Record {
+        name: i.name.clone(),
+        converged: sol.converged,
+        stop: sol.stop.as_str().to_string(),
+        iterations: sol.iterations,
+        gradient_norm: sol.gradient_norm,
+        triangles: sol.triangles,
+        wall_s: start.elapsed().as_secs_f64(),
+        energy: EnergyRecord {
+            stretching: sol.energy.stretching,
+            bending: sol.energy.bending,
+            total: sol.energy.total,
+        },
+        overcurvature: sol.overcurvature,
+        cross_section_curvature_per_mm: sol.cross_section_curvature_per_mm,
+        facets: cls.facets,
+        regime: cls.regime,
+        corners_deg: cls.corners_rad.iter().map(|c| c.to_degrees()).collect(),
+        thickness_mm: p.thickness_mm,
+        poisson: p.poisson,
+        kappa: KappaRecord {
+            route: match i.route {
+                Route::Target => "target",
+                Route::Print => "print",
+                Route::Cut => "cut",
+            }
+            .into(),
+            target_per_mm: i.kappa_target_per_mm,
+            used_per_mm: used,
+            relative_to_target: (used[1] - i.kappa_target_per_mm) / i.kappa_target_per_mm,
+        },
+        analytic: i.analytic.clone(),
+        attempts,
+    };
+    let m = sol.mesh;
+    Ok(Prediction {
+        record,
+        mesh: MeshRecord {
+            positions_mm: m.positions,
+            faces: m.faces,
+            coords: m.coords,
+            stretching_density: m.stretching_density,
+            bending_density: m.bending_density,
+        },
+    })
+}
