@@ -1,10 +1,51 @@
-//! `ribbonfab print`.
+//! `ribbonfab print`: spec -> plan -> toolpaths -> G-code, written atomically.
 
 use super::{Context, Outcome};
 use crate::error::{Error, Result};
+use crate::print;
+use crate::spec::Spec;
 use std::path::Path;
 
-/// Run `ribbonfab print`. Not built yet: returns an error rather than writing anything.
-pub fn run(_spec: &Path, _out: Option<&Path>, _ctx: &Context) -> Result<Outcome> {
-    Err(Error::Solver("`print` is not implemented yet".into()))
+/// Run `ribbonfab print SPEC -o OUT`. Nothing is written unless every check passed.
+pub fn run(spec_path: &Path, out: Option<&Path>, ctx: &Context) -> Result<Outcome> {
+    let out = out.ok_or_else(|| Error::Missing {
+        key: "--output".into(),
+        hint: "give the G-code file to write with -o FILE".into(),
+    })?;
+    let (spec, spec_warnings) = Spec::load(spec_path)?;
+    let printed = print::generate(&spec, &ctx.profiles(spec_path))?;
+    crate::io::write_atomic(out, printed.gcode.text.as_bytes())?;
+    let plan = &printed.plan;
+    let st = &printed.gcode.stats;
+    let kappa = plan.kappa_per_mm();
+    let target = plan.target_kappa_per_mm;
+    let how = if plan.layers_from_kappa {
+        "chosen from kappa"
+    } else {
+        "as given"
+    };
+    let mut warnings: Vec<String> = spec_warnings.into_iter().map(|w| w.0).collect();
+    warnings.extend(printed.warnings.iter().cloned());
+    let summary = vec![
+        format!(
+            "wrote {}: {} layers ({} mm Hilbert + {} x {} mm radial, active_layers {how}), {:.0} mm of filament ({:.2} g), {} retractions, about {}",
+            out.display(),
+            st.layers,
+            plan.passive_layer_mm,
+            plan.active_layers,
+            plan.active_layer_mm,
+            st.filament_mm,
+            st.filament_g,
+            st.retractions,
+            print::gcode::duration(st.time_s)
+        ),
+        format!(
+            "kappa: these layers give {kappa:.4} 1/mm (kappa w = {:.3}) for a target of {target:.4} 1/mm ({:+.1}%; Timoshenko, strains {} passive / {} active)",
+            kappa * spec.ribbon.width_mm,
+            100.0 * (kappa - target) / target,
+            plan.passive_strain,
+            plan.active_strain
+        ),
+    ];
+    Ok(Outcome { warnings, summary })
 }

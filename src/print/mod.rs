@@ -1,1 +1,77 @@
-//! PLA route: Hilbert-filled passive layer, radial active layers, MK3S G-code.
+//! PLA route (Materials and Methods, "Shape memory 3D-printed PLA"): a thick passive first
+//! layer filled along a Hilbert curve (isotropic shrink ~ -0.05), then thin active layers of
+//! radial lines that shrink along the line (-0.1 to -0.3) and so program the radial reference
+//! curvature kappa; Prusa MK3S G-code.
+//!
+//! Flow: spec -> [`plan::make`] (profiles, checks, kappa -> layers) -> [`layers`] (toolpaths
+//! in the part frame: [`hilbert`], [`radial`]) -> [`gcode::emit`] (placed parts on one bed).
+//! [`parse`] reads G-code back for checks.
+
+pub mod flow;
+pub mod gcode;
+pub mod hilbert;
+pub mod parse;
+pub mod path;
+pub mod plan;
+pub mod radial;
+pub mod sector;
+
+pub use path::{Layer, PlacedPart, Role, Stroke};
+pub use plan::PrintPlan;
+pub use sector::Sector;
+
+use crate::error::Result;
+use crate::profile::ProfileSet;
+use crate::spec::Spec;
+
+/// The layers of one ribbon, in its own frame: the Hilbert-filled passive layer, then the
+/// active layers, each starting where the previous one ended.
+pub fn layers(sector: &Sector, plan: &PrintPlan) -> Vec<Layer> {
+    let h0 = plan.passive_layer_mm;
+    let first = hilbert::passive_layer(sector, plan.spacing_mm(h0), h0, h0);
+    let mut pen = first.strokes.last().map_or([0.0, 0.0], |s| s.last());
+    let mut out = vec![first];
+    let ha = plan.active_layer_mm;
+    for k in 1..=plan.active_layers {
+        let z = h0 + k as f64 * ha;
+        let l = radial::active_layer(sector, plan.spacing_mm(ha), ha, z, pen);
+        pen = l.strokes.last().map_or(pen, |s| s.last());
+        out.push(l);
+    }
+    out
+}
+
+/// The spec's ribbon placed where its plan puts it.
+pub fn part(spec: &Spec, plan: &PrintPlan) -> PlacedPart {
+    PlacedPart {
+        name: if spec.name.is_empty() {
+            "ribbon".into()
+        } else {
+            spec.name.clone()
+        },
+        offset_mm: plan.centre_mm,
+        layers: layers(&Sector::of(&spec.ribbon), plan),
+    }
+}
+
+/// A spec turned into G-code.
+#[derive(Debug, Clone)]
+pub struct Printed {
+    pub plan: PrintPlan,
+    pub part: PlacedPart,
+    pub gcode: gcode::Output,
+    pub warnings: Vec<String>,
+}
+
+/// Plan, lay out and emit one ribbon.
+pub fn generate(spec: &Spec, profiles: &ProfileSet) -> Result<Printed> {
+    let (plan, warnings) = plan::make(spec, profiles)?;
+    let part = part(spec, &plan);
+    let gcode = gcode::emit(std::slice::from_ref(&part), &plan)?;
+    Ok(Printed {
+        plan,
+        part,
+        gcode,
+        warnings,
+    })
+}

@@ -35,6 +35,10 @@ pub struct Printer {
     pub retract_before_travel_mm: f64,
     pub park_x_mm: f64,
     pub park_y_mm: f64,
+    /// Default bead width (else 1.125 x nozzle, as PrusaSlicer's MK3S profile uses).
+    pub extrusion_width_mm: Option<f64>,
+    /// The firmware refuses to extrude below this nozzle temperature.
+    pub min_extrude_temp_c: Option<f64>,
     pub limits: MachineLimits,
     pub start_gcode: String,
     pub end_gcode: String,

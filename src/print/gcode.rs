@@ -1,0 +1,505 @@
+//! The MK3S dialect, written the way PrusaSlicer writes it so that its G-code viewer reads the
+//! layers (`;LAYER_CHANGE`, `;Z:`, `;HEIGHT:`) and path roles (`;TYPE:`, `;WIDTH:`): absolute
+//! XYZ, relative E (M83), the printer's start and end templates, `M73` progress and a footer
+//! with the filament used and the estimated time.
+//!
+//! Several placed parts print together, layer by layer, in one file ([`emit`] takes a slice).
+//! Between strokes the nozzle travels; it retracts and lifts only when the travel is longer
+//! than the printer's `retract_before_travel_mm`.
+
+use super::flow;
+use super::parse;
+use super::path::{dist, PlacedPart};
+use super::plan::PrintPlan;
+use crate::error::{Error, Result};
+use crate::profile::Printer;
+
+/// What a G-code file holds, beside its text.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Stats {
+    pub filament_mm: f64,
+    pub filament_g: f64,
+    pub time_s: f64,
+    pub retractions: usize,
+    pub layers: usize,
+}
+
+/// The emitted file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Output {
+    pub text: String,
+    pub stats: Stats,
+}
+
+/// Fixed-point number with trailing zeros trimmed ("0.15", "12", never "-0").
+pub fn num(v: f64, decimals: usize) -> String {
+    let s = format!("{v:.decimals$}");
+    let s = if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    };
+    if s == "-0" {
+        "0".into()
+    } else {
+        s
+    }
+}
+
+/// One body line, with the motion it makes for the time estimate.
+enum Item {
+    Text(String),
+    Motion { text: String, m: Motion },
+    Progress,
+}
+
+#[derive(Clone, Copy)]
+struct Motion {
+    from: [f64; 3],
+    to: [f64; 3],
+    e_mm: f64,
+    feed_mm_s: f64,
+    accel_mm_s2: f64,
+}
+
+struct Writer<'a> {
+    printer: &'a Printer,
+    items: Vec<Item>,
+    pos: [f64; 3],
+    feed_mm_s: f64,
+    filament_mm: f64,
+    retractions: usize,
+    print_accel: f64,
+    travel_accel: f64,
+}
+
+impl Writer<'_> {
+    fn text(&mut self, s: impl Into<String>) {
+        self.items.push(Item::Text(s.into()));
+    }
+
+    fn motion(&mut self, to: [f64; 3], e_mm: f64, feed_mm_s: f64, accel: f64) {
+        let mut s = String::from("G1");
+        for (k, a) in ["X", "Y", "Z"].iter().enumerate() {
+            if num(to[k], 3) != num(self.pos[k], 3) {
+                s.push_str(&format!(" {a}{}", num(to[k], 3)));
+            }
+        }
+        if e_mm != 0.0 {
+            s.push_str(&format!(" E{}", num(e_mm, 5)));
+        }
+        if (feed_mm_s - self.feed_mm_s).abs() > 1e-9 {
+            s.push_str(&format!(" F{}", num(feed_mm_s * 60.0, 0)));
+            self.feed_mm_s = feed_mm_s;
+        }
+        let m = Motion {
+            from: self.pos,
+            to,
+            e_mm,
+            feed_mm_s,
+            accel_mm_s2: accel,
+        };
+        self.filament_mm += e_mm;
+        self.pos = to;
+        self.items.push(Item::Motion { text: s, m });
+    }
+
+    /// Travel to `xy` at height `z`, retracting and lifting when the travel is long.
+    fn travel(&mut self, xy: [f64; 2], z: f64) {
+        let p = self.printer;
+        let far = dist([self.pos[0], self.pos[1]], xy) > p.retract_before_travel_mm;
+        if far {
+            self.retractions += 1;
+            let a = self.travel_accel;
+            self.motion(self.pos, -p.retract_length_mm, p.retract_speed_mm_s, a);
+            let lift = [self.pos[0], self.pos[1], self.pos[2].max(z) + p.z_hop_mm];
+            self.motion(lift, 0.0, p.z_speed_mm_s, a);
+            self.motion([xy[0], xy[1], lift[2]], 0.0, p.travel_speed_mm_s, a);
+            self.motion([xy[0], xy[1], z], 0.0, p.z_speed_mm_s, a);
+            self.motion(self.pos, p.retract_length_mm, p.deretract_speed_mm_s, a);
+        } else {
+            if (self.pos[2] - z).abs() > 1e-12 {
+                self.motion(
+                    [self.pos[0], self.pos[1], z],
+                    0.0,
+                    p.z_speed_mm_s,
+                    self.travel_accel,
+                );
+            }
+            if dist([self.pos[0], self.pos[1]], xy) > 0.0 {
+                self.motion(
+                    [xy[0], xy[1], z],
+                    0.0,
+                    p.travel_speed_mm_s,
+                    self.travel_accel,
+                );
+            }
+        }
+    }
+}
+
+/// Fill `{name}` placeholders of a template; an unknown name is a profile error.
+fn fill(template: &str, values: &[(&str, String)], printer: &str) -> Result<String> {
+    let mut out = String::new();
+    let mut rest = template;
+    while let Some(a) = rest.find('{') {
+        out.push_str(&rest[..a]);
+        let b = rest[a..].find('}').ok_or_else(|| Error::Profile {
+            kind: "printer".into(),
+            name: printer.into(),
+            message: "unclosed `{` in a G-code template".into(),
+        })? + a;
+        let key = &rest[a + 1..b];
+        let v = values
+            .iter()
+            .find(|(k, _)| *k == key)
+            .ok_or_else(|| Error::Profile {
+                kind: "printer".into(),
+                name: printer.into(),
+                message: format!(
+                    "unknown placeholder `{{{key}}}` in a G-code template; known: {}",
+                    values
+                        .iter()
+                        .map(|(k, _)| *k)
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            })?;
+        out.push_str(&v.1);
+        rest = &rest[b + 1..];
+    }
+    out.push_str(rest);
+    Ok(out.trim().to_string())
+}
+
+fn limits_block(p: &Printer) -> String {
+    let l = &p.limits;
+    format!(
+        "M201 X{} Y{} Z{} E{} ; sets maximum accelerations, mm/sec^2\n\
+         M203 X{} Y{} Z{} E{} ; sets maximum feedrates, mm/sec\n\
+         M204 P{} R{} T{} ; sets acceleration (P, T) and retract acceleration (R), mm/sec^2\n\
+         M205 X{} Y{} Z{} E{} ; sets the jerk limits, mm/sec\n\
+         M205 S0 T0 ; sets the minimum extruding and travel feed rate, mm/sec",
+        num(l.max_acceleration_x_mm_s2, 0),
+        num(l.max_acceleration_y_mm_s2, 0),
+        num(l.max_acceleration_z_mm_s2, 0),
+        num(l.max_acceleration_e_mm_s2, 0),
+        num(l.max_feedrate_x_mm_s, 0),
+        num(l.max_feedrate_y_mm_s, 0),
+        num(l.max_feedrate_z_mm_s, 0),
+        num(l.max_feedrate_e_mm_s, 0),
+        num(l.acceleration_print_mm_s2, 0),
+        num(l.acceleration_retract_mm_s2, 0),
+        num(l.acceleration_travel_mm_s2, 0),
+        num(l.jerk_x_mm_s, 2),
+        num(l.jerk_y_mm_s, 2),
+        num(l.jerk_z_mm_s, 2),
+        num(l.jerk_e_mm_s, 2),
+    )
+}
+
+/// "1h 2m 3s" as PrusaSlicer prints times.
+pub fn duration(s: f64) -> String {
+    let t = s.round() as u64;
+    let (h, m, sec) = (t / 3600, (t / 60) % 60, t % 60);
+    if h > 0 {
+        format!("{h}h {m}m {sec}s")
+    } else if m > 0 {
+        format!("{m}m {sec}s")
+    } else {
+        format!("{sec}s")
+    }
+}
+
+/// Time of each motion: a trapezoidal speed profile per move, with junction speeds limited by
+/// the jerk (a corner of angle phi is taken at jerk / (2 sin(phi / 2))) and by what the
+/// neighbouring moves can accelerate to — the planner Marlin-style firmware runs.
+fn motion_times(ms: &[Motion], jerk_mm_s: f64) -> Vec<f64> {
+    let n = ms.len();
+    let dir = |m: &Motion| {
+        let d = [
+            m.to[0] - m.from[0],
+            m.to[1] - m.from[1],
+            m.to[2] - m.from[2],
+        ];
+        let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+        (
+            l,
+            if l > 0.0 {
+                [d[0] / l, d[1] / l, d[2] / l]
+            } else {
+                [0.0; 3]
+            },
+        )
+    };
+    let geo: Vec<(f64, [f64; 3])> = ms.iter().map(dir).collect();
+    // Speed at the junction before move i (0 before a pure-E move or the first move).
+    let mut vj = vec![0.0f64; n + 1];
+    for i in 1..n {
+        let ((la, da), (lb, db)) = (geo[i - 1], geo[i]);
+        if la == 0.0 || lb == 0.0 {
+            continue;
+        }
+        let cos = (da[0] * db[0] + da[1] * db[1] + da[2] * db[2]).clamp(-1.0, 1.0);
+        let half_sin = ((1.0 - cos) * 0.5).sqrt();
+        let corner = if half_sin < 1e-9 {
+            f64::INFINITY
+        } else {
+            jerk_mm_s / (2.0 * half_sin)
+        };
+        vj[i] = ms[i - 1].feed_mm_s.min(ms[i].feed_mm_s).min(corner);
+    }
+    for i in (0..n).rev() {
+        let reach = (vj[i + 1].powi(2) + 2.0 * ms[i].accel_mm_s2 * geo[i].0).sqrt();
+        vj[i] = vj[i].min(reach);
+    }
+    for i in 0..n {
+        let reach = (vj[i].powi(2) + 2.0 * ms[i].accel_mm_s2 * geo[i].0).sqrt();
+        vj[i + 1] = vj[i + 1].min(reach);
+    }
+    (0..n)
+        .map(|i| {
+            let m = &ms[i];
+            let l = geo[i].0;
+            if l == 0.0 {
+                return if m.feed_mm_s > 0.0 {
+                    m.e_mm.abs() / m.feed_mm_s
+                } else {
+                    0.0
+                };
+            }
+            let (v0, v1, vm, a) = (vj[i], vj[i + 1], m.feed_mm_s, m.accel_mm_s2);
+            let d1 = (vm * vm - v0 * v0) / (2.0 * a);
+            let d2 = (vm * vm - v1 * v1) / (2.0 * a);
+            if d1 + d2 <= l {
+                (vm - v0) / a + (vm - v1) / a + (l - d1 - d2) / vm
+            } else {
+                let vp = ((2.0 * a * l + v0 * v0 + v1 * v1) * 0.5).sqrt();
+                (vp - v0) / a + (vp - v1) / a
+            }
+        })
+        .collect()
+}
+
+/// Write the G-code that prints `parts` with `plan`. All parts must share the plan's layers.
+pub fn emit(parts: &[PlacedPart], plan: &PrintPlan) -> Result<Output> {
+    let p = &plan.printer;
+    let n_layers = parts.first().map_or(0, |q| q.layers.len());
+    if parts.is_empty() || parts.iter().any(|q| q.layers.len() != n_layers) {
+        return Err(Error::invalid(
+            "parts",
+            parts.len(),
+            "one or more parts, all with the same layers",
+        ));
+    }
+    // Every printed point must be on the bed.
+    for q in parts {
+        for l in &q.layers {
+            for s in &l.strokes {
+                for pt in &s.points {
+                    let (x, y) = (pt[0] + q.offset_mm[0], pt[1] + q.offset_mm[1]);
+                    if !(0.0..=p.bed_x_mm).contains(&x) || !(0.0..=p.bed_y_mm).contains(&y) {
+                        return Err(Error::invalid(
+                            "print.centre_mm",
+                            format!("[{}, {}]", q.offset_mm[0], q.offset_mm[1]),
+                            format!(
+                                "part `{}` reaches ({x:.2}, {y:.2}), off the {} x {} mm bed",
+                                q.name, p.bed_x_mm, p.bed_y_mm
+                            ),
+                        ));
+                    }
+                }
+            }
+        }
+    }
+    let lift_z = (plan.thickness_mm() + 10.0).min(p.max_z_mm);
+    let values: Vec<(&str, String)> = vec![
+        ("model", p.model.clone()),
+        ("nozzle_diameter_mm", num(p.nozzle_diameter_mm, 3)),
+        ("firmware", p.firmware.clone()),
+        ("limits", limits_block(p)),
+        ("bed_temp_c", num(plan.bed_temp_c, 0)),
+        ("nozzle_temp_c", num(plan.nozzle_temp_c, 0)),
+        ("lift_z_mm", num(lift_z, 3)),
+        ("park_x_mm", num(p.park_x_mm, 3)),
+        ("park_y_mm", num(p.park_y_mm, 3)),
+    ];
+    let start = fill(&p.start_gcode, &values, &p.name)?;
+    let end = fill(&p.end_gcode, &values, &p.name)?;
+    // Where the start template leaves the nozzle, and the filament it uses (the purge line).
+    let start_parsed = parse::parse(&start).map_err(|m| Error::Profile {
+        kind: "printer".into(),
+        name: p.name.clone(),
+        message: format!("start_gcode: {m}"),
+    })?;
+    let end_parsed = parse::parse(&end).map_err(|m| Error::Profile {
+        kind: "printer".into(),
+        name: p.name.clone(),
+        message: format!("end_gcode: {m}"),
+    })?;
+    let l = &p.limits;
+    let max_a = l.max_acceleration_x_mm_s2.min(l.max_acceleration_y_mm_s2);
+    let mut w = Writer {
+        printer: p,
+        items: Vec::new(),
+        pos: start_parsed.end_position().unwrap_or([0.0; 3]),
+        feed_mm_s: 0.0,
+        filament_mm: 0.0,
+        retractions: 0,
+        print_accel: l.acceleration_print_mm_s2.min(max_a),
+        travel_accel: l.acceleration_travel_mm_s2.min(max_a),
+    };
+    let fan = plan.material.fan_percent.unwrap_or(100).min(100);
+    w.text("M107 ; fan off for the first layer");
+    for li in 0..n_layers {
+        let (z, h, role) = {
+            let l0 = &parts[0].layers[li];
+            (l0.z_mm, l0.height_mm, l0.role)
+        };
+        w.text(";LAYER_CHANGE");
+        w.text(format!(";Z:{}", num(z, 3)));
+        w.text(format!(";HEIGHT:{}", num(h, 3)));
+        w.items.push(Item::Progress);
+        if li == 1 && fan > 0 {
+            w.text(format!(
+                "M106 S{} ; fan on from the second layer",
+                (255 * fan + 50) / 100
+            ));
+        }
+        let speed = if li == 0 {
+            plan.first_layer_speed_mm_s
+        } else {
+            plan.print_speed_mm_s
+        };
+        for q in parts {
+            let layer = &q.layers[li];
+            if (layer.z_mm - z).abs() > 1e-9 || layer.role != role {
+                return Err(Error::invalid(
+                    "parts",
+                    &q.name,
+                    "every part must have the same layer heights and roles",
+                ));
+            }
+            let off = q.offset_mm;
+            let mut typed = false;
+            let mut width_shown = String::new();
+            for s in &layer.strokes {
+                let at = |k: usize| [s.points[k][0] + off[0], s.points[k][1] + off[1]];
+                w.travel(at(0), z);
+                if !typed {
+                    w.text(format!(";TYPE:{}", role.gcode_type()));
+                    typed = true;
+                }
+                for k in 0..s.spacings_mm.len() {
+                    let width = flow::width_from_spacing_mm(s.spacings_mm[k], h);
+                    let ws = num(width, 3);
+                    if ws != width_shown {
+                        w.text(format!(";WIDTH:{ws}"));
+                        width_shown = ws;
+                    }
+                    let b = at(k + 1);
+                    let len = dist([w.pos[0], w.pos[1]], b);
+                    let e = flow::e_mm(len, width, h, p.filament_diameter_mm);
+                    let a = w.print_accel;
+                    w.motion([b[0], b[1], z], e, speed, a);
+                }
+            }
+        }
+    }
+
+    // Times: the start template's moves count too (heating waits are not estimated).
+    let motions: Vec<Motion> = w
+        .items
+        .iter()
+        .filter_map(|it| match it {
+            Item::Motion { m, .. } => Some(*m),
+            _ => None,
+        })
+        .collect();
+    let jerk = l.jerk_x_mm_s.min(l.jerk_y_mm_s);
+    let times = motion_times(&motions, jerk);
+    let start_time: f64 = start_parsed
+        .moves
+        .iter()
+        .chain(end_parsed.moves.iter())
+        .map(|m| {
+            let d = (m.xy_length_mm().powi(2) + (m.to[2] - m.from[2]).powi(2)).sqrt();
+            let v = m.feed_mm_s.max(1.0);
+            if d > 0.0 {
+                d / v
+            } else {
+                m.e_mm.abs() / v
+            }
+        })
+        .sum();
+    let body_time: f64 = times.iter().sum();
+    let total = start_time + body_time;
+    let purge_mm: f64 = start_parsed.moves.iter().map(|m| m.e_mm).sum::<f64>()
+        + end_parsed.moves.iter().map(|m| m.e_mm).sum::<f64>();
+    let filament_mm = w.filament_mm + purge_mm;
+    let area = flow::filament_area_mm2(p.filament_diameter_mm);
+    let density = plan.material.density_g_cm3.unwrap_or(1.24);
+    let volume_cm3 = filament_mm * area / 1000.0;
+    let grams = volume_cm3 * density;
+
+    let mut out = String::new();
+    out.push_str(&format!(
+        "; ribbonfab {} - MCP-frustrated PLA ribbon bilayer for the {}\n",
+        env!("CARGO_PKG_VERSION"),
+        p.name
+    ));
+    out.push_str(&format!(
+        "; layers: {} mm passive (Hilbert) + {} x {} mm active (radial); printed kappa = {} 1/mm (target {})\n",
+        num(plan.passive_layer_mm, 3),
+        plan.active_layers,
+        num(plan.active_layer_mm, 3),
+        num(plan.kappa_per_mm(), 4),
+        num(plan.target_kappa_per_mm, 4),
+    ));
+    out.push_str(&format!("M73 P0 R{}\n", (total / 60.0).ceil() as u64));
+    out.push_str(&start);
+    out.push('\n');
+    let mut elapsed = start_time;
+    let mut ti = 0usize;
+    for it in &w.items {
+        match it {
+            Item::Text(s) => {
+                out.push_str(s);
+                out.push('\n');
+            }
+            Item::Motion { text, .. } => {
+                elapsed += times[ti];
+                ti += 1;
+                out.push_str(text);
+                out.push('\n');
+            }
+            Item::Progress => {
+                let pct = (100.0 * elapsed / total).floor().min(99.0) as u64;
+                let rem = ((total - elapsed) / 60.0).ceil().max(0.0) as u64;
+                out.push_str(&format!("M73 P{pct} R{rem}\n"));
+            }
+        }
+    }
+    out.push_str("M73 P100 R0\n");
+    out.push_str(&end);
+    out.push('\n');
+    out.push_str(&format!("; filament used [mm] = {}\n", num(filament_mm, 2)));
+    out.push_str(&format!("; filament used [cm3] = {}\n", num(volume_cm3, 3)));
+    out.push_str(&format!("; filament used [g] = {}\n", num(grams, 3)));
+    out.push_str(&format!("; total filament used [g] = {}\n", num(grams, 3)));
+    out.push_str(&format!(
+        "; estimated printing time (normal mode) = {}\n",
+        duration(total)
+    ));
+    out.push_str(&format!("; retractions = {}\n", w.retractions));
+    Ok(Output {
+        text: out,
+        stats: Stats {
+            filament_mm,
+            filament_g: grams,
+            time_s: total,
+            retractions: w.retractions,
+            layers: n_layers,
+        },
+    })
+}

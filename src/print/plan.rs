@@ -1,0 +1,361 @@
+//! From the spec and its profiles to a print plan: layer heights and count, bead width,
+//! temperatures, speeds, placement on the bed, and the curvature those layers program.
+//!
+//! The curvature is Timoshenko's bilayer formula (eq. in `theory::timoshenko`): the passive
+//! first layer (thickness t_p, isotropic shrink strain e_p) and the active radial lines
+//! (n x t_a, shrink e_a along the line) are both PLA, so the modulus ratio is 1 and the
+//! mismatch is `de = e_p - e_a`. kappa(n) rises then falls with n (a thicker active part first
+//! adds shrinkage, then only stiffness), so choosing n is a search, not an inversion.
+//!
+//! Every check that needs a profile lives here and names the spec key it is about.
+
+use super::flow;
+use super::sector::Sector;
+use crate::error::{Error, Result};
+use crate::profile::{Material, Printer, ProfileSet};
+use crate::spec::Spec;
+use crate::theory::{Bilayer, Layer};
+
+/// Range searched when `active_layers` is not given.
+pub const AUTO_LAYERS: std::ops::RangeInclusive<u32> = 1..=12;
+
+/// Allowed bead width, as multiples of the nozzle diameter.
+const WIDTH_FACTOR_RANGE: (f64, f64) = (1.0, 2.0);
+
+/// Everything the toolpath generators and the G-code emitter need.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PrintPlan {
+    pub printer: Printer,
+    pub material: Material,
+    pub passive_layer_mm: f64,
+    pub active_layer_mm: f64,
+    pub active_layers: u32,
+    /// True when `active_layers` was chosen from kappa.
+    pub layers_from_kappa: bool,
+    /// Nominal bead width (the Hilbert and radial generators adapt it locally).
+    pub extrusion_width_mm: f64,
+    pub nozzle_temp_c: f64,
+    pub bed_temp_c: f64,
+    pub print_speed_mm_s: f64,
+    pub first_layer_speed_mm_s: f64,
+    pub passive_strain: f64,
+    pub active_strain: f64,
+    pub target_kappa_per_mm: f64,
+    /// Where the ribbon's centre of curvature sits on the bed.
+    pub centre_mm: [f64; 2],
+}
+
+/// The curvature (1/mm) a PLA bilayer programs: passive layer `passive_mm` with shrink
+/// `passive_strain`, active layers of total thickness `active_mm` with shrink
+/// `active_strain` along the lines; equal moduli (Timoshenko with n = 1).
+pub fn bilayer_kappa_per_mm(
+    passive_mm: f64,
+    passive_strain: f64,
+    active_mm: f64,
+    active_strain: f64,
+) -> f64 {
+    let b = Bilayer {
+        first: Layer {
+            thickness_mm: passive_mm,
+            young_mpa: 1.0,
+        },
+        second: Layer {
+            thickness_mm: active_mm,
+            young_mpa: 1.0,
+        },
+    };
+    // The active side shrinks more, so the ribbon bends towards it: report |kappa|.
+    b.curvature_per_mm(passive_strain - active_strain).abs()
+}
+
+/// The `n` in `range` whose kappa is closest to the target (the smaller `n` on a tie).
+pub fn choose_active_layers(
+    target_kappa_per_mm: f64,
+    passive_mm: f64,
+    passive_strain: f64,
+    active_layer_mm: f64,
+    active_strain: f64,
+    range: std::ops::RangeInclusive<u32>,
+) -> u32 {
+    let miss = |n: u32| {
+        (bilayer_kappa_per_mm(
+            passive_mm,
+            passive_strain,
+            n as f64 * active_layer_mm,
+            active_strain,
+        ) - target_kappa_per_mm)
+            .abs()
+    };
+    let lo = *range.start();
+    range.fold(lo, |best, n| if miss(n) < miss(best) { n } else { best })
+}
+
+impl PrintPlan {
+    /// The curvature these layers program (what the solver's "print" route uses).
+    pub fn kappa_per_mm(&self) -> f64 {
+        bilayer_kappa_per_mm(
+            self.passive_layer_mm,
+            self.passive_strain,
+            self.active_layers as f64 * self.active_layer_mm,
+            self.active_strain,
+        )
+    }
+
+    /// Total printed thickness.
+    pub fn thickness_mm(&self) -> f64 {
+        self.passive_layer_mm + self.active_layers as f64 * self.active_layer_mm
+    }
+
+    /// Flow spacing of the nominal bead at layer height `h`.
+    pub fn spacing_mm(&self, height_mm: f64) -> f64 {
+        flow::spacing_from_width_mm(self.extrusion_width_mm, height_mm)
+    }
+}
+
+fn material_value(name: &str, key: &str, v: Option<f64>) -> Result<f64> {
+    v.ok_or_else(|| Error::Profile {
+        kind: "material".into(),
+        name: name.into(),
+        message: format!("`{key}` is needed to print with it"),
+    })
+}
+
+fn at_most(key: &str, v: f64, max: f64, why: &str) -> Result<f64> {
+    if v > max {
+        return Err(Error::invalid(key, v, format!("at most {max} ({why})")));
+    }
+    Ok(v)
+}
+
+/// Make the plan for `spec`, loading its printer and material. Returns warnings beside it.
+pub fn make(spec: &Spec, profiles: &ProfileSet) -> Result<(PrintPlan, Vec<String>)> {
+    let p = spec.print.as_ref().ok_or_else(|| Error::Missing {
+        key: "print".into(),
+        hint: "add a [print] table (printer, material, passive_layer_mm, active_layer_mm)".into(),
+    })?;
+    let printer = profiles.printer(&p.printer)?;
+    let material = profiles.material(&p.material)?;
+    let mname = p.material.as_str();
+    let mut warnings = Vec::new();
+
+    for (key, h) in [
+        ("print.passive_layer_mm", p.passive_layer_mm),
+        ("print.active_layer_mm", p.active_layer_mm),
+    ] {
+        if h < printer.min_layer_height_mm || h > printer.max_layer_height_mm {
+            return Err(Error::invalid(
+                key,
+                h,
+                format!(
+                    "the {} prints layers of [{}, {}] mm",
+                    printer.name, printer.min_layer_height_mm, printer.max_layer_height_mm
+                ),
+            ));
+        }
+    }
+
+    let nozzle = printer.nozzle_diameter_mm;
+    let width = p
+        .extrusion_width_mm
+        .or(printer.extrusion_width_mm)
+        .unwrap_or(1.125 * nozzle);
+    let (wlo, whi) = (WIDTH_FACTOR_RANGE.0 * nozzle, WIDTH_FACTOR_RANGE.1 * nozzle);
+    if width < wlo || width > whi {
+        return Err(Error::invalid(
+            "print.extrusion_width_mm",
+            width,
+            format!("[{wlo}, {whi}] mm for the {nozzle} mm nozzle"),
+        ));
+    }
+    // The flow model needs a bead wider than its rounded sides.
+    if p.passive_layer_mm >= width {
+        return Err(Error::invalid(
+            "print.passive_layer_mm",
+            p.passive_layer_mm,
+            format!("less than the extrusion width {width} mm"),
+        ));
+    }
+
+    let max_nozzle = material
+        .max_nozzle_temp_c
+        .unwrap_or(f64::INFINITY)
+        .min(printer.max_nozzle_temp_c);
+    let nozzle_temp = at_most(
+        "print.nozzle_temp_c",
+        p.nozzle_temp_c.map_or_else(
+            || material_value(mname, "nozzle_temp_c", material.nozzle_temp_c),
+            Ok,
+        )?,
+        max_nozzle,
+        "the lower of the material's and the printer's limits",
+    )?;
+    if let Some(min) = printer.min_extrude_temp_c {
+        if nozzle_temp < min {
+            return Err(Error::invalid(
+                "print.nozzle_temp_c",
+                nozzle_temp,
+                format!("at least {min} C: the firmware refuses to extrude colder"),
+            ));
+        }
+    }
+    let max_bed = material
+        .max_bed_temp_c
+        .unwrap_or(f64::INFINITY)
+        .min(printer.max_bed_temp_c);
+    let bed_temp = at_most(
+        "print.bed_temp_c",
+        p.bed_temp_c.map_or_else(
+            || material_value(mname, "bed_temp_c", material.bed_temp_c),
+            Ok,
+        )?,
+        max_bed,
+        "the lower of the material's and the printer's limits",
+    )?;
+    let max_feed = printer
+        .limits
+        .max_feedrate_x_mm_s
+        .min(printer.limits.max_feedrate_y_mm_s);
+    let speed = at_most(
+        "print.print_speed_mm_s",
+        p.print_speed_mm_s.map_or_else(
+            || material_value(mname, "print_speed_mm_s", material.print_speed_mm_s),
+            Ok,
+        )?,
+        max_feed,
+        "the printer's M203 X/Y feed-rate limit",
+    )?;
+    let first_speed = at_most(
+        "print.first_layer_speed_mm_s",
+        p.first_layer_speed_mm_s
+            .or(material.first_layer_speed_mm_s)
+            .unwrap_or(speed),
+        max_feed,
+        "the printer's M203 X/Y feed-rate limit",
+    )?;
+    if printer.travel_speed_mm_s > max_feed
+        || printer.z_speed_mm_s > printer.limits.max_feedrate_z_mm_s
+        || printer.retract_speed_mm_s > printer.limits.max_feedrate_e_mm_s
+        || printer.deretract_speed_mm_s > printer.limits.max_feedrate_e_mm_s
+    {
+        return Err(Error::Profile {
+            kind: "printer".into(),
+            name: p.printer.clone(),
+            message: "travel, z or retraction speed exceeds the profile's own M203 limits".into(),
+        });
+    }
+
+    let passive_strain = match p.passive_strain {
+        Some(v) => v,
+        None => material_value(mname, "passive_strain", material.passive_strain)?,
+    };
+    let active_strain = match p.active_strain {
+        Some(v) => v,
+        None => material_value(mname, "active_strain", material.active_strain)?,
+    };
+    if active_strain >= passive_strain {
+        return Err(Error::invalid(
+            "print.active_strain",
+            active_strain,
+            format!(
+                "below the passive strain {passive_strain}: the radial lines must shrink more than the first layer to curve the ribbon"
+            ),
+        ));
+    }
+
+    let target = spec.ribbon.kappa_per_mm;
+    let (n, from_kappa) = match p.active_layers {
+        Some(n) => (n, false),
+        None => (
+            choose_active_layers(
+                target,
+                p.passive_layer_mm,
+                passive_strain,
+                p.active_layer_mm,
+                active_strain,
+                AUTO_LAYERS,
+            ),
+            true,
+        ),
+    };
+    let thickness = p.passive_layer_mm + n as f64 * p.active_layer_mm;
+    if thickness > printer.max_z_mm {
+        return Err(Error::invalid(
+            "print.active_layers",
+            n,
+            format!(
+                "the part must stay under the printer's {} mm",
+                printer.max_z_mm
+            ),
+        ));
+    }
+    if let (true, Some(t)) = (from_kappa, spec.ribbon.thickness_mm) {
+        if (t - thickness).abs() > 1e-9 {
+            warnings.push(format!(
+                "ribbon.thickness_mm = {t} mm disagrees with the layers chosen from kappa ({} + {n} x {} = {thickness:.3} mm); the print uses {thickness:.3} mm",
+                p.passive_layer_mm, p.active_layer_mm
+            ));
+        }
+    }
+
+    let centre = place(spec, p.centre_mm, &printer, width)?;
+    let plan = PrintPlan {
+        printer,
+        material,
+        passive_layer_mm: p.passive_layer_mm,
+        active_layer_mm: p.active_layer_mm,
+        active_layers: n,
+        layers_from_kappa: from_kappa,
+        extrusion_width_mm: width,
+        nozzle_temp_c: nozzle_temp,
+        bed_temp_c: bed_temp,
+        print_speed_mm_s: speed,
+        first_layer_speed_mm_s: first_speed,
+        passive_strain,
+        active_strain,
+        target_kappa_per_mm: target,
+        centre_mm: centre,
+    };
+    Ok((plan, warnings))
+}
+
+/// Where the centre of curvature goes: the spec's `centre_mm`, or the point that centres the
+/// ribbon's footprint on the bed. Either way the footprint plus a bead width must fit.
+fn place(
+    spec: &Spec,
+    centre: Option<[f64; 2]>,
+    printer: &Printer,
+    width_mm: f64,
+) -> Result<[f64; 2]> {
+    let b = Sector::of(&spec.ribbon).bounds_mm();
+    // Beads reach a little past the ribbon's edge; keep a full bead width of margin.
+    let m = width_mm;
+    let (bx, by) = (printer.bed_x_mm, printer.bed_y_mm);
+    let (sx, sy) = (b[2] - b[0] + 2.0 * m, b[3] - b[1] + 2.0 * m);
+    if sx > bx || sy > by {
+        return Err(Error::invalid(
+            "ribbon.mid_radius_mm",
+            spec.ribbon.mid_radius_mm,
+            format!(
+                "this ribbon's footprint is {sx:.1} x {sy:.1} mm; the {}'s bed is {bx} x {by} mm",
+                printer.name
+            ),
+        ));
+    }
+    let (xlo, xhi) = (m - b[0], bx - m - b[2]);
+    let (ylo, yhi) = (m - b[1], by - m - b[3]);
+    match centre {
+        None => Ok([0.5 * (xlo + xhi), 0.5 * (ylo + yhi)]),
+        Some(c) => {
+            if c[0] < xlo || c[0] > xhi || c[1] < ylo || c[1] > yhi {
+                return Err(Error::invalid(
+                    "print.centre_mm",
+                    format!("[{}, {}]", c[0], c[1]),
+                    format!(
+                        "x in [{xlo:.2}, {xhi:.2}] and y in [{ylo:.2}, {yhi:.2}] mm, so that the ribbon stays on the {bx} x {by} mm bed"
+                    ),
+                ));
+            }
+            Ok(c)
+        }
+    }
+}
