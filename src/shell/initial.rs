@@ -1,0 +1,79 @@
+//! Initial states of the solve (the paper's "Numerical methods": flat arc by default, the
+//! toroidal ansatz, a flat arc pre-overcurved by lambda(kappa w), and a flat arc with a
+//! periodic out-of-plane perturbation of n0 lobes to nucleate facets).
+
+use super::model::{Geometry, Model};
+use crate::spec::Initial;
+use crate::theory::overcurvature;
+
+/// `sin(k u) / k` and `(1 - cos(k u)) / k`, continuous at k = 0.
+fn roll(kappa: f64, u: f64) -> (f64, f64) {
+    if (kappa * u).abs() < 1e-8 {
+        (u, 0.5 * kappa * u * u)
+    } else {
+        ((kappa * u).sin() / kappa, (1.0 - (kappa * u).cos()) / kappa)
+    }
+}
+
+/// The initial DOF vector (positions; edge angles start at 0). `kappa_mid` is kappa at the
+/// midline, `span_rad` the coordinate span (theta0 or 2 pi), `width_mm` scales the lobes.
+pub fn state(model: &Model, initial: Initial, kappa_mid: f64, span_rad: f64, width_mm: f64) -> Vec<f64> {
+    let mut q = model.flat_state();
+    let closed = model.mesh.closed;
+    for (v, c) in model.mesh.coords.iter().enumerate() {
+        let (u, s) = (c[0], c[1]);
+        let p: [f64; 3] = match (model.geometry, initial) {
+            (_, Initial::Flat) => continue,
+            (Geometry::Arc { mid_radius_mm: r }, Initial::Toroidal) => {
+                // eq. (torus) with lambda = 1, rolled towards +n (the sign of bbar).
+                let (sx, sz) = roll(kappa_mid, u);
+                [(r + sx) * s.cos(), (r + sx) * s.sin(), sz]
+            }
+            (Geometry::Straight, Initial::Toroidal) => {
+                let (sx, sz) = roll(kappa_mid, u);
+                [sx, s, sz]
+            }
+            (Geometry::Arc { mid_radius_mm: r }, Initial::Overcurved) => {
+                if closed {
+                    continue;
+                }
+                let l = overcurvature(kappa_mid * width_mm);
+                [(r / l + u) * (l * s).cos(), (r / l + u) * (l * s).sin(), 0.0]
+            }
+            (Geometry::Straight, Initial::Overcurved) => continue,
+            (g, Initial::Lobes { lobes, amplitude_mm }) => {
+                let a = amplitude_mm.unwrap_or(0.1 * width_mm);
+                let span = match g {
+                    Geometry::Arc { .. } => span_rad,
+                    Geometry::Straight => span_rad.max(1e-300),
+                };
+                let z = a * (std::f64::consts::TAU * lobes as f64 * s / span).cos();
+                let base = g.point(*c);
+                [base[0], base[1], z]
+            }
+        };
+        q[3 * v..3 * v + 3].copy_from_slice(&p);
+    }
+    q
+}
+
+/// Six coordinates that pin the rigid motions: all of vertex A, the two coordinates of B
+/// other than the dominant direction of AB, and the coordinate of C most normal to ABC.
+pub fn rigid_fix(q: &[f64], a: usize, b: usize, c: usize) -> Vec<usize> {
+    let p = |v: usize| [q[3 * v], q[3 * v + 1], q[3 * v + 2]];
+    let (pa, pb, pc) = (p(a), p(b), p(c));
+    let ab = [pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]];
+    let ac = [pc[0] - pa[0], pc[1] - pa[1], pc[2] - pa[2]];
+    let n = [
+        ab[1] * ac[2] - ab[2] * ac[1],
+        ab[2] * ac[0] - ab[0] * ac[2],
+        ab[0] * ac[1] - ab[1] * ac[0],
+    ];
+    let argmax = |v: [f64; 3]| (0..3).max_by(|&i, &j| v[i].abs().total_cmp(&v[j].abs())).unwrap_or(0);
+    let dom = argmax(ab);
+    let mut fixed = vec![3 * a, 3 * a + 1, 3 * a + 2];
+    fixed.extend((0..3).filter(|&k| k != dom).map(|k| 3 * b + k));
+    fixed.push(3 * c + argmax(n));
+    fixed.sort_unstable();
+    fixed
+}

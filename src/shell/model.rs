@@ -1,0 +1,273 @@
+//! The discrete energy of a whole mesh: reference tensors per face, the global DOF layout
+//! (3 coordinates per vertex, then one angle per edge) and parallel evaluation.
+//!
+//! Reference tensors come from **lengths**: each face's abar is built from the exact
+//! distances between its vertices in the flat reference embedding (chords of the flat arc
+//! `(R+u)(cos theta, sin theta)`), which is an isometric embedding of the paper's metric
+//! `diag(1, (R+u)^2)` (eq. abbb). Evaluating the metric at the centroid instead would leave
+//! spurious shear in the reference. bbar = diag(kappa(u), 0) (eq. abbb) is pulled back
+//! through the coordinate Jacobian of the face's edge vectors.
+//!
+//! Parallel evaluation is deterministic: per-edge and per-face results are computed in
+//! parallel into vectors in index order, and every sum runs serially in that order.
+
+use super::element::{self, FaceOut, FaceRef, HessianKind, Local, NDOF};
+use super::hinge::{self, Hinge};
+use super::mesh::{Mesh, NONE};
+use rayon::prelude::*;
+
+/// The flat reference embedding of the coordinate domain.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Geometry {
+    /// The paper's curved ribbon: second coordinate theta (rad), point `(R+u)(cos, sin)`.
+    Arc { mid_radius_mm: f64 },
+    /// A straight strip (R -> infinity): second coordinate is arclength s (mm), point (u, s).
+    Straight,
+}
+
+impl Geometry {
+    /// The flat reference position of coordinates (u, s).
+    pub fn point(&self, c: [f64; 2]) -> [f64; 3] {
+        match *self {
+            Geometry::Arc { mid_radius_mm } => {
+                let r = mid_radius_mm + c[0];
+                [r * c[1].cos(), r * c[1].sin(), 0.0]
+            }
+            Geometry::Straight => [c[0], c[1], 0.0],
+        }
+    }
+
+    /// The reference distance between two coordinate points (exact, and free of the
+    /// cancellation that subtracting two far-from-origin points would suffer).
+    pub fn distance(&self, p: [f64; 2], q: [f64; 2]) -> f64 {
+        match *self {
+            Geometry::Arc { mid_radius_mm } => {
+                let (r1, r2) = (mid_radius_mm + p[0], mid_radius_mm + q[0]);
+                let s = (0.5 * (p[1] - q[1])).sin();
+                ((r1 - r2) * (r1 - r2) + 4.0 * r1 * r2 * s * s).sqrt()
+            }
+            Geometry::Straight => ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2)).sqrt(),
+        }
+    }
+}
+
+/// A mesh with its reference tensors: everything needed to evaluate the energy.
+#[derive(Debug, Clone)]
+pub struct Model {
+    pub mesh: Mesh,
+    pub geometry: Geometry,
+    pub refs: Vec<FaceRef>,
+    /// Total reference area S (mm^2).
+    pub total_area_mm2: f64,
+    /// Global DOF of each face's 21 local DOFs (`NONE` for unused boundary slots).
+    pub face_dofs: Vec<[usize; NDOF]>,
+    /// Per edge: (a, b, o_f, o_g) vertices, or None on the boundary.
+    pub hinge_vertices: Vec<Option<[usize; 4]>>,
+}
+
+impl Model {
+    /// Build the reference data. `kappa(u)` is the reference curvature at coordinate u.
+    pub fn new(
+        mesh: Mesh,
+        geometry: Geometry,
+        kappa: &dyn Fn(f64) -> f64,
+        poisson: f64,
+        thickness_mm: f64,
+    ) -> Model {
+        let mut refs: Vec<FaceRef> = mesh
+            .faces
+            .iter()
+            .map(|&[v0, v1, v2]| {
+                let (c0, c1, c2) = (mesh.coords[v0], mesh.coords[v1], mesh.coords[v2]);
+                let lengths = [
+                    geometry.distance(c0, c1),
+                    geometry.distance(c0, c2),
+                    geometry.distance(c1, c2),
+                ];
+                let du = [c1[0] - c0[0], c2[0] - c0[0]];
+                let uc = (c0[0] + c1[0] + c2[0]) / 3.0;
+                FaceRef::new(lengths, du, kappa(uc), poisson, thickness_mm)
+            })
+            .collect();
+        let total: f64 = refs.iter().map(|r| r.area()).sum();
+        for r in &mut refs {
+            r.weight = r.area() / total;
+        }
+        let nv = mesh.vertex_count();
+        let face_dofs = (0..mesh.faces.len())
+            .map(|f| {
+                let mut d = [NONE; NDOF];
+                for slot in 0..6 {
+                    let v = if slot < 3 {
+                        mesh.faces[f][slot]
+                    } else {
+                        mesh.face_opposite[f][slot - 3]
+                    };
+                    if v != NONE {
+                        for c in 0..3 {
+                            d[3 * slot + c] = 3 * v + c;
+                        }
+                    }
+                }
+                for i in 0..3 {
+                    d[18 + i] = 3 * nv + mesh.face_edges[f][i];
+                }
+                d
+            })
+            .collect();
+        let hinge_vertices = (0..mesh.edges.len())
+            .map(|e| {
+                let [f, g] = mesh.edge_faces[e];
+                if g == NONE {
+                    return None;
+                }
+                let [a, b] = mesh.edges[e];
+                let opp = |face: usize| {
+                    mesh.faces[face]
+                        .iter()
+                        .copied()
+                        .find(|&v| v != a && v != b)
+                        .expect("a face has a vertex off each of its edges")
+                };
+                Some([a, b, opp(f), opp(g)])
+            })
+            .collect();
+        Model {
+            mesh,
+            geometry,
+            refs,
+            total_area_mm2: total,
+            face_dofs,
+            hinge_vertices,
+        }
+    }
+
+    pub fn vertex_count(&self) -> usize {
+        self.mesh.vertex_count()
+    }
+
+    /// DOF count: 3 per vertex + 1 per edge.
+    pub fn dof_count(&self) -> usize {
+        3 * self.vertex_count() + self.mesh.edges.len()
+    }
+
+    /// The flat reference state (positions of the flat embedding, zero edge angles).
+    pub fn flat_state(&self) -> Vec<f64> {
+        let mut q = vec![0.0; self.dof_count()];
+        for (v, c) in self.mesh.coords.iter().enumerate() {
+            q[3 * v..3 * v + 3].copy_from_slice(&self.geometry.point(*c));
+        }
+        q
+    }
+
+    fn position(q: &[f64], v: usize) -> [f64; 3] {
+        [q[3 * v], q[3 * v + 1], q[3 * v + 2]]
+    }
+
+    /// Face f's local state.
+    pub fn local(&self, q: &[f64], f: usize) -> Local {
+        let m = &self.mesh;
+        let mut x = [[0.0; 3]; 6];
+        let mut interior = [false; 3];
+        for slot in 0..3 {
+            x[slot] = Self::position(q, m.faces[f][slot]);
+            let o = m.face_opposite[f][slot];
+            if o != NONE {
+                x[3 + slot] = Self::position(q, o);
+                interior[slot] = true;
+            }
+        }
+        let nv = self.vertex_count();
+        Local {
+            x,
+            theta: std::array::from_fn(|i| q[3 * nv + m.face_edges[f][i]]),
+            first: m.face_first[f],
+            interior,
+        }
+    }
+
+    fn hinge_points(q: &[f64], hv: [usize; 4]) -> [[f64; 3]; 4] {
+        hv.map(|v| Self::position(q, v))
+    }
+
+    /// Bend angle of every edge (0 on the boundary).
+    pub fn edge_angles(&self, q: &[f64]) -> Vec<f64> {
+        self.hinge_vertices
+            .par_iter()
+            .map(|hv| match hv {
+                Some(hv) => {
+                    let [a, b, of, og] = Self::hinge_points(q, *hv);
+                    hinge::angle(a, b, of, og)
+                }
+                None => 0.0,
+            })
+            .collect()
+    }
+
+    fn face_alphas(&self, angles: &[f64], f: usize) -> [f64; 3] {
+        std::array::from_fn(|i| angles[self.mesh.face_edges[f][i]])
+    }
+
+    /// Per-face (stretching, bending) shares of U.
+    pub fn face_energies(&self, q: &[f64]) -> Vec<(f64, f64)> {
+        let angles = self.edge_angles(q);
+        (0..self.mesh.faces.len())
+            .into_par_iter()
+            .map(|f| element::energy(&self.local(q, f), self.face_alphas(&angles, f), &self.refs[f]))
+            .collect()
+    }
+
+    /// (stretching, bending) parts of the dimensionless energy U.
+    pub fn energy(&self, q: &[f64]) -> (f64, f64) {
+        self.face_energies(q)
+            .iter()
+            .fold((0.0, 0.0), |(s, b), &(fs, fb)| (s + fs, b + fb))
+    }
+
+    /// Per-face densities (E_S, t^2/3 E_B), and a, b in the face's (e1, e2) basis.
+    pub fn face_densities(&self, q: &[f64]) -> Vec<(f64, f64, [f64; 3], [f64; 3])> {
+        let angles = self.edge_angles(q);
+        (0..self.mesh.faces.len())
+            .into_par_iter()
+            .map(|f| {
+                element::densities(&self.local(q, f), self.face_alphas(&angles, f), &self.refs[f])
+            })
+            .collect()
+    }
+
+    /// Every face's energy, local gradient and local Hessian of the requested kind.
+    pub fn evaluate(&self, q: &[f64], kind: HessianKind) -> Vec<FaceOut> {
+        let hinges: Vec<Option<Hinge>> = self
+            .hinge_vertices
+            .par_iter()
+            .map(|hv| {
+                hv.map(|hv| {
+                    let [a, b, of, og] = Self::hinge_points(q, hv);
+                    hinge::hinge(a, b, of, og)
+                })
+            })
+            .collect();
+        (0..self.mesh.faces.len())
+            .into_par_iter()
+            .map(|f| {
+                let h: [Option<&Hinge>; 3] =
+                    std::array::from_fn(|i| hinges[self.mesh.face_edges[f][i]].as_ref());
+                element::evaluate(&self.local(q, f), h, &self.refs[f], kind)
+            })
+            .collect()
+    }
+
+    /// The global gradient of U (serial scatter, deterministic).
+    pub fn gradient(&self, q: &[f64]) -> Vec<f64> {
+        let outs = self.evaluate(q, HessianKind::None);
+        let mut g = vec![0.0; self.dof_count()];
+        for (f, o) in outs.iter().enumerate() {
+            for (k, &d) in self.face_dofs[f].iter().enumerate() {
+                if d != NONE {
+                    g[d] += o.grad[k];
+                }
+            }
+        }
+        g
+    }
+}

@@ -1,0 +1,363 @@
+//! Newton's method on the discrete energy, with a sparse Cholesky factorisation from faer.
+//!
+//! Each iteration assembles per-face Hessians — Gauss-Newton `J^T Q J` (PSD by construction,
+//! since the energy is a PSD quadratic form Q in the strains) or per-face eigen-clamped true
+//! Hessians, away from the minimum, and the true Hessian near it, where it converges
+//! quadratically — factors the free block with a Cholesky whose symbolic analysis (ordering,
+//! elimination tree, supernodes) is computed once, and takes an Armijo backtracking step.
+//! A failed factorisation falls back to the PSD Hessian, then to growing diagonal shifts.
+//! Six coordinates of three vertices are held fixed to remove rigid motions.
+
+use super::element::{HessianKind, NDOF};
+use super::mesh::NONE;
+use super::model::Model;
+use crate::error::{Error, Result};
+use faer::linalg::solvers::Solve;
+use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
+use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
+use faer::{Mat, Side};
+
+/// How the Hessian is made PSD away from the minimum.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Convexify {
+    /// Gauss-Newton J^T Q J per face.
+    GaussNewton,
+    /// True per-face Hessian with negative eigenvalues clamped (21 x 21 eigendecomposition).
+    Clamp,
+}
+
+/// Newton settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NewtonSettings {
+    /// Stop when |g| / |g0| falls below this.
+    pub tolerance: f64,
+    pub max_iterations: usize,
+    pub convexify: Convexify,
+    /// Use the true Hessian once |g| / |g0| is below this.
+    pub exact_below: f64,
+}
+
+impl Default for NewtonSettings {
+    fn default() -> Self {
+        NewtonSettings {
+            tolerance: 1e-8,
+            max_iterations: 200,
+            convexify: Convexify::GaussNewton,
+            exact_below: 1e-2,
+        }
+    }
+}
+
+/// Why Newton stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StopReason {
+    /// Relative gradient norm below the tolerance.
+    Converged,
+    /// Iteration budget spent.
+    MaxIterations,
+    /// No step decreased the energy (the energy is at round-off level of its minimum).
+    LineSearch,
+}
+
+impl StopReason {
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            StopReason::Converged => "converged",
+            StopReason::MaxIterations => "max_iterations",
+            StopReason::LineSearch => "line_search",
+        }
+    }
+}
+
+/// One iteration's state, for progress reporting.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Progress {
+    pub iteration: usize,
+    pub energy: f64,
+    /// |g| / |g0|.
+    pub gradient_norm: f64,
+}
+
+/// What Newton returns.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NewtonResult {
+    pub state: Vec<f64>,
+    pub stop: StopReason,
+    pub iterations: usize,
+    /// |g| / |g0| at the end.
+    pub relative_gradient: f64,
+    /// |g| at the end (free DOFs, of U).
+    pub gradient_norm: f64,
+    /// U after each accepted iteration, starting with the initial state.
+    pub energy_history: Vec<f64>,
+}
+
+/// The sparsity pattern of the free-DOF Hessian (upper triangle, CSC) and, per face, the
+/// value slot of each local (k, l >= k) pair.
+struct Pattern {
+    n: usize,
+    col_ptr: Vec<usize>,
+    row_idx: Vec<usize>,
+    face_pos: Vec<[u32; NDOF * NDOF]>,
+    diag_pos: Vec<usize>,
+}
+
+impl Pattern {
+    fn new(model: &Model, free_of: &[usize], n: usize) -> Pattern {
+        let mut pairs: Vec<(usize, usize)> = (0..n).map(|i| (i, i)).collect();
+        for dofs in &model.face_dofs {
+            for &gk in dofs {
+                for &gl in dofs {
+                    if gk == NONE || gl == NONE {
+                        continue;
+                    }
+                    let (fk, fl) = (free_of[gk], free_of[gl]);
+                    if fk != NONE && fl != NONE && fk <= fl {
+                        pairs.push((fl, fk));
+                    }
+                }
+            }
+        }
+        pairs.sort_unstable();
+        pairs.dedup();
+        let mut col_ptr = vec![0usize; n + 1];
+        for &(c, _) in &pairs {
+            col_ptr[c + 1] += 1;
+        }
+        for c in 0..n {
+            col_ptr[c + 1] += col_ptr[c];
+        }
+        let row_idx: Vec<usize> = pairs.iter().map(|&(_, r)| r).collect();
+        let find = |r: usize, c: usize| -> usize {
+            let rows = &row_idx[col_ptr[c]..col_ptr[c + 1]];
+            col_ptr[c] + rows.binary_search(&r).expect("pattern holds every face pair")
+        };
+        let face_pos = model
+            .face_dofs
+            .iter()
+            .map(|dofs| {
+                let mut pos = [u32::MAX; NDOF * NDOF];
+                for k in 0..NDOF {
+                    for l in k..NDOF {
+                        let (gk, gl) = (dofs[k], dofs[l]);
+                        if gk == NONE || gl == NONE {
+                            continue;
+                        }
+                        let (fk, fl) = (free_of[gk], free_of[gl]);
+                        if fk != NONE && fl != NONE {
+                            pos[k * NDOF + l] = find(fk.min(fl), fk.max(fl)) as u32;
+                        }
+                    }
+                }
+                pos
+            })
+            .collect();
+        let diag_pos = (0..n).map(|i| find(i, i)).collect();
+        Pattern {
+            n,
+            col_ptr,
+            row_idx,
+            face_pos,
+            diag_pos,
+        }
+    }
+
+    fn symbolic(&self) -> SymbolicSparseColMat<usize> {
+        SymbolicSparseColMat::new_checked(
+            self.n,
+            self.n,
+            self.col_ptr.clone(),
+            None,
+            self.row_idx.clone(),
+        )
+    }
+}
+
+/// Minimise U over the free DOFs starting from `q0`; `fixed` lists the held DOFs.
+pub fn minimize(
+    model: &Model,
+    q0: Vec<f64>,
+    fixed: &[usize],
+    settings: &NewtonSettings,
+    progress: Option<&(dyn Fn(Progress) + Sync)>,
+) -> Result<NewtonResult> {
+    let ndof = model.dof_count();
+    let mut free_of = vec![0usize; ndof];
+    for &d in fixed {
+        free_of[d] = NONE;
+    }
+    let mut free = Vec::with_capacity(ndof);
+    for (d, slot) in free_of.iter_mut().enumerate() {
+        if *slot != NONE {
+            *slot = free.len();
+            free.push(d);
+        }
+    }
+    let n = free.len();
+    let pattern = Pattern::new(model, &free_of, n);
+    let symbolic = pattern.symbolic();
+    let sym_llt = SymbolicLlt::try_new(symbolic.as_ref(), Side::Upper)
+        .map_err(|e| Error::Solver(format!("symbolic Cholesky failed: {e:?}")))?;
+
+    let total = |q: &[f64]| {
+        let (s, b) = model.energy(q);
+        s + b
+    };
+    let mut q = q0;
+    let mut energy = total(&q);
+    if !energy.is_finite() {
+        return Err(Error::Solver("the initial state has a non-finite energy".into()));
+    }
+    let mut history = vec![energy];
+    let mut g0_norm = None;
+    let mut values = vec![0.0; pattern.row_idx.len()];
+    let mut stop = StopReason::MaxIterations;
+    let mut rel = f64::INFINITY;
+    let mut gnorm = f64::INFINITY;
+    let mut iterations = 0;
+    let mut exact_failed = false;
+
+    for it in 0..=settings.max_iterations {
+        let exact = rel < settings.exact_below && !exact_failed;
+        let kind = if exact {
+            HessianKind::Exact
+        } else {
+            match settings.convexify {
+                Convexify::GaussNewton => HessianKind::GaussNewton,
+                Convexify::Clamp => HessianKind::Projected,
+            }
+        };
+        let outs = model.evaluate(&q, kind);
+        let mut g = vec![0.0; n];
+        values.iter_mut().for_each(|v| *v = 0.0);
+        for (f, o) in outs.iter().enumerate() {
+            let dofs = &model.face_dofs[f];
+            let pos = &pattern.face_pos[f];
+            for k in 0..NDOF {
+                let gk = dofs[k];
+                if gk == NONE || free_of[gk] == NONE {
+                    continue;
+                }
+                g[free_of[gk]] += o.grad[k];
+                for l in k..NDOF {
+                    let p = pos[k * NDOF + l];
+                    if p != u32::MAX {
+                        values[p as usize] += o.hess[k][l];
+                    }
+                }
+            }
+        }
+        drop(outs);
+        gnorm = g.iter().map(|v| v * v).sum::<f64>().sqrt();
+        if !gnorm.is_finite() {
+            return Err(Error::Solver(format!("non-finite gradient at iteration {it}")));
+        }
+        let g0 = *g0_norm.get_or_insert(gnorm);
+        rel = if g0 > 0.0 { gnorm / g0 } else { 0.0 };
+        if let Some(p) = progress {
+            p(Progress {
+                iteration: it,
+                energy,
+                gradient_norm: rel,
+            });
+        }
+        if rel < settings.tolerance || gnorm == 0.0 {
+            stop = StopReason::Converged;
+            break;
+        }
+        if it == settings.max_iterations {
+            break;
+        }
+        iterations = it + 1;
+
+        // Factor; on failure shift the diagonal (a true Hessian that is indefinite first
+        // falls back to the PSD one on the next iteration).
+        let mean_diag =
+            pattern.diag_pos.iter().map(|&p| values[p].abs()).sum::<f64>() / n as f64;
+        let mut shift = 0.0;
+        let llt = loop {
+            let mut shifted;
+            let vals: &[f64] = if shift > 0.0 {
+                shifted = values.clone();
+                for &p in &pattern.diag_pos {
+                    shifted[p] += shift;
+                }
+                &shifted
+            } else {
+                shifted = Vec::new();
+                let _ = &shifted;
+                &values
+            };
+            let mat = SparseColMatRef::new(symbolic.as_ref(), vals);
+            match Llt::try_new_with_symbolic(sym_llt.clone(), mat, Side::Upper) {
+                Ok(l) => break l,
+                Err(_) => {
+                    shift = if shift == 0.0 { 1e-10 * mean_diag.max(1e-300) } else { shift * 10.0 };
+                    if shift > 1e10 * mean_diag.max(1e-300) {
+                        return Err(Error::Solver("Hessian factorisation failed".into()));
+                    }
+                }
+            }
+        };
+        if exact && shift > 0.0 {
+            // Not yet in the convex basin: go back to the PSD Hessian until rel shrinks more.
+            exact_failed = true;
+        }
+        let mut rhs = Mat::<f64>::from_fn(n, 1, |i, _| -g[i]);
+        llt.solve_in_place(rhs.as_mut());
+        let mut d: Vec<f64> = (0..n).map(|i| rhs[(i, 0)]).collect();
+        let mut slope: f64 = d.iter().zip(&g).map(|(a, b)| a * b).sum();
+        if !(slope < 0.0) || d.iter().any(|v| !v.is_finite()) {
+            d = g.iter().map(|v| -v).collect();
+            slope = -gnorm * gnorm;
+        }
+
+        // Armijo backtracking.
+        let mut t = 1.0;
+        let mut accepted = None;
+        let mut trial = q.clone();
+        for _ in 0..40 {
+            for (i, &gi) in free.iter().enumerate() {
+                trial[gi] = q[gi] + t * d[i];
+            }
+            let e = total(&trial);
+            if e.is_finite() && e <= energy + 1e-4 * t * slope {
+                accepted = Some(e);
+                break;
+            }
+            // Round-off floor: the decrease Newton predicts is below what the energy can
+            // resolve; accept a full step that does not raise it beyond round-off.
+            if t == 1.0
+                && e.is_finite()
+                && (-slope) < 1e-13 * energy.abs()
+                && e <= energy + 1e-14 * energy.abs()
+            {
+                accepted = Some(e);
+                break;
+            }
+            t *= 0.5;
+        }
+        match accepted {
+            Some(e) => {
+                q = trial;
+                energy = e;
+                history.push(e);
+                if exact_failed && t == 1.0 {
+                    exact_failed = false;
+                }
+            }
+            None => {
+                stop = StopReason::LineSearch;
+                break;
+            }
+        }
+    }
+    Ok(NewtonResult {
+        state: q,
+        stop,
+        iterations,
+        relative_gradient: rel,
+        gradient_norm: gnorm,
+        energy_history: history,
+    })
+}
