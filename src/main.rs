@@ -48,6 +48,32 @@ enum Command {
         #[arg(short, long, value_name = "DIR")]
         output: Option<PathBuf>,
     },
+    /// Run a scene: several ribbons and the outputs wanted (gcode, cut, predict, report).
+    Plan {
+        scene: PathBuf,
+        /// Output folder (also holds the prediction cache).
+        #[arg(short, long, value_name = "DIR")]
+        output: PathBuf,
+    },
+    /// Solve a grid of ribbons in parallel; one CSV row per point (resumable).
+    Sweep {
+        sweep: PathBuf,
+        /// Output folder for the CSV and the phase diagram.
+        #[arg(short, long, value_name = "DIR")]
+        output: PathBuf,
+        /// Run every N-th point starting at K (0-based), e.g. `--shard 0/4`.
+        #[arg(long, value_name = "K/N")]
+        shard: Option<String>,
+    },
+    /// Join sweep shard CSVs into one and redraw the phase diagram.
+    Merge {
+        /// Shard CSV files.
+        #[arg(required = true)]
+        inputs: Vec<PathBuf>,
+        /// Output CSV.
+        #[arg(short, long, value_name = "FILE")]
+        output: PathBuf,
+    },
 }
 
 fn show(outcome: Outcome) {
@@ -71,6 +97,13 @@ fn main() -> ExitCode {
         Command::Predict { spec, json, output } => {
             commands::predict::run_with(spec, output.as_deref(), *json, &ctx)
         }
+        Command::Plan { scene, output } => commands::plan::run(scene, output, &ctx),
+        Command::Sweep {
+            sweep,
+            output,
+            shard,
+        } => commands::sweep::run(sweep, output, shard.as_deref(), &ctx),
+        Command::Merge { inputs, output } => commands::sweep::merge(inputs, output),
     };
     match result {
         Ok(outcome) => {

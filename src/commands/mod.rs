@@ -2,8 +2,11 @@
 //! and returns the lines to show the user. `main.rs` only parses arguments and prints.
 
 pub mod cut;
+pub mod plan;
 pub mod predict;
 pub mod print;
+pub mod progress;
+pub mod sweep;
 
 use crate::profile::ProfileSet;
 use std::path::PathBuf;

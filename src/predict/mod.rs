@@ -2,3 +2,4 @@
 
 pub mod analytic;
 pub mod classify;
+pub mod run;

@@ -8,7 +8,7 @@ use super::classify::{classify, FaceSample};
 use crate::error::{Error, Result};
 use crate::profile::ProfileSet;
 use crate::scene::cache::{Hasher, CACHE_VERSION};
-use crate::shell::{self, Kappa, Problem, SolveOptions, Solution};
+use crate::shell::{self, Kappa, Problem, Solution, SolveOptions};
 use crate::spec::{Initial, Route, Span, Spec};
 use crate::theory::transitions::Regime;
 use rayon::prelude::*;
@@ -53,7 +53,9 @@ pub fn inputs(spec: &Spec, profiles: &ProfileSet) -> Result<(Inputs, Vec<String>
         Route::Target => {
             let t = r.thickness_mm.ok_or_else(|| Error::Missing {
                 key: "ribbon.thickness_mm".into(),
-                hint: "a prediction without a [print] or [cut] route needs the actuated thickness t".into(),
+                hint:
+                    "a prediction without a [print] or [cut] route needs the actuated thickness t"
+                        .into(),
             })?;
             (Kappa::Constant(r.kappa_per_mm), t, None)
         }
@@ -65,9 +67,17 @@ pub fn inputs(spec: &Spec, profiles: &ProfileSet) -> Result<(Inputs, Vec<String>
                 });
             }
             let (plan, _) = crate::print::plan::make(spec, profiles)?;
-            let p = spec.print.as_ref().map(|p| p.material.clone()).unwrap_or_default();
+            let p = spec
+                .print
+                .as_ref()
+                .map(|p| p.material.clone())
+                .unwrap_or_default();
             let mat = profiles.material(&p)?;
-            (Kappa::Constant(plan.kappa_per_mm()), plan.thickness_mm(), Some(mat.poisson))
+            (
+                Kappa::Constant(plan.kappa_per_mm()),
+                plan.thickness_mm(),
+                Some(mat.poisson),
+            )
         }
         Route::Cut => {
             let c = spec.cut.as_ref().ok_or_else(|| Error::Missing {
@@ -80,16 +90,16 @@ pub fn inputs(spec: &Spec, profiles: &ProfileSet) -> Result<(Inputs, Vec<String>
             (Kappa::Latex(lc), t, Some(mat.poisson))
         }
     };
-    let poisson = match (r.poisson, material_poisson) {
-        (Some(p), _) => p,
-        (None, Some(p)) => p,
-        (None, None) => {
-            return Err(Error::Missing {
+    let poisson =
+        match (r.poisson, material_poisson) {
+            (Some(p), _) => p,
+            (None, Some(p)) => p,
+            (None, None) => return Err(Error::Missing {
                 key: "ribbon.poisson".into(),
-                hint: "give the Poisson ratio nu (or a [print]/[cut] route whose material has one)".into(),
-            })
-        }
-    };
+                hint: "give the Poisson ratio nu (or a [print]/[cut] route whose material has one)"
+                    .into(),
+            }),
+        };
     let kappa_mid = kappa.at(r.mid_radius_mm, 0.0);
     if route != Route::Target {
         let rel = (kappa_mid - r.kappa_per_mm) / r.kappa_per_mm;
@@ -421,4 +431,40 @@ pub fn predict(
             bending_density: m.bending_density,
         },
     })
+}
+
+impl MeshRecord {
+    /// Back to the solver's mesh type (for the PLY/OBJ writers).
+    pub fn to_actuated(&self) -> shell::ActuatedMesh {
+        shell::ActuatedMesh {
+            positions: self.positions_mm.clone(),
+            faces: self.faces.clone(),
+            coords: self.coords.clone(),
+            stretching_density: self.stretching_density.clone(),
+            bending_density: self.bending_density.clone(),
+        }
+    }
+}
+
+fn mesh_comment(p: &Prediction) -> String {
+    format!(
+        "ribbonfab {}: {} {}, lambda {}, U = {:e}",
+        env!("CARGO_PKG_VERSION"),
+        p.record.name,
+        p.record.regime,
+        p.record
+            .overcurvature
+            .map_or("-".into(), |l| format!("{l:.5}")),
+        p.record.energy.total
+    )
+}
+
+/// The actuated mesh as ASCII PLY with per-face energy densities.
+pub fn ply(p: &Prediction) -> String {
+    shell::export::ply(&p.mesh.to_actuated(), &mesh_comment(p))
+}
+
+/// The actuated mesh as OBJ.
+pub fn obj(p: &Prediction) -> String {
+    shell::export::obj(&p.mesh.to_actuated(), &mesh_comment(p))
 }

@@ -130,7 +130,10 @@ impl Pattern {
         let row_idx: Vec<usize> = pairs.iter().map(|&(_, r)| r).collect();
         let find = |r: usize, c: usize| -> usize {
             let rows = &row_idx[col_ptr[c]..col_ptr[c + 1]];
-            col_ptr[c] + rows.binary_search(&r).expect("pattern holds every face pair")
+            col_ptr[c]
+                + rows
+                    .binary_search(&r)
+                    .expect("pattern holds every face pair")
         };
         let face_pos = model
             .face_dofs
@@ -206,7 +209,9 @@ pub fn minimize(
     let mut q = q0;
     let mut energy = total(&q);
     if !energy.is_finite() {
-        return Err(Error::Solver("the initial state has a non-finite energy".into()));
+        return Err(Error::Solver(
+            "the initial state has a non-finite energy".into(),
+        ));
     }
     let mut history = vec![energy];
     let mut g0_norm = None;
@@ -250,7 +255,9 @@ pub fn minimize(
         drop(outs);
         gnorm = g.iter().map(|v| v * v).sum::<f64>().sqrt();
         if !gnorm.is_finite() {
-            return Err(Error::Solver(format!("non-finite gradient at iteration {it}")));
+            return Err(Error::Solver(format!(
+                "non-finite gradient at iteration {it}"
+            )));
         }
         let g0 = *g0_norm.get_or_insert(gnorm);
         rel = if g0 > 0.0 { gnorm / g0 } else { 0.0 };
@@ -272,8 +279,12 @@ pub fn minimize(
 
         // Factor; on failure shift the diagonal (a true Hessian that is indefinite first
         // falls back to the PSD one on the next iteration).
-        let mean_diag =
-            pattern.diag_pos.iter().map(|&p| values[p].abs()).sum::<f64>() / n as f64;
+        let mean_diag = pattern
+            .diag_pos
+            .iter()
+            .map(|&p| values[p].abs())
+            .sum::<f64>()
+            / n as f64;
         let mut shift = 0.0;
         let llt = loop {
             let mut shifted;
@@ -292,7 +303,11 @@ pub fn minimize(
             match Llt::try_new_with_symbolic(sym_llt.clone(), mat, Side::Upper) {
                 Ok(l) => break l,
                 Err(_) => {
-                    shift = if shift == 0.0 { 1e-10 * mean_diag.max(1e-300) } else { shift * 10.0 };
+                    shift = if shift == 0.0 {
+                        1e-10 * mean_diag.max(1e-300)
+                    } else {
+                        shift * 10.0
+                    };
                     if shift > 1e10 * mean_diag.max(1e-300) {
                         return Err(Error::Solver("Hessian factorisation failed".into()));
                     }

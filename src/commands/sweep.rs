@@ -1,0 +1,175 @@
+//! `ribbonfab sweep SWEEP -o DIR [--shard K/N]` and `ribbonfab merge`.
+
+use super::{Context, Outcome};
+use crate::error::{Error, Result};
+use crate::predict::analytic::{analytic, CALIBRATION};
+use crate::predict::run::classify_solution;
+use crate::report::charts::{phase_chart, Point};
+use crate::shell::{self, Kappa, Problem, SolveOptions};
+use crate::spec::Initial;
+use crate::sweep::{fit, row, runner, Row, Shard, Sweep, SweepPoint};
+use std::path::{Path, PathBuf};
+
+/// Solve one sweep point: the flat start, plus lobed seeds where facets may nucleate.
+pub fn solve_point(p: &SweepPoint, base: &SolveOptions) -> Result<Row> {
+    let problem = Problem {
+        mid_radius_mm: p.mid_radius_mm,
+        width_mm: p.width_mm,
+        span: p.span,
+        thickness_mm: p.thickness_mm,
+        poisson: p.poisson,
+        kappa: Kappa::Constant(p.kappa_per_mm),
+    };
+    let an = analytic(
+        p.mid_radius_mm,
+        p.width_mm,
+        p.thickness_mm,
+        p.kappa_per_mm,
+        p.span,
+    );
+    let candidates = crate::predict::run::nucleation_candidates(&an, p.span);
+    let mut best: Option<shell::Solution> = None;
+    for c in candidates {
+        let mut o = base.clone();
+        o.initial = c;
+        let s = shell::solve(&problem, &o)?;
+        let better = best.as_ref().is_none_or(|b| {
+            (s.converged && !b.converged)
+                || (s.converged == b.converged && s.energy.total < b.energy.total)
+        });
+        if better {
+            best = Some(s);
+        }
+        if matches!(c, Initial::Flat)
+            && best.as_ref().is_some_and(|b| b.facets.is_none())
+            && an.regime == crate::theory::transitions::Regime::Toroidal
+        {
+            break;
+        }
+    }
+    let s = best.ok_or_else(|| Error::Solver("no solve".into()))?;
+    let cls = classify_solution(&s, p.span);
+    Ok(Row {
+        index: p.index,
+        kappa_w: p.kappa_w,
+        rtk2: p.rtk2,
+        mid_radius_mm: p.mid_radius_mm,
+        width_mm: p.width_mm,
+        thickness_mm: p.thickness_mm,
+        kappa_per_mm: p.kappa_per_mm,
+        poisson: p.poisson,
+        closed: p.span.is_closed(),
+        converged: s.converged,
+        stop: s.stop.as_str().into(),
+        iterations: s.iterations,
+        triangles: s.triangles,
+        wall_s: s.wall_s,
+        lambda: s.overcurvature,
+        energy_stretching: s.energy.stretching,
+        energy_bending: s.energy.bending,
+        energy_total: s.energy.total,
+        regime: cls.regime.to_string(),
+        facets: cls.facets,
+        analytic_regime: an.regime.to_string(),
+        analytic_lambda: an.lambda,
+        analytic_sides: an.sides,
+    })
+}
+
+/// The phase diagram of a set of rows.
+pub fn phase_svg(rows: &[Row]) -> String {
+    let pts: Vec<Point> = rows
+        .iter()
+        .map(|r| Point {
+            kappa_w: r.kappa_w,
+            rtk2: r.rtk2,
+            lambda: r.lambda,
+            regime: match r.regime.as_str() {
+                "toroidal" => Some(crate::theory::transitions::Regime::Toroidal),
+                "intermediate" => Some(crate::theory::transitions::Regime::Intermediate),
+                "faceted" => Some(crate::theory::transitions::Regime::Faceted),
+                _ => None,
+            },
+            label: String::new(),
+        })
+        .collect();
+    phase_chart(&CALIBRATION, &pts)
+}
+
+fn slope_lines(rows: &[Row]) -> Vec<String> {
+    let (lo, hi) = fit::slopes(rows, 1.0);
+    let f = |s: Option<fit::SlopeFit>, law: &str| match s {
+        Some(s) => format!(
+            "transition slope {law}: {:.2} from {} boundary points",
+            s.slope, s.points
+        ),
+        None => format!("transition slope {law}: not enough boundary points"),
+    };
+    vec![
+        f(lo, "for kappa w < 1 (paper: 3)"),
+        f(hi, "for kappa w >= 1 (paper: 1)"),
+    ]
+}
+
+/// Run a sweep (or one shard of it).
+pub fn run(path: &Path, out: &Path, shard: Option<&str>, ctx: &Context) -> Result<Outcome> {
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let sweep = Sweep::parse(&text, &path.display().to_string())?;
+    let shard: Option<Shard> = shard.map(str::parse).transpose()?;
+    let base = SolveOptions::from(&sweep.solver);
+    let total = sweep
+        .points
+        .iter()
+        .filter(|p| shard.is_none_or(|s| s.contains(p.index)))
+        .count();
+    let bar = crate::commands::progress::bar(total as u64, "sweep", ctx);
+    let solve = |p: &SweepPoint| {
+        let r = solve_point(p, &base);
+        if let Some(b) = &bar {
+            b.inc(1);
+        }
+        r
+    };
+    let sum = runner::run(&sweep, out, shard, &solve)?;
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    let rows =
+        row::read_rows(&std::fs::read_to_string(&sum.csv).map_err(|e| Error::io(&sum.csv, e))?);
+    let svg_path = sum.csv.with_extension("svg");
+    crate::io::write_atomic(&svg_path, phase_svg(&rows).as_bytes())?;
+    let mut summary = vec![format!(
+        "{}: {} point(s) solved, {} already done, {} failed; phase diagram {}",
+        sum.csv.display(),
+        sum.ran,
+        sum.skipped,
+        sum.failed.len(),
+        svg_path.display()
+    )];
+    summary.extend(slope_lines(&rows));
+    let warnings = sum
+        .failed
+        .iter()
+        .map(|(i, e)| format!("point {i}: {e}"))
+        .collect();
+    Ok(Outcome { warnings, summary })
+}
+
+/// Merge shard CSVs.
+pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<Outcome> {
+    let n = runner::merge(inputs, out)?;
+    let rows = row::read_rows(&std::fs::read_to_string(out).map_err(|e| Error::io(out, e))?);
+    let svg_path = out.with_extension("svg");
+    crate::io::write_atomic(&svg_path, phase_svg(&rows).as_bytes())?;
+    let mut summary = vec![format!(
+        "{}: {n} rows from {} file(s); phase diagram {}",
+        out.display(),
+        inputs.len(),
+        svg_path.display()
+    )];
+    summary.extend(slope_lines(&rows));
+    Ok(Outcome {
+        warnings: vec![],
+        summary,
+    })
+}
