@@ -6,6 +6,7 @@ mod common;
 mod cut;
 mod props;
 mod report;
+mod scene;
 mod spec;
 mod sweep;
 mod theory;
