@@ -144,7 +144,7 @@ fn sheet_layer(kind_key: &str, m: &Material, thickness_override: Option<f64>) ->
             })
         }
     };
-    if !(t.is_finite() && t > 0.0) || !(m.young_mpa.is_finite() && m.young_mpa > 0.0) {
+    if !(t.is_finite() && t > 0.0 && m.young_mpa.is_finite() && m.young_mpa > 0.0) {
         return Err(Error::Profile {
             kind: "material".into(),
             name: m.name.clone(),
