@@ -26,8 +26,10 @@ fn time(label: &str, spec: &Spec, reps: u32) {
 
 fn main() {
     let root = env!("CARGO_MANIFEST_DIR");
-    let (example, _) =
-        Spec::load(&format!("{root}/examples/latex-half-ring.toml").as_ref()).unwrap();
+    let (example, _) = Spec::load(std::path::Path::new(&format!(
+        "{root}/examples/latex-half-ring.toml"
+    )))
+    .unwrap();
     time("latex-half-ring", &example, 200);
     // r_min = 150 mm: the kerf limit (0.15 + 0.3) / 150 rad = 0.172 deg.
     let fine = Spec::parse(
