@@ -13,7 +13,8 @@ for path in sys.argv[1:]:
     msp = doc.modelspace()
     kinds = sorted({e.dxftype() for e in msp})
     layers = {layer.dxf.name: layer.dxf.color for layer in doc.layers}
-    problems = [str(e) for e in auditor.errors] + [str(f) for f in auditor.fixes]
+    problems = [f"audit error {e.code}: {e.message}" for e in auditor.errors] + [
+        f"audit fix {f.code}: {f.message}" for f in auditor.fixes]
     if doc.dxfversion != "AC1009":
         problems.append(f"version {doc.dxfversion}, expected AC1009 (R12)")
     if not set(kinds) <= {"LINE", "ARC", "CIRCLE"}:
