@@ -473,6 +473,13 @@ fn files_have_layers_colours_and_physical_size() {
                 + text.matches("  0\r\nARC\r\n").count()
                 + text.matches("  0\r\nCIRCLE\r\n").count();
             assert_eq!(by_layer.values().map(Vec::len).sum::<usize>(), written);
+            // No segment is cut twice, on any layer.
+            let all: Vec<&Ent> = by_layer.values().flatten().collect();
+            for (i, a) in all.iter().enumerate() {
+                for b in &all[i + 1..] {
+                    assert!(!same_entity(a, b), "{job}: {a:?} twice");
+                }
+            }
             // Everything inside the sheet.
             for ents in by_layer.values() {
                 for e in ents {

@@ -7,6 +7,7 @@ import sys
 import ezdxf
 
 failed = False
+bad = 0
 for path in sys.argv[1:]:
     doc = ezdxf.readfile(path)
     auditor = doc.audit()
@@ -31,4 +32,6 @@ for path in sys.argv[1:]:
     for p in problems:
         print(f"    {p}")
     failed = failed or bool(problems)
+    bad += bool(problems)
+print(f"check_dxf: {len(sys.argv) - 1 - bad} passed, {bad} failed")
 sys.exit(1 if failed else 0)

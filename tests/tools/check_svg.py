@@ -9,6 +9,7 @@ import sys
 
 dpi = float(sys.argv[1])
 failed = False
+bad = 0
 for path in sys.argv[2:]:
     text = open(path, encoding="utf-8").read()
     width_mm = float(re.search(r'width="([0-9.]+)mm"', text).group(1))
@@ -21,6 +22,7 @@ for path in sys.argv[2:]:
     if head[:8] != b"\x89PNG\r\n\x1a\n":
         print(f"FAIL {path}: not a PNG")
         failed = True
+        bad += 1
         continue
     w_px, h_px = struct.unpack(">II", head[16:24])
     want = (width_mm / 25.4 * dpi, height_mm / 25.4 * dpi)
@@ -28,4 +30,6 @@ for path in sys.argv[2:]:
     print(f"{'ok' if ok else 'FAIL'} {path}: {width_mm} x {height_mm} mm -> "
           f"{w_px} x {h_px} px at {dpi:g} dpi (want {want[0]:.1f} x {want[1]:.1f})")
     failed = failed or not ok
+    bad += not ok
+print(f"check_svg: {len(sys.argv) - 2 - bad} passed, {bad} failed")
 sys.exit(1 if failed else 0)
