@@ -392,7 +392,7 @@ pub fn plan(spec: &Spec, profiles: &ProfileSet) -> Result<Plan> {
         ));
     }
 
-    let plan = Plan {
+    let mut plan = Plan {
         ribbon,
         laser,
         active,
@@ -410,7 +410,6 @@ pub fn plan(spec: &Spec, profiles: &ProfileSet) -> Result<Plan> {
         mid_angle_rad,
         warnings,
     };
-    let mut plan = plan;
     let var = plan.kappa_variation();
     if var > KAPPA_VARIATION_WARN {
         let [ki, _, ko] = plan.kappa_across_per_mm();
