@@ -721,6 +721,15 @@ fn pre_stretch_gives_the_target_kappa_with_the_paper_strain_profile() {
         (integral - plan.displacement_mm()).abs() < 1e-10,
         "{integral}"
     );
+    // Stretched, a strip element dr becomes (1 + eps(r)) dr: the outer end moves by delta.
+    assert!((plan.stretched_radius_mm(r_min) - r_min).abs() < 1e-12);
+    assert!((plan.stretched_radius_mm(r_max) - (r_max + plan.displacement_mm())).abs() < 1e-12);
+    for r in [51.0, 60.0, 69.0] {
+        let dr = 1e-4;
+        let stretch =
+            (plan.stretched_radius_mm(r + dr) - plan.stretched_radius_mm(r - dr)) / (2.0 * dr);
+        assert!((stretch - (1.0 + eps(r))).abs() < 1e-8, "{stretch} at {r}");
+    }
     // kappa(r) ~ 1/r: a finite-difference slope of -kappa / r.
     for r in [52.0, 60.0, 68.0] {
         let dr = 1e-4;

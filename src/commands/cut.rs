@@ -50,6 +50,15 @@ pub fn run(spec_path: &Path, out: Option<&Path>, ctx: &Context) -> Result<Outcom
             plan.curvature.profile.strain(plan.r_max_mm)
         ),
         format!(
+            "stretched, the strips span r = {} .. {:.4} mm (hub held); the ribbon's edges at {} and {} mm are strip material cut at {:.4} and {:.4} mm",
+            cut::num(plan.r_min_mm),
+            plan.stretched_radius_mm(plan.r_max_mm),
+            cut::num(r.inner_radius_mm()),
+            cut::num(r.outer_radius_mm()),
+            flat_radius(&plan, r.inner_radius_mm()),
+            flat_radius(&plan, r.outer_radius_mm()),
+        ),
+        format!(
             "kappa = {ki:.5} / {km:.5} / {ko:.5} 1/mm at r = {} / {} / {} mm: {:.2}% variation across the ribbon",
             cut::num(r.inner_radius_mm()),
             cut::num(r.mid_radius_mm),
@@ -67,4 +76,18 @@ pub fn run(spec_path: &Path, out: Option<&Path>, ctx: &Context) -> Result<Outcom
         summary.push(format!("wrote {}", p.display()));
     }
     Ok(Outcome { warnings, summary })
+}
+
+/// Invert [`cut::Plan::stretched_radius_mm`] (monotone) by bisection on the band.
+fn flat_radius(plan: &cut::Plan, stretched_mm: f64) -> f64 {
+    let (mut lo, mut hi) = (plan.r_min_mm, plan.r_max_mm);
+    for _ in 0..80 {
+        let mid = 0.5 * (lo + hi);
+        if plan.stretched_radius_mm(mid) < stretched_mm {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
 }

@@ -96,6 +96,18 @@ impl Plan {
         (inner - outer) / mid
     }
 
+    /// Where the strip material cut at flat radius `r_mm` (in the band) sits once stretched,
+    /// with the hub inside r_min held: `r + int_{r_min}^{r} eps dr'`
+    /// `= r + delta ln(r / r_min) / ln(r_max / r_min)`; r_max goes to r_max + delta. The
+    /// plan neglects this O(eps) shift (as the paper does) and keeps the ribbon inside the
+    /// flat band, which the stretched one contains.
+    pub fn stretched_radius_mm(&self, r_mm: f64) -> f64 {
+        let r = r_mm.clamp(self.r_min_mm, self.r_max_mm);
+        let u = self.displacement_mm() * (r / self.r_min_mm).ln()
+            / (self.r_max_mm / self.r_min_mm).ln();
+        r_mm + u
+    }
+
     /// Strip width at r_min left standing between two slits.
     pub fn min_strip_width_mm(&self) -> f64 {
         self.r_min_mm * self.pitch_rad - self.laser.kerf_mm
