@@ -195,10 +195,13 @@ fn check_slits(plan: &Plan, svg_text: &str) -> Vec<f64> {
         let (lo, hi) = if ra < rb { (a, b) } else { (b, a) };
         assert!((radius(lo) - plan.r_min_mm).abs() < TOL_MM, "{lo:?}");
         assert!((radius(hi) - plan.r_max_mm).abs() < TOL_MM, "{hi:?}");
-        // Radial: both ends on the same ray from the centre.
+        // Radial: the inner end within 1e-6 mm of the ray from the centre through the outer.
         let cross = lo.0 * hi.1 - lo.1 * hi.0;
         let dot = lo.0 * hi.0 + lo.1 * hi.1;
-        assert!(cross.abs() / (radius(lo) * radius(hi)) < 1e-9 && dot > 0.0);
+        assert!(
+            cross.abs() / radius(hi) < TOL_MM && dot > 0.0,
+            "{lo:?} {hi:?}"
+        );
         // Short travel: each slit starts near where the last one ended.
         if let Some(p) = prev_end {
             let travel = ((a.0 - p.0).powi(2) + (a.1 - p.1).powi(2)).sqrt();
@@ -843,6 +846,11 @@ fn bad_cut_specs_are_refused_and_write_nothing() {
                 .replace("frame_radius_mm = 90.0\n", ""),
             "ribbon.mid_radius_mm",
         ),
+        (
+            example_with("r_max_mm = 70.0", "r_max_mm = 250.0")
+                .replace("frame_radius_mm = 90.0\n", ""),
+            "cut.r_max_mm",
+        ),
         // A strain the latex cannot take.
         (
             example_with(
@@ -1009,4 +1017,44 @@ fn golden_files_match_after_parsing() {
             }
         }
     }
+}
+
+#[test]
+fn a_grid_of_specs_plans_or_refuses_without_panicking() {
+    let mut planned = 0;
+    let mut refused = 0;
+    for r in [3.0, 20.0, 60.0, 180.0] {
+        for w_frac in [0.05, 0.3, 1.2] {
+            let w = r * w_frac;
+            for opening in ["opening_deg = 5", "opening_deg = 180", "closed = true"] {
+                for band in ["", "r_min_mm = 0.5\n", "r_max_mm = 300\n"] {
+                    for pitch in ["", "strip_pitch_deg = 0.05\n", "strip_pitch_deg = 45\n"] {
+                        let text = format!(
+                            "[ribbon]\nmid_radius_mm = {r}\nwidth_mm = {w}\n{opening}\nkappa_w = 1.0\n[cut]\n{band}{pitch}"
+                        );
+                        let plan = match plan_text(&text) {
+                            Ok(p) => p,
+                            Err(e) => {
+                                assert!(!e.to_string().is_empty());
+                                refused += 1;
+                                continue;
+                            }
+                        };
+                        planned += 1;
+                        let f = files(&plan);
+                        let angles = check_slits(&plan, &f["strips.svg"]);
+                        assert_eq!(angles.len(), plan.slit_count, "{text}");
+                        assert!(plan.min_strip_width_mm() >= plan.laser.min_feature_mm);
+                        assert!(plan.sheet_size_mm <= 400.0);
+                        assert!((plan.kappa_per_mm(r) * w - 1.0).abs() < 1e-9);
+                    }
+                }
+            }
+        }
+    }
+    // Both branches are exercised.
+    assert!(
+        planned > 20 && refused > 20,
+        "{planned} planned, {refused} refused"
+    );
 }

@@ -381,15 +381,12 @@ pub fn plan(spec: &Spec, profiles: &ProfileSet) -> Result<Plan> {
     let sheet_size_mm = 2.0 * (frame_radius_mm + SHEET_MARGIN_MM);
     let bed = laser.bed_x_mm.min(laser.bed_y_mm);
     if sheet_size_mm > bed {
-        let key = if cut.frame_radius_mm.is_some() {
-            "cut.frame_radius_mm"
-        } else {
-            "ribbon.mid_radius_mm"
-        };
-        let value = if cut.frame_radius_mm.is_some() {
-            frame_radius_mm
-        } else {
-            ribbon.mid_radius_mm
+        // Name the key that made the sheet large: the frame if given, else the band's
+        // outer radius if given, else the ribbon itself.
+        let (key, value) = match (cut.frame_radius_mm, cut.r_max_mm) {
+            (Some(f), _) => ("cut.frame_radius_mm", f),
+            (None, Some(r)) => ("cut.r_max_mm", r),
+            (None, None) => ("ribbon.mid_radius_mm", ribbon.mid_radius_mm),
         };
         return Err(Error::invalid(
             key,
