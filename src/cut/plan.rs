@@ -96,6 +96,18 @@ impl Plan {
         (inner - outer) / mid
     }
 
+    /// Where the strip material cut at flat radius `r_mm` (in the band) sits once stretched,
+    /// with the hub inside r_min held: `r + int_{r_min}^{r} eps dr'`
+    /// `= r + delta ln(r / r_min) / ln(r_max / r_min)`; r_max goes to r_max + delta. The
+    /// plan neglects this O(eps) shift (as the paper does) and keeps the ribbon inside the
+    /// flat band, which the stretched one contains.
+    pub fn stretched_radius_mm(&self, r_mm: f64) -> f64 {
+        let r = r_mm.clamp(self.r_min_mm, self.r_max_mm);
+        let u = self.displacement_mm() * (r / self.r_min_mm).ln()
+            / (self.r_max_mm / self.r_min_mm).ln();
+        r_mm + u
+    }
+
     /// Strip width at r_min left standing between two slits.
     pub fn min_strip_width_mm(&self) -> f64 {
         self.r_min_mm * self.pitch_rad - self.laser.kerf_mm
@@ -144,7 +156,7 @@ fn sheet_layer(kind_key: &str, m: &Material, thickness_override: Option<f64>) ->
             })
         }
     };
-    if !(t.is_finite() && t > 0.0) || !(m.young_mpa.is_finite() && m.young_mpa > 0.0) {
+    if !(t.is_finite() && t > 0.0 && m.young_mpa.is_finite() && m.young_mpa > 0.0) {
         return Err(Error::Profile {
             kind: "material".into(),
             name: m.name.clone(),
@@ -369,15 +381,12 @@ pub fn plan(spec: &Spec, profiles: &ProfileSet) -> Result<Plan> {
     let sheet_size_mm = 2.0 * (frame_radius_mm + SHEET_MARGIN_MM);
     let bed = laser.bed_x_mm.min(laser.bed_y_mm);
     if sheet_size_mm > bed {
-        let key = if cut.frame_radius_mm.is_some() {
-            "cut.frame_radius_mm"
-        } else {
-            "ribbon.mid_radius_mm"
-        };
-        let value = if cut.frame_radius_mm.is_some() {
-            frame_radius_mm
-        } else {
-            ribbon.mid_radius_mm
+        // Name the key that made the sheet large: the frame if given, else the band's
+        // outer radius if given, else the ribbon itself.
+        let (key, value) = match (cut.frame_radius_mm, cut.r_max_mm) {
+            (Some(f), _) => ("cut.frame_radius_mm", f),
+            (None, Some(r)) => ("cut.r_max_mm", r),
+            (None, None) => ("ribbon.mid_radius_mm", ribbon.mid_radius_mm),
         };
         return Err(Error::invalid(
             key,
@@ -392,7 +401,7 @@ pub fn plan(spec: &Spec, profiles: &ProfileSet) -> Result<Plan> {
         ));
     }
 
-    let plan = Plan {
+    let mut plan = Plan {
         ribbon,
         laser,
         active,
@@ -410,7 +419,6 @@ pub fn plan(spec: &Spec, profiles: &ProfileSet) -> Result<Plan> {
         mid_angle_rad,
         warnings,
     };
-    let mut plan = plan;
     let var = plan.kappa_variation();
     if var > KAPPA_VARIATION_WARN {
         let [ki, _, ko] = plan.kappa_across_per_mm();
