@@ -20,7 +20,7 @@ fn ring(profile: impl Fn(f64) -> f64, n: usize) -> Vec<FaceSample> {
 #[test]
 fn smooth_ring_is_toroidal() {
     let f = ring(|t| 1.0 + 0.1 * (3.0 * t).cos(), 2000);
-    let c = classify(&f, 0.0, TAU, true, 120, 10.0, 1.0);
+    let c = classify(&f, 0.0, TAU, true, 120, 10.0, 1.0, 0.1);
     assert_eq!(c.regime, Regime::Toroidal);
     assert_eq!(c.facets, None);
 }
@@ -40,7 +40,7 @@ fn five_corners_make_five_facets() {
         },
         3000,
     );
-    let c = classify(&f, 0.0, TAU, true, 180, 0.1, 1.0);
+    let c = classify(&f, 0.0, TAU, true, 180, 0.1, 1.0, 0.1);
     assert_eq!(c.regime, Regime::Faceted);
     assert_eq!(c.facets, Some(5));
     // Corners where we put them.
@@ -49,8 +49,15 @@ fn five_corners_make_five_facets() {
         assert!((t - want).abs() < TAU / 180.0 * 1.5, "{t} vs {want}");
     }
     // Same corners but stretching-dominated energy: intermediate.
-    let c = classify(&f, 0.0, TAU, true, 180, 5.0, 1.0);
+    let c = classify(&f, 0.0, TAU, true, 180, 5.0, 1.0, 0.1);
     assert_eq!(c.regime, Regime::Intermediate);
+    assert_eq!(c.facets, None);
+    assert_eq!(c.corners_rad.len(), 5);
+    // Corners closer than the separation merge into one.
+    let c = classify(&f, 0.0, TAU, true, 180, 0.1, 1.0, 1.3);
+    // Equal peaks 2 pi/5 = 1.257 rad apart with a 1.3 rad separation: the first is kept, its
+    // neighbours on both sides are suppressed, the next one survives: 2 of 5.
+    assert_eq!(c.facets, Some(2));
 }
 
 #[test]
@@ -68,6 +75,6 @@ fn arc_sections_are_corners_plus_one() {
             }
         })
         .collect();
-    let c = classify(&f, -span / 2.0, span, false, 150, 0.0, 1.0);
+    let c = classify(&f, -span / 2.0, span, false, 150, 0.0, 1.0, 0.1);
     assert_eq!(c.facets, Some(3));
 }

@@ -48,7 +48,7 @@ pub fn solve_point(p: &SweepPoint, base: &SolveOptions) -> Result<Row> {
         }
     }
     let s = best.ok_or_else(|| Error::Solver("no solve".into()))?;
-    let cls = classify_solution(&s, p.span);
+    let cls = classify_solution(&s, p.span, p.mid_radius_mm, p.width_mm);
     Ok(Row {
         index: p.index,
         kappa_w: p.kappa_w,

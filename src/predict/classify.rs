@@ -6,10 +6,14 @@
 //! per-face bending density along theta, find peaks that stand well above the profile's
 //! median, and call the shape
 //! - toroidal: no corner;
-//! - faceted: corners, and bending dominates the energy (stretching is confined to the
-//!   corners);
-//! - intermediate: corners on a shape whose energy is still mostly stretching (an overcurved
-//!   torus with localised defects).
+//! - faceted: corners, and the stretching energy is small beside the bending energy
+//!   (`U_S <= FACETED_STRETCH_RATIO U_B`): the paper's polygons have "stretching energy
+//!   density vanishing almost everywhere", only at the corners;
+//! - intermediate: localised defects on a shape that still stretches (an overcurved torus
+//!   with defects, or edge wrinkles); it has no tubular sections, so `facets` is None.
+//!
+//! Corners closer than `min_separation_rad` are one corner (non-maximum suppression, the
+//! highest kept): the caller passes a fraction of the facet angle theta_c (eq. theta).
 
 use crate::theory::transitions::Regime;
 
@@ -39,11 +43,18 @@ pub struct Classification {
 /// A peak must exceed the median bin by this factor to be a corner.
 pub const PEAK_RATIO: f64 = 3.0;
 
+/// Faceted shapes have U_S below this fraction of U_B. Measured: the R/w = 5 ring with
+/// t/w = 0.005, kappa w = pi (a clean hexagon) has U_S/U_B = 0.11; a half-ring R/w = 10,
+/// t/w = 0.004, kappa w = 0.5 with 14 small edge defects and lambda = 1.005 has 0.64.
+pub const FACETED_STRETCH_RATIO: f64 = 0.3;
+
 /// Classify a solved ribbon.
 ///
 /// `span_rad` is theta0 (arc) or 2 pi (ring); `theta_min_rad` is where the span starts;
 /// `bins` the number of theta bins (use about the mesh's theta resolution);
-/// `stretching`/`bending` are the total energy parts.
+/// `stretching`/`bending` are the total energy parts; corners closer than
+/// `min_separation_rad` merge.
+#[allow(clippy::too_many_arguments)]
 pub fn classify(
     faces: &[FaceSample],
     theta_min_rad: f64,
@@ -52,6 +63,7 @@ pub fn classify(
     bins: usize,
     stretching: f64,
     bending: f64,
+    min_separation_rad: f64,
 ) -> Classification {
     let bins = bins.max(8);
     let mut wsum = vec![0.0; bins];
@@ -97,9 +109,26 @@ pub fn classify(
             }
         });
         if v > peak_floor && is_max {
-            corners.push(theta_min_rad + (i as f64 + 0.5) / bins as f64 * span_rad);
+            corners.push((v, theta_min_rad + (i as f64 + 0.5) / bins as f64 * span_rad));
         }
     }
+    // Non-maximum suppression: keep the highest of corners closer than the separation.
+    corners.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.total_cmp(&b.1)));
+    let mut kept: Vec<f64> = Vec::new();
+    for (_, t) in corners {
+        let near = kept.iter().any(|k| {
+            let mut d = (t - k).abs();
+            if closed {
+                d = d.min(std::f64::consts::TAU - d);
+            }
+            d < min_separation_rad
+        });
+        if !near {
+            kept.push(t);
+        }
+    }
+    kept.sort_by(|a, b| a.total_cmp(b));
+    let corners = kept;
     if corners.is_empty() {
         return Classification {
             regime: Regime::Toroidal,
@@ -113,14 +142,14 @@ pub fn classify(
     } else {
         corners.len() + 1
     };
-    let regime = if bending >= stretching {
-        Regime::Faceted
-    } else {
-        Regime::Intermediate
-    };
+    let faceted = stretching <= FACETED_STRETCH_RATIO * bending;
     Classification {
-        regime,
-        facets: Some(sections),
+        regime: if faceted {
+            Regime::Faceted
+        } else {
+            Regime::Intermediate
+        },
+        facets: faceted.then_some(sections),
         corners_rad: corners,
         profile,
     }

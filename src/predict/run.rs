@@ -274,8 +274,14 @@ fn initial_name(i: &Initial) -> String {
     }
 }
 
-/// Classify a solution's shape.
-pub fn classify_solution(sol: &Solution, span: Span) -> super::classify::Classification {
+/// Classify a solution's shape; corners closer than a quarter of the facet angle theta_c
+/// (eq. theta) are one corner.
+pub fn classify_solution(
+    sol: &Solution,
+    span: Span,
+    mid_radius_mm: f64,
+    width_mm: f64,
+) -> super::classify::Classification {
     let m = &sol.mesh;
     let faces: Vec<FaceSample> = m
         .faces
@@ -314,6 +320,7 @@ pub fn classify_solution(sol: &Solution, span: Span) -> super::classify::Classif
         th_bins,
         sol.energy.stretching,
         sol.energy.bending,
+        0.25 * crate::theory::facet_angle_rad(mid_radius_mm, width_mm),
     )
 }
 
@@ -378,7 +385,12 @@ pub fn predict(
         Some(b) => b,
         None => return Err(first_err.unwrap_or_else(|| Error::Solver("no initial state".into()))),
     };
-    let cls = classify_solution(&sol, i.problem.span);
+    let cls = classify_solution(
+        &sol,
+        i.problem.span,
+        i.problem.mid_radius_mm,
+        i.problem.width_mm,
+    );
     let p = &i.problem;
     let w2 = 0.5 * p.width_mm;
     let used = [
