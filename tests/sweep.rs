@@ -59,8 +59,22 @@ fn tmp(tag: &str) -> std::path::PathBuf {
 #[test]
 fn grid_sets_thickness_from_rtk2() {
     let s = Sweep::parse(SWEEP, "mini").unwrap();
-    assert_eq!(s.points.len(), 55);
+    // 5 x 11 grid; points with t/w outside [1e-4, 0.2] are not thin shells and are skipped.
+    let mut expected = 0;
+    for kw in [0.2f64, 0.4, 0.8, 2.0, 4.0] {
+        for i in 0..11 {
+            let x = 1e-4 * 1e5f64.powf(i as f64 / 10.0);
+            let kappa = kw / 10.0;
+            let t = x / (60.0 * kappa * kappa);
+            if (1e-4..=0.2).contains(&(t / 10.0)) {
+                expected += 1;
+            }
+        }
+    }
+    assert_eq!(s.points.len(), expected);
+    assert!(expected > 20 && expected < 55);
     for p in &s.points {
+        assert!(p.thickness_mm <= 0.2 * p.width_mm && p.thickness_mm >= 1e-4 * p.width_mm);
         let x = p.mid_radius_mm * p.thickness_mm * p.kappa_per_mm.powi(2);
         assert!((x / p.rtk2 - 1.0).abs() < 1e-12);
         assert!((p.kappa_per_mm * p.width_mm / p.kappa_w - 1.0).abs() < 1e-12);
@@ -83,12 +97,13 @@ fn shards_merged_equal_the_unsharded_run_and_reruns_skip() {
         calls.fetch_add(1, Ordering::SeqCst);
         fake(p)
     };
+    let n = s.points.len();
     let sum = runner::run(&s, &whole, None, &counting).unwrap();
-    assert_eq!((sum.ran, sum.skipped), (55, 0));
+    assert_eq!((sum.ran, sum.skipped), (n, 0));
     // A re-run does nothing.
     let sum = runner::run(&s, &whole, None, &counting).unwrap();
-    assert_eq!((sum.ran, sum.skipped), (0, 55));
-    assert_eq!(calls.load(Ordering::SeqCst), 55);
+    assert_eq!((sum.ran, sum.skipped), (0, n));
+    assert_eq!(calls.load(Ordering::SeqCst), n);
     // Resume after a crash: drop half the rows and cut the last one in half.
     let text = std::fs::read_to_string(&sum.csv).unwrap();
     let lines: Vec<&str> = text.lines().collect();
@@ -97,7 +112,7 @@ fn shards_merged_equal_the_unsharded_run_and_reruns_skip() {
     partial.push_str(&lines[30][..lines[30].len() / 2]);
     std::fs::write(&sum.csv, partial).unwrap();
     let sum = runner::run(&s, &whole, None, &counting).unwrap();
-    assert_eq!((sum.ran, sum.skipped), (26, 29));
+    assert_eq!((sum.ran, sum.skipped), (n - 29, 29));
     let whole_text = std::fs::read_to_string(&sum.csv).unwrap();
     assert_eq!(whole_text, text, "resumed run gives the same file");
 
@@ -106,11 +121,11 @@ fn shards_merged_equal_the_unsharded_run_and_reruns_skip() {
     for k in 0..3 {
         let sh: Shard = format!("{k}/3").parse().unwrap();
         let r = runner::run(&s, &sharded, Some(sh), &fake).unwrap();
-        assert_eq!(r.ran, (0..55).filter(|i| i % 3 == k).count());
+        assert_eq!(r.ran, s.points.iter().filter(|p| p.index % 3 == k).count());
         parts.push(r.csv);
     }
     let merged = sharded.join("merged.csv");
-    assert_eq!(runner::merge(&parts, &merged).unwrap(), 55);
+    assert_eq!(runner::merge(&parts, &merged).unwrap(), n);
     assert_eq!(std::fs::read_to_string(&merged).unwrap(), text);
 }
 

@@ -110,6 +110,12 @@ impl Axis {
     }
 }
 
+/// Grid points thicker than this fraction of the width are not thin shells: skipped.
+pub const MAX_THICKNESS_RATIO: f64 = 0.2;
+/// Grid points thinner than this fraction of the width are skipped (t/w of the paper's
+/// thinnest samples is ~1e-3).
+pub const MIN_THICKNESS_RATIO: f64 = 1e-4;
+
 /// One grid point.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SweepPoint {
@@ -208,12 +214,19 @@ impl Sweep {
         let kws = raw.grid.kappa_w.values("grid.kappa_w")?;
         let xs = raw.grid.rtk2.values("grid.rtk2")?;
         let mut points = Vec::new();
+        let mut skipped = 0;
         for &kw in &kws {
             for &x in &xs {
                 let kappa = kw / b.width_mm;
                 let t = x / (b.mid_radius_mm * kappa * kappa);
+                // Outside thin-shell theory (t/w > 0.2) or below what a mesh resolves: the
+                // index still advances so that shards and merges stay aligned.
+                if !(MIN_THICKNESS_RATIO..=MAX_THICKNESS_RATIO).contains(&(t / b.width_mm)) {
+                    skipped += 1;
+                    continue;
+                }
                 points.push(SweepPoint {
-                    index: points.len(),
+                    index: points.len() + skipped,
                     kappa_w: kw,
                     rtk2: x,
                     mid_radius_mm: b.mid_radius_mm,
