@@ -71,3 +71,55 @@ pub fn slopes(rows: &[Row], split: f64) -> (Option<SlopeFit>, Option<SlopeFit>) 
     let hi: Vec<BoundaryPoint> = b.iter().copied().filter(|p| p.kappa_w >= split).collect();
     (slope(&lo), slope(&hi))
 }
+
+/// Prefactors of the transition laws fitted to boundary points (geometric means):
+/// `c1 = (Y^3 / X_b)^(1/3)` over kappa w < `split` (eq. trans1), `c2 = Y / X_b` over
+/// kappa w >= `split` (eq. trans2).
+pub fn prefactors(points: &[BoundaryPoint], split: f64) -> (Option<f64>, Option<f64>) {
+    let gmean = |v: Vec<f64>| {
+        if v.is_empty() {
+            None
+        } else {
+            Some((v.iter().map(|x| x.ln()).sum::<f64>() / v.len() as f64).exp())
+        }
+    };
+    let c1 = gmean(
+        points
+            .iter()
+            .filter(|p| p.kappa_w < split)
+            .map(|p| (p.kappa_w.powi(3) / p.rtk2).cbrt())
+            .collect(),
+    );
+    let c2 = gmean(
+        points
+            .iter()
+            .filter(|p| p.kappa_w >= split)
+            .map(|p| p.kappa_w / p.rtk2)
+            .collect(),
+    );
+    (c1, c2)
+}
+
+/// The intermediate band's half-width factor: for each kappa w, the geometric half-width
+/// `sqrt(X_t / X_f)` between the largest faceted X and the smallest toroidal X above it;
+/// geometric mean over kappa w.
+pub fn band(rows: &[Row]) -> Option<f64> {
+    let mut kws: Vec<f64> = rows.iter().map(|r| r.kappa_w).collect();
+    kws.sort_by(|a, b| a.total_cmp(b));
+    kws.dedup();
+    let mut logs = Vec::new();
+    for kw in kws {
+        let mut line: Vec<&Row> = rows.iter().filter(|r| r.kappa_w == kw).collect();
+        line.sort_by(|a, b| a.rtk2.total_cmp(&b.rtk2));
+        if let Some(i) = line.iter().rposition(|r| r.regime == "faceted") {
+            if let Some(t) = line[i + 1..].iter().find(|r| r.regime == "toroidal") {
+                logs.push(0.5 * (t.rtk2 / line[i].rtk2).ln());
+            }
+        }
+    }
+    if logs.is_empty() {
+        None
+    } else {
+        Some((logs.iter().sum::<f64>() / logs.len() as f64).exp())
+    }
+}
