@@ -154,5 +154,9 @@ fn slope_fit_recovers_the_two_laws() {
     let (lo, hi) = (lo.unwrap(), hi.unwrap());
     assert!((lo.slope - 3.0).abs() < 0.15, "{lo:?}");
     assert!((hi.slope - 1.0).abs() < 0.15, "{hi:?}");
+    // The stand-in's boundary is X_b = kw^3 (c1 = 1) below 1 and kw (c2 = 1) above.
+    let (c1, c2) = fit::prefactors(&fit::boundary(&rows), 1.0);
+    assert!((c1.unwrap() - 1.0).abs() < 0.1, "{c1:?}");
+    assert!((c2.unwrap() - 1.0).abs() < 0.1, "{c2:?}");
     let _ = read_rows("");
 }
