@@ -154,9 +154,11 @@ fn slope_fit_recovers_the_two_laws() {
     let (lo, hi) = (lo.unwrap(), hi.unwrap());
     assert!((lo.slope - 3.0).abs() < 0.15, "{lo:?}");
     assert!((hi.slope - 1.0).abs() < 0.15, "{hi:?}");
-    // The stand-in's boundary is X_b = kw^3 (c1 = 1) below 1 and kw (c2 = 1) above.
+    // The stand-in's boundary is X_b = kw^3 (c1 = 1) below 1 and kw (c2 = 1) above. The
+    // grid resolves X_b to within one step (a factor 10^0.1 = 1.26): c2 within 26%, c1
+    // (a cube root) within 8%.
     let (c1, c2) = fit::prefactors(&fit::boundary(&rows), 1.0);
-    assert!((c1.unwrap() - 1.0).abs() < 0.1, "{c1:?}");
-    assert!((c2.unwrap() - 1.0).abs() < 0.1, "{c2:?}");
+    assert!((c1.unwrap() - 1.0).abs() < 0.08, "{c1:?}");
+    assert!((c2.unwrap().ln()).abs() < 0.1f64.mul_add(std::f64::consts::LN_10, 0.0), "{c2:?}");
     let _ = read_rows("");
 }
