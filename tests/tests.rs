@@ -2,5 +2,6 @@
 //! its own module.
 
 mod common;
+mod print;
 mod spec;
 mod theory;

@@ -237,35 +237,3 @@ pub fn passive_layer(sector: &Sector, spacing_mm: f64, height_mm: f64, z_mm: f64
         strokes,
     }
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn gilbert_visits_each_cell_once_by_unit_steps() {
-        for (c, r) in [
-            (2, 2),
-            (8, 4),
-            (420, 22),
-            (22, 420),
-            (30, 12),
-            (7, 6),
-            (6, 7),
-            (100, 2),
-        ] {
-            let p = gilbert(c, r);
-            assert_eq!(p.len(), c * r);
-            let mut seen = vec![false; c * r];
-            for &(i, j) in &p {
-                let k = (j as usize) * c + i as usize;
-                assert!(!seen[k], "{c}x{r}: ({i},{j}) twice");
-                seen[k] = true;
-            }
-            for w in p.windows(2) {
-                let d = (w[0].0 - w[1].0).abs() + (w[0].1 - w[1].1).abs();
-                assert_eq!(d, 1, "{c}x{r}: step {:?} -> {:?}", w[0], w[1]);
-            }
-        }
-    }
-}

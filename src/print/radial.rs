@@ -155,17 +155,3 @@ pub fn active_layer(
         strokes,
     }
 }
-
-#[cfg(test)]
-mod tests {
-    use super::spread_order;
-
-    #[test]
-    fn spread_order_is_a_permutation() {
-        for n in [1, 2, 3, 7, 8, 100] {
-            let mut o = spread_order(n);
-            o.sort();
-            assert_eq!(o, (0..n).collect::<Vec<_>>());
-        }
-    }
-}
