@@ -375,6 +375,8 @@ fn wide_ribbon_r_over_w_2_prints_as_specified() {
         "R/w=2: coverage {:.4}, volume {:?}, retractions {}",
         m.coverage, m.volume_ratios, m.retractions
     );
+    // The shorter outer lines join their neighbours by travels over the part: no retraction.
+    assert!(m.retractions <= 3, "{} retractions", m.retractions);
 }
 
 #[test]

@@ -11,6 +11,7 @@ use super::flow;
 use super::parse;
 use super::path::{dist, PlacedPart};
 use super::plan::PrintPlan;
+use super::sector::Sector;
 use crate::error::{Error, Result};
 use crate::profile::Printer;
 
@@ -104,10 +105,25 @@ impl Writer<'_> {
         self.items.push(Item::Motion { text: s, m });
     }
 
-    /// Travel to `xy` at height `z`, retracting and lifting when the travel is long.
-    fn travel(&mut self, xy: [f64; 2], z: f64) {
+    /// Travel to `xy` at height `z`, retracting and lifting when the travel is long and
+    /// (if the printer allows) leaves the part's `footprint` (bed frame via `offset`).
+    fn travel(&mut self, xy: [f64; 2], z: f64, footprint: Option<(&Sector, [f64; 2])>) {
         let p = self.printer;
-        let far = dist([self.pos[0], self.pos[1]], xy) > p.retract_before_travel_mm;
+        let from = [self.pos[0], self.pos[1]];
+        let len = dist(from, xy);
+        let over_part = p.only_retract_when_crossing_edges.unwrap_or(false)
+            && footprint.is_some_and(|(s, off)| {
+                let k = (len / 0.1).ceil().max(1.0) as usize;
+                (0..=k).all(|i| {
+                    let t = i as f64 / k as f64;
+                    let q = [
+                        from[0] + t * (xy[0] - from[0]) - off[0],
+                        from[1] + t * (xy[1] - from[1]) - off[1],
+                    ];
+                    s.outside_distance_mm(q) <= 1e-6
+                })
+            });
+        let far = len > p.retract_before_travel_mm && !over_part;
         if far {
             self.retractions += 1;
             let a = self.travel_accel;
@@ -385,7 +401,7 @@ pub fn emit(parts: &[PlacedPart], plan: &PrintPlan) -> Result<Output> {
             let mut width_shown = String::new();
             for s in &layer.strokes {
                 let at = |k: usize| [s.points[k][0] + off[0], s.points[k][1] + off[1]];
-                w.travel(at(0), z);
+                w.travel(at(0), z, q.footprint.as_ref().map(|s| (s, off)));
                 if !typed {
                     w.text(format!(";TYPE:{}", role.gcode_type()));
                     typed = true;

@@ -51,6 +51,7 @@ pub fn part(spec: &Spec, plan: &PrintPlan) -> PlacedPart {
         },
         offset_mm: plan.centre_mm,
         layers: layers(&Sector::of(&spec.ribbon), plan),
+        footprint: Some(Sector::of(&spec.ribbon)),
     }
 }
 

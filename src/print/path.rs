@@ -72,6 +72,10 @@ pub struct PlacedPart {
     pub name: String,
     pub offset_mm: [f64; 2],
     pub layers: Vec<Layer>,
+    /// The region the part covers (part frame): a travel that stays over it leaves any ooze
+    /// on the part, so it needs no retraction (PrusaSlicer's "only retract when crossing
+    /// perimeters"), when the printer profile allows that.
+    pub footprint: Option<super::sector::Sector>,
 }
 
 pub(crate) fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {

@@ -39,6 +39,8 @@ pub struct Printer {
     pub extrusion_width_mm: Option<f64>,
     /// The firmware refuses to extrude below this nozzle temperature.
     pub min_extrude_temp_c: Option<f64>,
+    /// Skip the retraction on a long travel that stays over the part (default false).
+    pub only_retract_when_crossing_edges: Option<bool>,
     pub limits: MachineLimits,
     pub start_gcode: String,
     pub end_gcode: String,
