@@ -337,6 +337,10 @@ pub fn emit(parts: &[PlacedPart], plan: &PrintPlan) -> Result<Output> {
         ("bed_temp_c", num(plan.bed_temp_c, 0)),
         ("nozzle_temp_c", num(plan.nozzle_temp_c, 0)),
         ("lift_z_mm", num(lift_z, 3)),
+        (
+            "first_layer_z_mm",
+            num(parts[0].layers.first().map_or(0.2, |l| l.z_mm), 3),
+        ),
         ("park_x_mm", num(p.park_x_mm, 3)),
         ("park_y_mm", num(p.park_y_mm, 3)),
     ];
@@ -473,6 +477,8 @@ pub fn emit(parts: &[PlacedPart], plan: &PrintPlan) -> Result<Output> {
         num(plan.target_kappa_per_mm, 4),
     ));
     out.push_str(&format!("M73 P0 R{}\n", (total / 60.0).ceil() as u64));
+    // The purge line is the template's: PrusaSlicer's viewer files it under "Custom".
+    out.push_str(";TYPE:Custom\n");
     out.push_str(&start);
     out.push('\n');
     let mut elapsed = start_time;
