@@ -403,6 +403,10 @@ fn generalized_hilbert_visits_each_cell_once_by_unit_steps() {
         (6, 7),
         (100, 2),
         (838, 24),
+        (100, 5),
+        (838, 23),
+        (30, 7),
+        (4, 1),
     ] {
         let p = hilbert::gilbert(c, r);
         assert_eq!(p.len(), c * r);
@@ -747,4 +751,25 @@ fn bad_specs_exit_nonzero_with_one_message_and_no_file() {
         .unwrap();
     assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("`print`"));
     assert!(!out.exists());
+}
+
+#[test]
+fn sweep_of_shapes_keeps_every_check() {
+    // Narrow, wide, short, long, odd sizes: every check of `check` holds on each.
+    for (r, w, open) in [
+        (15.0, 10.0, "opening_deg = 120.0"),
+        (25.0, 3.3, "opening_deg = 77.0"),
+        (80.0, 7.7, "opening_deg = 90.0"),
+        (12.0, 8.0, "closed = true"),
+        (30.0, 2.0, "opening_deg = 200.0"),
+        (100.0, 20.0, "opening_deg = 45.0"),
+    ] {
+        let name = format!("R={r} w={w} {open}");
+        let s = spec(
+            &format!("mid_radius_mm = {r}\nwidth_mm = {w}\n{open}"),
+            "active_layers = 2",
+        );
+        let m = check(&name, &s);
+        assert!(m.retractions <= 3, "{name}: {} retractions", m.retractions);
+    }
 }

@@ -19,7 +19,7 @@ use super::sector::Sector;
 const MAX_BAND_RATIO: f64 = 1.25;
 
 /// Visit every cell of a `cols x rows` grid once, starting at (0, 0), each step to a
-/// neighbouring cell (a diagonal step can appear only when both sizes are odd).
+/// 4-neighbour; only an odd long side forces one diagonal step (the layers use even sizes).
 pub fn gilbert(cols: usize, rows: usize) -> Vec<(i64, i64)> {
     let mut out = Vec::with_capacity(cols * rows);
     let (c, r) = (cols as i64, rows as i64);
@@ -98,11 +98,12 @@ fn even_at_least_2(x: f64) -> usize {
 
 /// Split the sector into bands for cells of radial size ~`spacing_mm`.
 pub fn bands(sector: &Sector, spacing_mm: f64) -> (f64, Vec<Band>) {
-    let rows_total = even_at_least_2(sector.width_mm() / spacing_mm);
+    // Any row count works (only the long side, the columns, must be even for unit steps).
+    let rows_total = ((sector.width_mm() / spacing_mm).round() as usize).max(1);
     let s = sector.width_mm() / rows_total as f64;
     let ratio = sector.r_out_mm / sector.r_in_mm;
     let mut k = (ratio.ln() / MAX_BAND_RATIO.ln()).ceil().max(1.0) as usize;
-    k = k.min(rows_total / 2);
+    k = k.min(rows_total / 2).max(1);
     // Geometric band edges snapped to even row counts.
     let mut edges = vec![0usize];
     for i in 1..k {
@@ -222,7 +223,9 @@ pub fn passive_layer(sector: &Sector, spacing_mm: f64, height_mm: f64, z_mm: f64
         // A ring's band ends next to its start across the seam: close the loop.
         if sector.closed && bands.len() == 1 {
             let (a, b) = (polar[polar.len() - 1], polar[0]);
-            if (a.0 - b.0).abs() < 1e-9 {
+            let across_seam =
+                ((a.1 - b.1).abs() - (band.cols as f64 - 1.0) * band.dtheta_rad).abs() < 1e-9;
+            if (a.0 - b.0).abs() < 1e-9 && across_seam {
                 stroke.spacings_mm.push(s);
                 stroke.points.push(polar_to_xy(b.0, b.1));
             }

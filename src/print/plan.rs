@@ -1,7 +1,8 @@
 //! From the spec and its profiles to a print plan: layer heights and count, bead width,
 //! temperatures, speeds, placement on the bed, and the curvature those layers program.
 //!
-//! The curvature is Timoshenko's bilayer formula (eq. in `theory::timoshenko`): the passive
+//! The curvature is Timoshenko's bilayer formula ([`crate::theory::timoshenko`], the paper's
+//! reference for both routes, Materials and Methods): the passive
 //! first layer (thickness t_p, isotropic shrink strain e_p) and the active radial lines
 //! (n x t_a, shrink e_a along the line) are both PLA, so the modulus ratio is 1 and the
 //! mismatch is `de = e_p - e_a`. kappa(n) rises then falls with n (a thicker active part first
