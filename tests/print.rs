@@ -318,6 +318,18 @@ fn check(name: &str, spec: &Spec) -> Measured {
         }
     }
     assert_eq!(g.retractions(), printed.gcode.stats.retractions);
+    // The passive layer is one continuous bead per band of the Hilbert construction.
+    let bands = hilbert::bands(&s, plan.spacing_mm(0.15)).1.len();
+    let layer0: Vec<&Move> = g.moves.iter().filter(|m| m.layer == Some(0)).collect();
+    let first_ext = layer0.iter().position(|m| m.is_extrusion()).unwrap();
+    let breaks = layer0[first_ext..]
+        .iter()
+        .filter(|m| !m.is_extrusion() && m.xy_length_mm() > 0.0)
+        .count();
+    assert!(
+        breaks < bands,
+        "{name}: {breaks} travels in a {bands}-band passive layer"
+    );
     Measured {
         coverage: cov,
         volume_ratios,
@@ -772,4 +784,46 @@ fn sweep_of_shapes_keeps_every_check() {
         let m = check(&name, &s);
         assert!(m.retractions <= 3, "{name}: {} retractions", m.retractions);
     }
+}
+
+#[test]
+fn time_estimate_grows_by_length_over_speed() {
+    // Finite difference: lengthening one straight first-layer bead by dL adds dL / v.
+    let a = spec(
+        "mid_radius_mm = 60.0\nwidth_mm = 10.0\nopening_deg = 180.0",
+        "active_layers = 1",
+    );
+    let (plan, _) = plan::make(&a, &ProfileSet::bundled()).unwrap();
+    let time = |len: f64| {
+        let layer = |z: f64, h: f64, role| print::Layer {
+            z_mm: z,
+            height_mm: h,
+            role,
+            strokes: vec![print::Stroke {
+                points: vec![[0.0, 0.0], [len, 0.0]],
+                spacings_mm: vec![0.42],
+            }],
+        };
+        let part = print::PlacedPart {
+            name: "line".into(),
+            offset_mm: [20.0, 100.0],
+            layers: vec![
+                layer(0.15, 0.15, print::Role::Passive),
+                layer(0.2, 0.05, print::Role::Active),
+            ],
+            footprint: None,
+        };
+        print::gcode::emit(&[part], &plan).unwrap().stats.time_s
+    };
+    let (t1, t2) = (time(50.0), time(150.0));
+    // Two beads (one per layer), each 100 mm longer, at 20 and 50 mm/s, and the travel back
+    // to the second bead's start, 100 mm longer, at the travel speed.
+    let want = 100.0 / plan.first_layer_speed_mm_s
+        + 100.0 / plan.print_speed_mm_s
+        + 100.0 / plan.printer.travel_speed_mm_s;
+    assert!(
+        ((t2 - t1) - want).abs() < 1e-6 * want,
+        "{} vs {want}",
+        t2 - t1
+    );
 }
