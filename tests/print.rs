@@ -52,6 +52,7 @@ fn seg_distance(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
 
 struct Measured {
     coverage: f64,
+    edge_coverage: f64,
     volume_ratios: Vec<f64>,
     spill_mm: f64,
     radial_fraction: Vec<f64>,
@@ -65,8 +66,9 @@ fn local(m: &Move, c: [f64; 2]) -> ([f64; 2], [f64; 2]) {
     )
 }
 
-/// Fraction of the ribbon's 0.1 mm raster points that lie under a bead of `layer`.
-fn coverage(g: &Gcode, layer: usize, s: &Sector, c: [f64; 2]) -> f64 {
+/// Fraction of the ribbon's 0.1 mm raster points that lie under a bead of `layer`: over the
+/// whole ribbon, and within 0.5 mm of its edge (where a clipped fill leaves gaps).
+fn coverage(g: &Gcode, layer: usize, s: &Sector, c: [f64; 2]) -> (f64, f64) {
     let b = s.bounds_mm();
     let step = 0.1;
     let nx = ((b[2] - b[0]) / step).ceil() as usize + 1;
@@ -92,17 +94,24 @@ fn coverage(g: &Gcode, layer: usize, s: &Sector, c: [f64; 2]) -> f64 {
             }
         }
     }
-    let (mut inside, mut covered) = (0usize, 0usize);
+    let (mut inside, mut covered, mut edge, mut edge_covered) = (0usize, 0usize, 0usize, 0usize);
     for j in 0..ny {
         for i in 0..nx {
             let p = [b[0] + i as f64 * step, b[1] + j as f64 * step];
             if s.contains(p) {
                 inside += 1;
                 covered += hit[j * nx + i] as usize;
+                if signed_distance(s, p) > -0.5 {
+                    edge += 1;
+                    edge_covered += hit[j * nx + i] as usize;
+                }
             }
         }
     }
-    covered as f64 / inside as f64
+    (
+        covered as f64 / inside as f64,
+        edge_covered as f64 / edge as f64,
+    )
 }
 
 /// Every check of the issue on one spec; returns the measured numbers.
@@ -263,8 +272,12 @@ fn check(name: &str, spec: &Spec) -> Measured {
     );
 
     // First layer: coverage at a 0.1 mm raster; bead widths near nominal where cells stretch.
-    let cov = coverage(&g, 0, &s, c);
+    let (cov, edge_cov) = coverage(&g, 0, &s, c);
     assert!(cov >= 0.97, "{name}: first-layer coverage {cov}");
+    assert!(
+        edge_cov >= 0.97,
+        "{name}: first-layer coverage within 0.5 mm of the edge {edge_cov}"
+    );
     for m in g
         .moves
         .iter()
@@ -332,6 +345,7 @@ fn check(name: &str, spec: &Spec) -> Measured {
     );
     Measured {
         coverage: cov,
+        edge_coverage: edge_cov,
         volume_ratios,
         spill_mm: spill,
         radial_fraction,
@@ -343,8 +357,9 @@ fn check(name: &str, spec: &Spec) -> Measured {
 fn half_ring_example_prints_as_specified() {
     let m = check("half-ring", &example());
     eprintln!(
-        "half-ring: coverage {:.4}, volume ratios {:?}, spill {:.3} mm, radial {:?}, retractions {}",
-        m.coverage, m.volume_ratios, m.spill_mm, m.radial_fraction, m.retractions
+        "half-ring: coverage {:.4} (edge band {:.4}), volume ratios {:?}, spill {:.3} mm, radial {:?}, retractions {}",
+        m.coverage,
+        m.edge_coverage, m.volume_ratios, m.spill_mm, m.radial_fraction, m.retractions
     );
     // PrusaSlicer's clipped Hilbert fill of this part needs ~90 retractions.
     assert!(m.retractions <= 3, "{} retractions", m.retractions);
@@ -826,4 +841,34 @@ fn time_estimate_grows_by_length_over_speed() {
         "{} vs {want}",
         t2 - t1
     );
+}
+
+#[test]
+fn a_new_material_is_a_new_file_next_to_the_spec() {
+    let d = common::tempdir("print-profile");
+    std::fs::create_dir_all(d.join("profiles/materials")).unwrap();
+    let pla = std::fs::read_to_string(common::root().join("profiles/materials/pla.toml")).unwrap();
+    let hot = pla
+        .replace("nozzle_temp_c = 200.0", "nozzle_temp_c = 215.0")
+        .replace("bed_temp_c = 60.0", "bed_temp_c = 55.0");
+    std::fs::write(d.join("profiles/materials/pla-hot.toml"), hot).unwrap();
+    let spec_text = std::fs::read_to_string(common::root().join("examples/half-ring.toml"))
+        .unwrap()
+        .replace("material = \"pla\"", "material = \"pla-hot\"");
+    let specf = d.join("hot.toml");
+    std::fs::write(&specf, spec_text).unwrap();
+    let out = d.join("hot.gcode");
+    let o = std::process::Command::new(common::bin())
+        .args([
+            "print",
+            specf.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let g = parse::parse(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let t = |code: &str| g.heaters.iter().find(|h| h.code == code).unwrap().temp_c;
+    assert_eq!((t("M109"), t("M190")), (215.0, 55.0));
 }
