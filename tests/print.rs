@@ -872,3 +872,23 @@ fn a_new_material_is_a_new_file_next_to_the_spec() {
     let t = |code: &str| g.heaters.iter().find(|h| h.code == code).unwrap().temp_c;
     assert_eq!((t("M109"), t("M190")), (215.0, 55.0));
 }
+
+#[test]
+fn numbers_are_written_like_prusaslicer_writes_them() {
+    use print::gcode::num;
+    let cases = [
+        (0.15, 3, "0.15"),
+        (12.0, 3, "12"),
+        (-0.0001, 3, "0"),
+        (-1.05, 2, "-1.05"),
+        (0.00012, 5, "0.00012"),
+        (180.2085, 3, "180.209"),
+        (10800.0, 0, "10800"),
+    ];
+    for (v, d, want) in cases {
+        assert_eq!(num(v, d), want, "{v} to {d} places");
+        // Read back, the number is v to within half a unit of the last place.
+        let back: f64 = num(v, d).parse().unwrap();
+        assert!((back - v).abs() <= 0.5 * 10f64.powi(-(d as i32)) + 1e-12);
+    }
+}

@@ -32,19 +32,32 @@ pub struct Output {
     pub stats: Stats,
 }
 
-/// Fixed-point number with trailing zeros trimmed ("0.15", "12", never "-0").
+/// `v` rounded to `decimals` places, as an integer count of 10^-decimals.
+fn fixed(v: f64, decimals: usize) -> i64 {
+    (v * 10f64.powi(decimals as i32)).round() as i64
+}
+
+/// Fixed-point number with trailing zeros trimmed ("0.15", "12", never "-0"). Integer
+/// formatting: exact, deterministic, and much cheaper than float formatting.
 pub fn num(v: f64, decimals: usize) -> String {
-    let s = format!("{v:.decimals$}");
-    let s = if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        s
-    };
-    if s == "-0" {
-        "0".into()
-    } else {
-        s
+    let n = fixed(v, decimals);
+    let scale = 10i64.pow(decimals as u32);
+    let (int, mut frac) = (n.abs() / scale, n.abs() % scale);
+    let mut s = String::with_capacity(12);
+    if n < 0 {
+        s.push('-');
     }
+    s.push_str(&int.to_string());
+    if frac != 0 {
+        let mut digits = decimals;
+        while frac % 10 == 0 {
+            frac /= 10;
+            digits -= 1;
+        }
+        s.push('.');
+        s.push_str(&format!("{frac:0digits$}"));
+    }
+    s
 }
 
 /// One body line, with the motion it makes for the time estimate.
@@ -82,7 +95,7 @@ impl Writer<'_> {
     fn motion(&mut self, to: [f64; 3], e_mm: f64, feed_mm_s: f64, accel: f64) {
         let mut s = String::from("G1");
         for (k, a) in ["X", "Y", "Z"].iter().enumerate() {
-            if num(to[k], 3) != num(self.pos[k], 3) {
+            if fixed(to[k], 3) != fixed(self.pos[k], 3) {
                 s.push_str(&format!(" {a}{}", num(to[k], 3)));
             }
         }
