@@ -711,6 +711,11 @@ const BAD: &[(&str, &str, &str)] = &[
         "unobtainium",
     ),
     (
+        "material = \"pla\"",
+        "material = \"latex\"",
+        "print.material",
+    ),
+    (
         "printer = \"prusa-mk3s\"",
         "printer = \"../etc\"",
         "print.printer",

@@ -28,7 +28,7 @@ pub fn run(spec_path: &Path, out: Option<&Path>, ctx: &Context) -> Result<Outcom
     warnings.extend(printed.warnings.iter().cloned());
     let summary = vec![
         format!(
-            "wrote {}: {} layers ({} mm Hilbert + {} x {} mm radial, active_layers {how}), {:.0} mm of filament ({:.2} g), {} retractions, about {}",
+            "wrote {}: {} layers ({} mm Hilbert + {} x {} mm radial, active_layers {how}), {:.0} mm of filament ({:.2} g), {} retraction{}, about {}",
             out.display(),
             st.layers,
             plan.passive_layer_mm,
@@ -37,6 +37,7 @@ pub fn run(spec_path: &Path, out: Option<&Path>, ctx: &Context) -> Result<Outcom
             st.filament_mm,
             st.filament_g,
             st.retractions,
+            if st.retractions == 1 { "" } else { "s" },
             print::gcode::duration(st.time_s)
         ),
         format!(

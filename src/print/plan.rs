@@ -121,9 +121,13 @@ fn material_value(name: &str, key: &str, v: Option<f64>) -> Result<f64> {
     })
 }
 
-fn at_most(key: &str, v: f64, max: f64, why: &str) -> Result<f64> {
+fn at_most(key: &str, v: f64, max: f64, unit: &str, why: &str) -> Result<f64> {
     if v > max {
-        return Err(Error::invalid(key, v, format!("at most {max} ({why})")));
+        return Err(Error::invalid(
+            key,
+            v,
+            format!("at most {max}{unit} ({why})"),
+        ));
     }
     Ok(v)
 }
@@ -137,6 +141,16 @@ pub fn make(spec: &Spec, profiles: &ProfileSet) -> Result<(PrintPlan, Vec<String
     let printer = profiles.printer(&p.printer)?;
     let material = profiles.material(&p.material)?;
     let mname = p.material.as_str();
+    if material.kind != "filament" {
+        return Err(Error::invalid(
+            "print.material",
+            format!("{mname:?}"),
+            format!(
+                "a filament (this profile is a {}: it is for `ribbonfab cut`)",
+                material.kind
+            ),
+        ));
+    }
     let mut warnings = Vec::new();
 
     for (key, h) in [
@@ -188,6 +202,7 @@ pub fn make(spec: &Spec, profiles: &ProfileSet) -> Result<(PrintPlan, Vec<String
             Ok,
         )?,
         max_nozzle,
+        " C",
         "the lower of the material's and the printer's limits",
     )?;
     if let Some(min) = printer.min_extrude_temp_c {
@@ -210,6 +225,7 @@ pub fn make(spec: &Spec, profiles: &ProfileSet) -> Result<(PrintPlan, Vec<String
             Ok,
         )?,
         max_bed,
+        " C",
         "the lower of the material's and the printer's limits",
     )?;
     let max_feed = printer
@@ -223,6 +239,7 @@ pub fn make(spec: &Spec, profiles: &ProfileSet) -> Result<(PrintPlan, Vec<String
             Ok,
         )?,
         max_feed,
+        " mm/s",
         "the printer's M203 X/Y feed-rate limit",
     )?;
     let first_speed = at_most(
@@ -231,6 +248,7 @@ pub fn make(spec: &Spec, profiles: &ProfileSet) -> Result<(PrintPlan, Vec<String
             .or(material.first_layer_speed_mm_s)
             .unwrap_or(speed),
         max_feed,
+        " mm/s",
         "the printer's M203 X/Y feed-rate limit",
     )?;
     if printer.travel_speed_mm_s > max_feed
