@@ -379,14 +379,19 @@ fn short_arc_prints_as_specified() {
 
 #[test]
 fn closed_ring_prints_as_specified() {
-    let m = check(
-        "ring",
-        &spec(
-            "mid_radius_mm = 40.0\nwidth_mm = 8.0\nclosed = true",
-            "active_layers = 3",
-        ),
+    let ring = spec(
+        "mid_radius_mm = 40.0\nwidth_mm = 8.0\nclosed = true",
+        "active_layers = 3",
     );
+    let m = check("ring", &ring);
     assert!(m.retractions <= 4);
+    // The Hilbert curve of a ring ends one cell from its start, across the seam: the bead
+    // closes the loop instead of leaving a gap there.
+    let (p, _) = plan::make(&ring, &ProfileSet::bundled()).unwrap();
+    let passive = &print::part(&ring, &p).layers[0];
+    assert_eq!(passive.strokes.len(), 1);
+    let s = &passive.strokes[0];
+    assert!(print::path::dist_mm(s.first(), s.last()) < 1e-9);
 }
 
 #[test]

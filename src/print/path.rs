@@ -78,9 +78,12 @@ pub struct PlacedPart {
     pub footprint: Option<super::sector::Sector>,
 }
 
-pub(crate) fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
+/// Distance between two points.
+pub fn dist_mm(a: [f64; 2], b: [f64; 2]) -> f64 {
     (a[0] - b[0]).hypot(a[1] - b[1])
 }
+
+pub(crate) use dist_mm as dist;
 
 /// Polar (r, theta) of the ribbon to the part frame: theta = 0 points along +y.
 pub fn polar_to_xy(r_mm: f64, theta_rad: f64) -> [f64; 2] {
