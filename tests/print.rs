@@ -50,12 +50,8 @@ fn seg_distance(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
     (p[0] - a[0] - t * dx).hypot(p[1] - a[1] - t * dy)
 }
 
+/// What the checks measured, for the per-case assertions.
 struct Measured {
-    coverage: f64,
-    edge_coverage: f64,
-    volume_ratios: Vec<f64>,
-    spill_mm: f64,
-    radial_fraction: Vec<f64>,
     retractions: usize,
 }
 
@@ -343,12 +339,12 @@ fn check(name: &str, spec: &Spec) -> Measured {
         breaks < bands,
         "{name}: {breaks} travels in a {bands}-band passive layer"
     );
+    eprintln!(
+        "{name}: coverage {cov:.4} (edge band {edge_cov:.4}), volume ratios {volume_ratios:.4?}, bead spill {spill:.3} mm, radial {radial_fraction:.3?}, retractions {}, {} G-code bytes",
+        g.retractions(),
+        printed.gcode.text.len()
+    );
     Measured {
-        coverage: cov,
-        edge_coverage: edge_cov,
-        volume_ratios,
-        spill_mm: spill,
-        radial_fraction,
         retractions: g.retractions(),
     }
 }
@@ -356,11 +352,6 @@ fn check(name: &str, spec: &Spec) -> Measured {
 #[test]
 fn half_ring_example_prints_as_specified() {
     let m = check("half-ring", &example());
-    eprintln!(
-        "half-ring: coverage {:.4} (edge band {:.4}), volume ratios {:?}, spill {:.3} mm, radial {:?}, retractions {}",
-        m.coverage,
-        m.edge_coverage, m.volume_ratios, m.spill_mm, m.radial_fraction, m.retractions
-    );
     // PrusaSlicer's clipped Hilbert fill of this part needs ~90 retractions.
     assert!(m.retractions <= 3, "{} retractions", m.retractions);
 }
@@ -402,10 +393,6 @@ fn wide_ribbon_r_over_w_2_prints_as_specified() {
             "mid_radius_mm = 20.0\nwidth_mm = 10.0\nopening_deg = 180.0",
             "active_layers = 2",
         ),
-    );
-    eprintln!(
-        "R/w=2: coverage {:.4}, volume {:?}, retractions {}",
-        m.coverage, m.volume_ratios, m.retractions
     );
     // The shorter outer lines join their neighbours by travels over the part: no retraction.
     assert!(m.retractions <= 3, "{} retractions", m.retractions);
