@@ -889,3 +889,34 @@ fn numbers_are_written_like_prusaslicer_writes_them() {
         assert!((back - v).abs() <= 0.5 * 10f64.powi(-(d as i32)) + 1e-12);
     }
 }
+
+#[test]
+fn warnings_for_a_kappa_the_layers_miss_and_for_a_too_narrow_ribbon() {
+    let p = print::generate(&example(), &ProfileSet::bundled()).unwrap();
+    // 2 layers at -0.10 give 0.288 1/mm for a 0.157 target: the user is told, with the fix.
+    assert!(
+        p.warnings
+            .iter()
+            .any(|w| w.contains("+83%") && w.contains("omit print.active_layers")),
+        "{:?}",
+        p.warnings
+    );
+    let narrow = spec(
+        "mid_radius_mm = 10.0\nwidth_mm = 0.3\nopening_deg = 10.0",
+        "active_layers = 2",
+    );
+    let p = print::generate(&narrow, &ProfileSet::bundled()).unwrap();
+    assert!(
+        p.warnings
+            .iter()
+            .any(|w| w.contains("small for whole lines")),
+        "{:?}",
+        p.warnings
+    );
+    // The half-ring's beads are all near nominal: no such warning.
+    let fine = print::generate(&example(), &ProfileSet::bundled()).unwrap();
+    assert!(!fine
+        .warnings
+        .iter()
+        .any(|w| w.contains("small for whole lines")));
+}

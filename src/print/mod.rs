@@ -66,8 +66,25 @@ pub struct Printed {
 
 /// Plan, lay out and emit one ribbon.
 pub fn generate(spec: &Spec, profiles: &ProfileSet) -> Result<Printed> {
-    let (plan, warnings) = plan::make(spec, profiles)?;
+    let (plan, mut warnings) = plan::make(spec, profiles)?;
     let part = part(spec, &plan);
+    // Beads far from the nominal width mean the ribbon is too narrow or short for whole lines.
+    let nominal = plan.extrusion_width_mm;
+    for layer in &part.layers {
+        let widths = layer
+            .strokes
+            .iter()
+            .flat_map(|s| &s.spacings_mm)
+            .map(|sp| flow::width_from_spacing_mm(*sp, layer.height_mm) / nominal);
+        let (lo, hi) = widths.fold((f64::INFINITY, 0.0f64), |(a, b), w| (a.min(w), b.max(w)));
+        if lo < 0.85 || hi > 1.15 {
+            warnings.push(format!(
+                "the {} mm layer's beads range from {:.2} to {:.2} x the {nominal} mm extrusion width: the ribbon is small for whole lines of that width",
+                layer.height_mm, lo, hi
+            ));
+            break;
+        }
+    }
     let gcode = gcode::emit(std::slice::from_ref(&part), &plan)?;
     Ok(Printed {
         plan,

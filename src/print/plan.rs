@@ -20,6 +20,9 @@ use crate::theory::{Bilayer, Layer};
 /// Range searched when `active_layers` is not given.
 pub const AUTO_LAYERS: std::ops::RangeInclusive<u32> = 1..=12;
 
+/// A printed kappa further than this (relative) from the target earns a warning.
+const KAPPA_WARN: f64 = 0.10;
+
 /// Allowed bead width, as multiples of the nozzle diameter.
 const WIDTH_FACTOR_RANGE: (f64, f64) = (1.0, 2.0);
 
@@ -314,6 +317,29 @@ pub fn make(spec: &Spec, profiles: &ProfileSet) -> Result<(PrintPlan, Vec<String
                 p.passive_layer_mm, p.active_layer_mm
             ));
         }
+    }
+
+    let printed_kappa = bilayer_kappa_per_mm(
+        p.passive_layer_mm,
+        passive_strain,
+        thickness - p.passive_layer_mm,
+        active_strain,
+    );
+    let miss = (printed_kappa - target) / target;
+    if miss.abs() > KAPPA_WARN {
+        let how = if from_kappa {
+            format!(
+                "no active_layers in {}..={} comes closer",
+                AUTO_LAYERS.start(),
+                AUTO_LAYERS.end()
+            )
+        } else {
+            "omit print.active_layers to choose the closest count".into()
+        };
+        warnings.push(format!(
+            "the layers give kappa = {printed_kappa:.4} 1/mm, {:+.0}% off the target ribbon.kappa_per_mm = {target}; {how} (or change print.active_strain / the layer heights)",
+            100.0 * miss
+        ));
     }
 
     let centre = place(spec, p.centre_mm, &printer, width)?;
