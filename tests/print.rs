@@ -920,3 +920,31 @@ fn warnings_for_a_kappa_the_layers_miss_and_for_a_too_narrow_ribbon() {
         .iter()
         .any(|w| w.contains("small for whole lines")));
 }
+
+#[test]
+fn shorter_outer_lines_keep_local_gaps_bounded() {
+    // R/w = 2: the base fan opens from s to 1.67 s; added lines start where the mean pitch
+    // reaches s, so no local gap between neighbours exceeds the base fan's own opening.
+    let s = Sector {
+        r_in_mm: 15.0,
+        r_out_mm: 25.0,
+        opening_rad: PI,
+        closed: false,
+    };
+    let pitch = 0.44;
+    let lines = print::radial::radial_lines(&s, pitch);
+    let mut worst: f64 = 0.0;
+    for i in 0..50 {
+        let r = s.r_in_mm + (i as f64 + 0.5) / 50.0 * s.width_mm();
+        let mut t: Vec<f64> = lines
+            .iter()
+            .filter(|l| l.r_start_mm <= r)
+            .map(|l| l.theta_rad)
+            .collect();
+        t.sort_by(f64::total_cmp);
+        let gap = t.windows(2).map(|w| (w[1] - w[0]) * r).fold(0.0, f64::max);
+        worst = worst.max(gap / pitch);
+    }
+    eprintln!("R/w=2: widest local gap {worst:.2} x pitch");
+    assert!(worst <= s.r_out_mm / s.r_in_mm + 0.05, "{worst}");
+}
