@@ -490,8 +490,6 @@ pub fn emit(parts: &[PlacedPart], plan: &PrintPlan) -> Result<Output> {
         num(plan.target_kappa_per_mm, 4),
     ));
     out.push_str(&format!("M73 P0 R{}\n", (total / 60.0).ceil() as u64));
-    // The purge line is the template's: PrusaSlicer's viewer files it under "Custom".
-    out.push_str(";TYPE:Custom\n");
     out.push_str(&start);
     out.push('\n');
     let mut elapsed = start_time;
