@@ -269,6 +269,13 @@ fn check(name: &str, spec: &Spec) -> Measured {
 
     // First layer: coverage at a 0.1 mm raster; bead widths near nominal where cells stretch.
     let (cov, edge_cov) = coverage(&g, 0, &s, c);
+    // The library's own measure (what the CLI reports) agrees with this independent one.
+    let lib_cov = print::inspect::coverage(&g, 0, &s, c, 0.1);
+    assert!((lib_cov - cov).abs() < 1e-3, "{name}: {lib_cov} vs {cov}");
+    let lib_vol = print::inspect::volume_ratios(&g, &s, pr.filament_diameter_mm);
+    for (a, b) in lib_vol.iter().zip(&volume_ratios) {
+        assert!((a - b).abs() < 1e-9);
+    }
     assert!(cov >= 0.97, "{name}: first-layer coverage {cov}");
     assert!(
         edge_cov >= 0.97,

@@ -14,7 +14,6 @@ pub fn run(spec_path: &Path, out: Option<&Path>, ctx: &Context) -> Result<Outcom
     })?;
     let (spec, spec_warnings) = Spec::load(spec_path)?;
     let printed = print::generate(&spec, &ctx.profiles(spec_path))?;
-    crate::io::write_atomic(out, printed.gcode.text.as_bytes())?;
     let plan = &printed.plan;
     let st = &printed.gcode.stats;
     let kappa = plan.kappa_per_mm();
@@ -24,9 +23,19 @@ pub fn run(spec_path: &Path, out: Option<&Path>, ctx: &Context) -> Result<Outcom
     } else {
         "as given"
     };
+    // Read the file's text back and measure it, so the user sees what will be printed.
+    let g = print::parse::parse(&printed.gcode.text).map_err(|m| {
+        Error::Solver(format!(
+            "the G-code does not read back ({m}); nothing written"
+        ))
+    })?;
+    let sector = print::Sector::of(&spec.ribbon);
+    let volumes = print::inspect::volume_ratios(&g, &sector, plan.printer.filament_diameter_mm);
+    let cov = print::inspect::coverage(&g, 0, &sector, plan.centre_mm, 0.1);
+    crate::io::write_atomic(out, printed.gcode.text.as_bytes())?;
     let mut warnings: Vec<String> = spec_warnings.into_iter().map(|w| w.0).collect();
     warnings.extend(printed.warnings.iter().cloned());
-    let summary = vec![
+    let mut summary = vec![
         format!(
             "wrote {}: {} layers ({} mm Hilbert + {} x {} mm radial, active_layers {how}), {:.0} mm of filament ({:.2} g), {} retraction{}, about {}",
             out.display(),
@@ -48,5 +57,14 @@ pub fn run(spec_path: &Path, out: Option<&Path>, ctx: &Context) -> Result<Outcom
             plan.active_strain
         ),
     ];
+    summary.push(format!(
+        "check: first layer covers {:.1}% of the ribbon (0.1 mm raster); extruded volume / (area x height) per layer: {}",
+        100.0 * cov,
+        volumes
+            .iter()
+            .map(|v| format!("{v:.3}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    ));
     Ok(Outcome { warnings, summary })
 }

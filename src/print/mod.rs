@@ -5,11 +5,12 @@
 //!
 //! Flow: spec -> [`plan::make`] (profiles, checks, kappa -> layers) -> [`layers`] (toolpaths
 //! in the part frame: [`hilbert`], [`radial`]) -> [`gcode::emit`] (placed parts on one bed).
-//! [`parse`] reads G-code back for checks.
+//! [`parse`] reads G-code back; [`inspect`] measures volume and coverage from it.
 
 pub mod flow;
 pub mod gcode;
 pub mod hilbert;
+pub mod inspect;
 pub mod parse;
 pub mod path;
 pub mod plan;
