@@ -159,6 +159,9 @@ fn slope_fit_recovers_the_two_laws() {
     // (a cube root) within 8%.
     let (c1, c2) = fit::prefactors(&fit::boundary(&rows), 1.0);
     assert!((c1.unwrap() - 1.0).abs() < 0.08, "{c1:?}");
-    assert!((c2.unwrap().ln()).abs() < 0.1f64.mul_add(std::f64::consts::LN_10, 0.0), "{c2:?}");
+    assert!(
+        (c2.unwrap().ln()).abs() < 0.1f64.mul_add(std::f64::consts::LN_10, 0.0),
+        "{c2:?}"
+    );
     let _ = read_rows("");
 }

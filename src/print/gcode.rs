@@ -11,6 +11,7 @@ use super::flow;
 use super::parse;
 use super::path::{dist, PlacedPart};
 use super::plan::PrintPlan;
+use super::sector::Sector;
 use crate::error::{Error, Result};
 use crate::profile::Printer;
 
@@ -31,19 +32,32 @@ pub struct Output {
     pub stats: Stats,
 }
 
-/// Fixed-point number with trailing zeros trimmed ("0.15", "12", never "-0").
+/// `v` rounded to `decimals` places, as an integer count of 10^-decimals.
+fn fixed(v: f64, decimals: usize) -> i64 {
+    (v * 10f64.powi(decimals as i32)).round() as i64
+}
+
+/// Fixed-point number with trailing zeros trimmed ("0.15", "12", never "-0"). Integer
+/// formatting: exact, deterministic, and much cheaper than float formatting.
 pub fn num(v: f64, decimals: usize) -> String {
-    let s = format!("{v:.decimals$}");
-    let s = if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        s
-    };
-    if s == "-0" {
-        "0".into()
-    } else {
-        s
+    let n = fixed(v, decimals);
+    let scale = 10i64.pow(decimals as u32);
+    let (int, mut frac) = (n.abs() / scale, n.abs() % scale);
+    let mut s = String::with_capacity(12);
+    if n < 0 {
+        s.push('-');
     }
+    s.push_str(&int.to_string());
+    if frac != 0 {
+        let mut digits = decimals;
+        while frac % 10 == 0 {
+            frac /= 10;
+            digits -= 1;
+        }
+        s.push('.');
+        s.push_str(&format!("{frac:0digits$}"));
+    }
+    s
 }
 
 /// One body line, with the motion it makes for the time estimate.
@@ -81,7 +95,7 @@ impl Writer<'_> {
     fn motion(&mut self, to: [f64; 3], e_mm: f64, feed_mm_s: f64, accel: f64) {
         let mut s = String::from("G1");
         for (k, a) in ["X", "Y", "Z"].iter().enumerate() {
-            if num(to[k], 3) != num(self.pos[k], 3) {
+            if fixed(to[k], 3) != fixed(self.pos[k], 3) {
                 s.push_str(&format!(" {a}{}", num(to[k], 3)));
             }
         }
@@ -104,10 +118,25 @@ impl Writer<'_> {
         self.items.push(Item::Motion { text: s, m });
     }
 
-    /// Travel to `xy` at height `z`, retracting and lifting when the travel is long.
-    fn travel(&mut self, xy: [f64; 2], z: f64) {
+    /// Travel to `xy` at height `z`, retracting and lifting when the travel is long and
+    /// (if the printer allows) leaves the part's `footprint` (bed frame via `offset`).
+    fn travel(&mut self, xy: [f64; 2], z: f64, footprint: Option<(&Sector, [f64; 2])>) {
         let p = self.printer;
-        let far = dist([self.pos[0], self.pos[1]], xy) > p.retract_before_travel_mm;
+        let from = [self.pos[0], self.pos[1]];
+        let len = dist(from, xy);
+        let over_part = p.only_retract_when_crossing_edges.unwrap_or(false)
+            && footprint.is_some_and(|(s, off)| {
+                let k = (len / 0.1).ceil().max(1.0) as usize;
+                (0..=k).all(|i| {
+                    let t = i as f64 / k as f64;
+                    let q = [
+                        from[0] + t * (xy[0] - from[0]) - off[0],
+                        from[1] + t * (xy[1] - from[1]) - off[1],
+                    ];
+                    s.outside_distance_mm(q) <= 1e-6
+                })
+            });
+        let far = len > p.retract_before_travel_mm && !over_part;
         if far {
             self.retractions += 1;
             let a = self.travel_accel;
@@ -321,6 +350,10 @@ pub fn emit(parts: &[PlacedPart], plan: &PrintPlan) -> Result<Output> {
         ("bed_temp_c", num(plan.bed_temp_c, 0)),
         ("nozzle_temp_c", num(plan.nozzle_temp_c, 0)),
         ("lift_z_mm", num(lift_z, 3)),
+        (
+            "first_layer_z_mm",
+            num(parts[0].layers.first().map_or(0.2, |l| l.z_mm), 3),
+        ),
         ("park_x_mm", num(p.park_x_mm, 3)),
         ("park_y_mm", num(p.park_y_mm, 3)),
     ];
@@ -385,7 +418,7 @@ pub fn emit(parts: &[PlacedPart], plan: &PrintPlan) -> Result<Output> {
             let mut width_shown = String::new();
             for s in &layer.strokes {
                 let at = |k: usize| [s.points[k][0] + off[0], s.points[k][1] + off[1]];
-                w.travel(at(0), z);
+                w.travel(at(0), z, q.footprint.as_ref().map(|s| (s, off)));
                 if !typed {
                     w.text(format!(";TYPE:{}", role.gcode_type()));
                     typed = true;

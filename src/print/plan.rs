@@ -1,7 +1,8 @@
 //! From the spec and its profiles to a print plan: layer heights and count, bead width,
 //! temperatures, speeds, placement on the bed, and the curvature those layers program.
 //!
-//! The curvature is Timoshenko's bilayer formula (eq. in `theory::timoshenko`): the passive
+//! The curvature is Timoshenko's bilayer formula ([`crate::theory::timoshenko`], the paper's
+//! reference for both routes, Materials and Methods): the passive
 //! first layer (thickness t_p, isotropic shrink strain e_p) and the active radial lines
 //! (n x t_a, shrink e_a along the line) are both PLA, so the modulus ratio is 1 and the
 //! mismatch is `de = e_p - e_a`. kappa(n) rises then falls with n (a thicker active part first
@@ -18,6 +19,9 @@ use crate::theory::{Bilayer, Layer};
 
 /// Range searched when `active_layers` is not given.
 pub const AUTO_LAYERS: std::ops::RangeInclusive<u32> = 1..=12;
+
+/// A printed kappa further than this (relative) from the target earns a warning.
+const KAPPA_WARN: f64 = 0.10;
 
 /// Allowed bead width, as multiples of the nozzle diameter.
 const WIDTH_FACTOR_RANGE: (f64, f64) = (1.0, 2.0);
@@ -120,9 +124,13 @@ fn material_value(name: &str, key: &str, v: Option<f64>) -> Result<f64> {
     })
 }
 
-fn at_most(key: &str, v: f64, max: f64, why: &str) -> Result<f64> {
+fn at_most(key: &str, v: f64, max: f64, unit: &str, why: &str) -> Result<f64> {
     if v > max {
-        return Err(Error::invalid(key, v, format!("at most {max} ({why})")));
+        return Err(Error::invalid(
+            key,
+            v,
+            format!("at most {max}{unit} ({why})"),
+        ));
     }
     Ok(v)
 }
@@ -136,6 +144,16 @@ pub fn make(spec: &Spec, profiles: &ProfileSet) -> Result<(PrintPlan, Vec<String
     let printer = profiles.printer(&p.printer)?;
     let material = profiles.material(&p.material)?;
     let mname = p.material.as_str();
+    if material.kind != "filament" {
+        return Err(Error::invalid(
+            "print.material",
+            format!("{mname:?}"),
+            format!(
+                "a filament (this profile is a {}: it is for `ribbonfab cut`)",
+                material.kind
+            ),
+        ));
+    }
     let mut warnings = Vec::new();
 
     for (key, h) in [
@@ -187,6 +205,7 @@ pub fn make(spec: &Spec, profiles: &ProfileSet) -> Result<(PrintPlan, Vec<String
             Ok,
         )?,
         max_nozzle,
+        " C",
         "the lower of the material's and the printer's limits",
     )?;
     if let Some(min) = printer.min_extrude_temp_c {
@@ -209,6 +228,7 @@ pub fn make(spec: &Spec, profiles: &ProfileSet) -> Result<(PrintPlan, Vec<String
             Ok,
         )?,
         max_bed,
+        " C",
         "the lower of the material's and the printer's limits",
     )?;
     let max_feed = printer
@@ -222,6 +242,7 @@ pub fn make(spec: &Spec, profiles: &ProfileSet) -> Result<(PrintPlan, Vec<String
             Ok,
         )?,
         max_feed,
+        " mm/s",
         "the printer's M203 X/Y feed-rate limit",
     )?;
     let first_speed = at_most(
@@ -230,6 +251,7 @@ pub fn make(spec: &Spec, profiles: &ProfileSet) -> Result<(PrintPlan, Vec<String
             .or(material.first_layer_speed_mm_s)
             .unwrap_or(speed),
         max_feed,
+        " mm/s",
         "the printer's M203 X/Y feed-rate limit",
     )?;
     if printer.travel_speed_mm_s > max_feed
@@ -295,6 +317,29 @@ pub fn make(spec: &Spec, profiles: &ProfileSet) -> Result<(PrintPlan, Vec<String
                 p.passive_layer_mm, p.active_layer_mm
             ));
         }
+    }
+
+    let printed_kappa = bilayer_kappa_per_mm(
+        p.passive_layer_mm,
+        passive_strain,
+        thickness - p.passive_layer_mm,
+        active_strain,
+    );
+    let miss = (printed_kappa - target) / target;
+    if miss.abs() > KAPPA_WARN {
+        let how = if from_kappa {
+            format!(
+                "no active_layers in {}..={} comes closer",
+                AUTO_LAYERS.start(),
+                AUTO_LAYERS.end()
+            )
+        } else {
+            "omit print.active_layers to choose the closest count".into()
+        };
+        warnings.push(format!(
+            "the layers give kappa = {printed_kappa:.4} 1/mm, {:+.0}% off the target ribbon.kappa_per_mm = {target}; {how} (or change print.active_strain / the layer heights)",
+            100.0 * miss
+        ));
     }
 
     let centre = place(spec, p.centre_mm, &printer, width)?;
