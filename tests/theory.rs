@@ -60,3 +60,23 @@ fn timoshenko_equal_layers() {
     };
     assert!((a.gain_per_mm() - s.gain_per_mm()).abs() < 1e-12 * a.gain_per_mm());
 }
+
+#[test]
+fn regime_bands_follow_the_calibrated_laws() {
+    use ribbonfab::theory::transitions::{boundary_x, regime, Calibration, Regime};
+    let cal = Calibration {
+        c1: 3.0,
+        c2: 10.0,
+        band: 3.0,
+    };
+    // Below the crossover Y* = sqrt(c1^3/c2) = 1.64 the slope-3 law holds, above it slope 1.
+    assert!((boundary_x(&cal, 0.3) - 0.001).abs() < 1e-15);
+    assert!((boundary_x(&cal, 4.0) - 0.4).abs() < 1e-15);
+    let d_ln =
+        |y1: f64, y2: f64| (boundary_x(&cal, y2) / boundary_x(&cal, y1)).ln() / (y2 / y1).ln();
+    assert!((d_ln(0.1, 0.2) - 3.0).abs() < 1e-12);
+    assert!((d_ln(3.0, 6.0) - 1.0).abs() < 1e-12);
+    assert_eq!(regime(&cal, 0.0009, 0.3), Regime::Faceted);
+    assert_eq!(regime(&cal, 0.002, 0.3), Regime::Intermediate);
+    assert_eq!(regime(&cal, 0.0031, 0.3), Regime::Toroidal);
+}

@@ -105,10 +105,26 @@ fn slope_lines(rows: &[Row]) -> Vec<String> {
         ),
         None => format!("transition slope {law}: not enough boundary points"),
     };
-    vec![
+    let b = fit::boundary(rows);
+    let (c1, c2) = fit::prefactors(&b, 1.0);
+    let opt = |v: Option<f64>| v.map_or("-".to_string(), |x| format!("{x:.3}"));
+    let mut lines = vec![
         f(lo, "for kappa w < 1 (paper: 3)"),
         f(hi, "for kappa w >= 1 (paper: 1)"),
-    ]
+        format!(
+            "fitted prefactors: c1 = {} (X_b = (kappa w / c1)^3), c2 = {} (X_b = kappa w / c2), band = {}",
+            opt(c1),
+            opt(c2),
+            opt(fit::band(rows))
+        ),
+    ];
+    for p in &b {
+        lines.push(format!(
+            "  boundary: kappa w = {:.4}, R t kappa^2 = {:.4e}",
+            p.kappa_w, p.rtk2
+        ));
+    }
+    lines
 }
 
 /// Run a sweep (or one shard of it).

@@ -5,12 +5,14 @@ use crate::theory::transitions::{self, Calibration, Regime};
 use crate::theory::{facet_angle_rad, overcurvature};
 use serde::{Deserialize, Serialize};
 
-/// Prefactors of the transition laws (eq. trans1, eq. trans2) fitted to solver sweeps;
-/// see `docs/calibration.md` for the sweep and the fit.
+/// Prefactors of the transition laws (eq. trans1, eq. trans2) fitted to the solver sweep
+/// `examples/sweeps/phase.toml` (half-rings, R/w = 10, 900 triangles); the sweep, its
+/// boundary points and the fit are in `docs/calibration.md`. The band is one grid step
+/// (10^0.5) wide: the sweep does not resolve it more finely.
 pub const CALIBRATION: Calibration = Calibration {
-    c1: 1.0,
-    c2: 1.0,
-    band: 2.0,
+    c1: 2.92,
+    c2: 14.1,
+    band: 3.16,
 };
 
 /// The analytic model's view of a ribbon.
@@ -69,8 +71,8 @@ pub fn analytic(
     }
 }
 
-/// How far the ribbon sits from the regime boundary: `ln(X / X_b)` (0 on the boundary,
-/// positive toward toroidal). The nucleation strategy uses it.
+/// How far the ribbon sits above the faceted boundary: `ln(X / X_b)` (0 on the boundary,
+/// `ln band` at the toroidal edge of the intermediate band). The nucleation strategy uses it.
 pub fn boundary_distance(a: &Analytic) -> f64 {
     (a.rtk2 / transitions::boundary_x(&CALIBRATION, a.kappa_w)).ln()
 }

@@ -142,12 +142,12 @@ pub fn inputs(spec: &Spec, profiles: &ProfileSet) -> Result<(Inputs, Vec<String>
 }
 
 /// Facets are a nucleation problem (the paper seeded n0 = 3..7 lobes and kept the lowest
-/// energy). Deep in the toroidal regime one flat solve is enough; near the boundary or in
+/// energy). In the toroidal regime one flat solve is enough; in the intermediate band or
 /// the faceted regime, add lobed seeds around the predicted number of sides.
 pub fn nucleation_candidates(an: &Analytic, span: Span) -> Vec<Initial> {
     let mut c = vec![Initial::Flat];
-    // Two band widths on the toroidal side of the boundary: no facets expected.
-    if boundary_distance(an) > 2.0 * CALIBRATION.band.ln() {
+    // Above the intermediate band: no facets expected.
+    if boundary_distance(an) >= CALIBRATION.band.ln() {
         return c;
     }
     let n = an.sides.round().max(1.0) as i64;

@@ -100,9 +100,9 @@ pub fn prefactors(points: &[BoundaryPoint], split: f64) -> (Option<f64>, Option<
     (c1, c2)
 }
 
-/// The intermediate band's half-width factor: for each kappa w, the geometric half-width
-/// `sqrt(X_t / X_f)` between the largest faceted X and the smallest toroidal X above it;
-/// geometric mean over kappa w.
+/// The intermediate band's width factor: for each kappa w, `X_t / X_b` between the faceted
+/// boundary X_b (see [`boundary`]) and the geometric mean of the smallest toroidal X above
+/// it and the X before that; geometric mean over kappa w.
 pub fn band(rows: &[Row]) -> Option<f64> {
     let mut kws: Vec<f64> = rows.iter().map(|r| r.kappa_w).collect();
     kws.sort_by(|a, b| a.total_cmp(b));
@@ -112,8 +112,15 @@ pub fn band(rows: &[Row]) -> Option<f64> {
         let mut line: Vec<&Row> = rows.iter().filter(|r| r.kappa_w == kw).collect();
         line.sort_by(|a, b| a.rtk2.total_cmp(&b.rtk2));
         if let Some(i) = line.iter().rposition(|r| r.regime == "faceted") {
-            if let Some(t) = line[i + 1..].iter().find(|r| r.regime == "toroidal") {
-                logs.push(0.5 * (t.rtk2 / line[i].rtk2).ln());
+            if let Some(j) = line[i + 1..].iter().position(|r| r.regime == "toroidal") {
+                let j = i + 1 + j;
+                if j > i + 1 {
+                    let xb = (line[i].rtk2 * line[i + 1].rtk2).sqrt();
+                    let xt = (line[j - 1].rtk2 * line[j].rtk2).sqrt();
+                    logs.push((xt / xb).ln());
+                } else {
+                    logs.push(0.0);
+                }
             }
         }
     }

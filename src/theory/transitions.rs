@@ -8,10 +8,10 @@
 //! - `w ~ t R kappa` for `kappa w ~ 1` (eq. trans2).
 //!
 //! On the plane `X = R t kappa^2`, `Y = kappa w` these are the lines `X = Y^3 / c1^3`
-//! (slope 3 in `d ln X / d ln Y`) and `X = Y / c2` (slope 1). Ribbons with X above the
-//! boundary (thick) are toroidal; below it (thin, wide) faceted. The prefactors `c1`, `c2`
-//! and the width of the intermediate band are not given by the scaling argument: they are
-//! [`Calibration`] values fitted to solver sweeps.
+//! (slope 3 in `d ln X / d ln Y`) and `X = Y / c2` (slope 1). Ribbons below the boundary
+//! X_b (thin, wide) are faceted; above it they are intermediate up to `band * X_b`, and
+//! toroidal beyond. The prefactors `c1`, `c2` and the band are not given by the scaling
+//! argument: they are [`Calibration`] values fitted to solver sweeps.
 
 /// Prefactors of the transition laws.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -20,7 +20,7 @@ pub struct Calibration {
     pub c1: f64,
     /// `w = c2 t R kappa`, i.e. the line `X = Y / c2` on the phase plane.
     pub c2: f64,
-    /// The intermediate band spans `X_b / band .. X_b * band` around the boundary X_b.
+    /// The intermediate band spans `X_b .. band * X_b` above the faceted boundary X_b.
     pub band: f64,
 }
 
@@ -75,11 +75,11 @@ pub fn boundary_x(cal: &Calibration, kappa_w: f64) -> f64 {
 /// The regime the analytic model predicts for `X = R t kappa^2`, `Y = kappa w`.
 pub fn regime(cal: &Calibration, rtk2: f64, kappa_w: f64) -> Regime {
     let xb = boundary_x(cal, kappa_w);
-    if rtk2 >= xb * cal.band {
-        Regime::Toroidal
-    } else if rtk2 <= xb / cal.band {
+    if rtk2 < xb {
         Regime::Faceted
-    } else {
+    } else if rtk2 < xb * cal.band {
         Regime::Intermediate
+    } else {
+        Regime::Toroidal
     }
 }
