@@ -84,7 +84,9 @@ pub fn phase_svg(rows: &[Row]) -> String {
             kappa_w: r.kappa_w,
             rtk2: r.rtk2,
             lambda: r.lambda,
+            // A solve that did not converge has no reliable shape: drawn hollow.
             regime: match r.regime.as_str() {
+                _ if !r.converged => None,
                 "toroidal" => Some(crate::theory::transitions::Regime::Toroidal),
                 "intermediate" => Some(crate::theory::transitions::Regime::Intermediate),
                 "faceted" => Some(crate::theory::transitions::Regime::Faceted),

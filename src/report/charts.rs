@@ -145,13 +145,19 @@ pub fn phase_chart(cal: &Calibration, points: &[Point]) -> String {
         if !pts.is_empty() {
             c.markers(&pts, regime_colour(r), 5.0, None);
         }
+        // Regions and markers share the regime colours; the legend names the regions.
     }
     let unsolved: Vec<(f64, f64)> = points
         .iter()
         .filter(|p| p.regime.is_none())
         .map(|p| (p.rtk2, p.kappa_w))
         .collect();
-    c.markers(&unsolved, "white", 5.0, None);
+    c.markers(
+        &unsolved,
+        "white",
+        5.0,
+        (!unsolved.is_empty()).then_some("not converged"),
+    );
     if points.len() <= 12 {
         for p in points {
             c.note(p.rtk2, p.kappa_w, &p.label);

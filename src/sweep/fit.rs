@@ -2,7 +2,7 @@
 //!
 //! For each kappa w of the grid the rows are ordered by X = R t kappa^2; the boundary X_b is
 //! the geometric mean of the largest X still faceted and the smallest X above it that is
-//! not. A least-squares line through (ln kappa w, ln X_b) gives the slope: the paper
+//! not. Rows whose solve did not converge are left out. A least-squares line through (ln kappa w, ln X_b) gives the slope: the paper
 //! predicts 3 for kappa w < 1 (eq. trans1) and 1 for kappa w ~ 1 (eq. trans2).
 
 use super::row::Row;
@@ -16,6 +16,8 @@ pub struct BoundaryPoint {
 
 /// The faceted / non-faceted boundary for each kappa w that shows both regimes.
 pub fn boundary(rows: &[Row]) -> Vec<BoundaryPoint> {
+    let rows: Vec<Row> = rows.iter().filter(|r| r.converged).cloned().collect();
+    let rows = &rows[..];
     let mut kws: Vec<f64> = rows.iter().map(|r| r.kappa_w).collect();
     kws.sort_by(|a, b| a.total_cmp(b));
     kws.dedup();
@@ -104,6 +106,8 @@ pub fn prefactors(points: &[BoundaryPoint], split: f64) -> (Option<f64>, Option<
 /// boundary X_b (see [`boundary`]) and the geometric mean of the smallest toroidal X above
 /// it and the X before that; geometric mean over kappa w.
 pub fn band(rows: &[Row]) -> Option<f64> {
+    let rows: Vec<Row> = rows.iter().filter(|r| r.converged).cloned().collect();
+    let rows = &rows[..];
     let mut kws: Vec<f64> = rows.iter().map(|r| r.kappa_w).collect();
     kws.sort_by(|a, b| a.total_cmp(b));
     kws.dedup();
