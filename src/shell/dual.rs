@@ -32,9 +32,11 @@ impl Scalar for f64 {
     fn value(&self) -> f64 {
         *self
     }
+    #[inline(always)]
     fn sqrt(self) -> Self {
         f64::sqrt(self)
     }
+    #[inline(always)]
     fn atan2(self, x: Self) -> Self {
         f64::atan2(self, x)
     }
@@ -61,6 +63,7 @@ impl<const N: usize> Dual2<N> {
     }
 
     /// `f(self)` given f, f' and f'' at `self.v`.
+    #[inline(always)]
     fn chain(self, f: f64, d1: f64, d2: f64) -> Self {
         let mut out = Dual2 {
             v: f,
@@ -79,6 +82,7 @@ impl<const N: usize> Dual2<N> {
 
 impl<const N: usize> Add for Dual2<N> {
     type Output = Self;
+    #[inline(always)]
     fn add(mut self, o: Self) -> Self {
         self.v += o.v;
         for i in 0..N {
@@ -93,6 +97,7 @@ impl<const N: usize> Add for Dual2<N> {
 
 impl<const N: usize> Sub for Dual2<N> {
     type Output = Self;
+    #[inline(always)]
     fn sub(mut self, o: Self) -> Self {
         self.v -= o.v;
         for i in 0..N {
@@ -107,6 +112,7 @@ impl<const N: usize> Sub for Dual2<N> {
 
 impl<const N: usize> Neg for Dual2<N> {
     type Output = Self;
+    #[inline(always)]
     fn neg(self) -> Self {
         self * -1.0
     }
@@ -114,6 +120,7 @@ impl<const N: usize> Neg for Dual2<N> {
 
 impl<const N: usize> Mul<f64> for Dual2<N> {
     type Output = Self;
+    #[inline(always)]
     fn mul(mut self, s: f64) -> Self {
         self.v *= s;
         for i in 0..N {
@@ -128,6 +135,7 @@ impl<const N: usize> Mul<f64> for Dual2<N> {
 
 impl<const N: usize> Mul for Dual2<N> {
     type Output = Self;
+    #[inline(always)]
     fn mul(self, o: Self) -> Self {
         let mut out = Dual2 {
             v: self.v * o.v,
@@ -149,6 +157,7 @@ impl<const N: usize> Mul for Dual2<N> {
 
 impl<const N: usize> Div for Dual2<N> {
     type Output = Self;
+    #[inline(always)]
     fn div(self, o: Self) -> Self {
         let inv = o.chain(1.0 / o.v, -1.0 / (o.v * o.v), 2.0 / (o.v * o.v * o.v));
         self * inv
@@ -166,10 +175,12 @@ impl<const N: usize> Scalar for Dual2<N> {
     fn value(&self) -> f64 {
         self.v
     }
+    #[inline(always)]
     fn sqrt(self) -> Self {
         let s = self.v.sqrt();
         self.chain(s, 0.5 / s, -0.25 / (s * self.v))
     }
+    #[inline(always)]
     fn atan2(self, x: Self) -> Self {
         // Partials of phi(y, x) = atan2(y, x), valid for any quadrant (no y/x division).
         let (y, xv) = (self.v, x.v);
@@ -217,4 +228,123 @@ pub fn cross3<T: Scalar>(a: V3<T>, b: V3<T>) -> V3<T> {
 
 pub fn norm3<T: Scalar>(a: V3<T>) -> T {
     dot3(a, a).sqrt()
+}
+
+/// A value with its gradient with respect to `N` variables (first order only).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Dual1<const N: usize> {
+    pub v: f64,
+    pub g: [f64; N],
+}
+
+impl<const N: usize> Dual1<N> {
+    /// Variable number `i` with value `v`.
+    pub fn var(v: f64, i: usize) -> Self {
+        let mut g = [0.0; N];
+        g[i] = 1.0;
+        Dual1 { v, g }
+    }
+    #[inline(always)]
+    fn chain(self, f: f64, d1: f64) -> Self {
+        Dual1 {
+            v: f,
+            g: self.g.map(|x| d1 * x),
+        }
+    }
+}
+
+impl<const N: usize> Add for Dual1<N> {
+    type Output = Self;
+    #[inline(always)]
+    fn add(mut self, o: Self) -> Self {
+        self.v += o.v;
+        for i in 0..N {
+            self.g[i] += o.g[i];
+        }
+        self
+    }
+}
+
+impl<const N: usize> Sub for Dual1<N> {
+    type Output = Self;
+    #[inline(always)]
+    fn sub(mut self, o: Self) -> Self {
+        self.v -= o.v;
+        for i in 0..N {
+            self.g[i] -= o.g[i];
+        }
+        self
+    }
+}
+
+impl<const N: usize> Neg for Dual1<N> {
+    type Output = Self;
+    #[inline(always)]
+    fn neg(self) -> Self {
+        self * -1.0
+    }
+}
+
+impl<const N: usize> Mul<f64> for Dual1<N> {
+    type Output = Self;
+    #[inline(always)]
+    fn mul(mut self, s: f64) -> Self {
+        self.v *= s;
+        for i in 0..N {
+            self.g[i] *= s;
+        }
+        self
+    }
+}
+
+impl<const N: usize> Mul for Dual1<N> {
+    type Output = Self;
+    #[inline(always)]
+    fn mul(self, o: Self) -> Self {
+        let mut g = [0.0; N];
+        for (i, gi) in g.iter_mut().enumerate() {
+            *gi = self.v * o.g[i] + o.v * self.g[i];
+        }
+        Dual1 { v: self.v * o.v, g }
+    }
+}
+
+impl<const N: usize> Div for Dual1<N> {
+    type Output = Self;
+    #[inline(always)]
+    fn div(self, o: Self) -> Self {
+        let mut g = [0.0; N];
+        let inv = 1.0 / o.v;
+        let q = self.v * inv;
+        for (i, gi) in g.iter_mut().enumerate() {
+            *gi = (self.g[i] - q * o.g[i]) * inv;
+        }
+        Dual1 { v: q, g }
+    }
+}
+
+impl<const N: usize> Scalar for Dual1<N> {
+    fn cst(v: f64) -> Self {
+        Dual1 { v, g: [0.0; N] }
+    }
+    fn value(&self) -> f64 {
+        self.v
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        let s = self.v.sqrt();
+        self.chain(s, 0.5 / s)
+    }
+    #[inline(always)]
+    fn atan2(self, x: Self) -> Self {
+        let r2 = self.v * self.v + x.v * x.v;
+        let mut g = [0.0; N];
+        for (i, gi) in g.iter_mut().enumerate() {
+            *gi = (x.v * self.g[i] - self.v * x.g[i]) / r2;
+        }
+        Dual1 {
+            v: self.v.atan2(x.v),
+            g,
+        }
+    }
 }

@@ -298,7 +298,11 @@ pub fn evaluate(
     for i in 0..3 {
         let sigma = local.sigma(i);
         let mut gphi = [0.0; NDOF];
-        let mut hphi = [[0.0; NDOF]; NDOF];
+        let mut hphi = if second {
+            vec![[0.0; NDOF]; NDOF]
+        } else {
+            Vec::new()
+        };
         let mut alpha = 0.0;
         if let (true, Some(hg)) = (local.interior[i], hinges[i]) {
             alpha = hg.angle;

@@ -7,7 +7,7 @@
 //! (so z = c x^2 / 2 with normal +z has alpha > 0 for c > 0). The formula is symmetric in
 //! (f, g), so both faces of an edge see the same alpha.
 
-use super::dual::{cross3, dot3, norm3, sub3, Dual2, Scalar, V3};
+use super::dual::{cross3, dot3, norm3, sub3, Dual1, Dual2, Scalar, V3};
 
 /// alpha and its derivatives with respect to (a, b, o_f, o_g), 12 coordinates in that order.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -29,6 +29,26 @@ pub fn angle_rel<T: Scalar>(e: V3<T>, f: V3<T>, g: V3<T>) -> T {
 /// alpha of the hinge (a, b, o_f, o_g) in plain arithmetic.
 pub fn angle(a: [f64; 3], b: [f64; 3], of: [f64; 3], og: [f64; 3]) -> f64 {
     angle_rel(sub3(b, a), sub3(of, a), sub3(og, a))
+}
+
+/// alpha with its gradient only (first-order duals: what Gauss-Newton iterations need).
+pub fn hinge_gradient(a: [f64; 3], b: [f64; 3], of: [f64; 3], og: [f64; 3]) -> Hinge {
+    let rel = [sub3(b, a), sub3(of, a), sub3(og, a)];
+    let v = |k: usize, c: usize| Dual1::<9>::var(rel[k][c], 3 * k + c);
+    let e = [v(0, 0), v(0, 1), v(0, 2)];
+    let f = [v(1, 0), v(1, 1), v(1, 2)];
+    let g = [v(2, 0), v(2, 1), v(2, 2)];
+    let d = angle_rel(e, f, g);
+    let mut grad = [0.0; 12];
+    for r in 0..9 {
+        grad[3 + r] = d.g[r];
+        grad[r % 3] -= d.g[r];
+    }
+    Hinge {
+        angle: d.v,
+        grad,
+        hess: [[0.0; 12]; 12],
+    }
 }
 
 /// alpha with gradient and Hessian. Differentiated over the 9 relative coordinates (fewer

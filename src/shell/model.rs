@@ -237,13 +237,18 @@ impl Model {
 
     /// Every face's energy, local gradient and local Hessian of the requested kind.
     pub fn evaluate(&self, q: &[f64], kind: HessianKind) -> Vec<FaceOut> {
+        let second = matches!(kind, HessianKind::Exact | HessianKind::Projected);
         let hinges: Vec<Option<Hinge>> = self
             .hinge_vertices
             .par_iter()
             .map(|hv| {
                 hv.map(|hv| {
                     let [a, b, of, og] = Self::hinge_points(q, hv);
-                    hinge::hinge(a, b, of, og)
+                    if second {
+                        hinge::hinge(a, b, of, og)
+                    } else {
+                        hinge::hinge_gradient(a, b, of, og)
+                    }
                 })
             })
             .collect();

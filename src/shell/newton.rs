@@ -12,10 +12,66 @@ use super::element::{HessianKind, NDOF};
 use super::mesh::NONE;
 use super::model::Model;
 use crate::error::{Error, Result};
-use faer::linalg::solvers::Solve;
-use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::sparse::linalg::cholesky::{
+    factorize_symbolic_cholesky, CholeskySymbolicParams, SymbolicCholesky, SymmetricOrdering,
+};
+use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
-use faer::{Mat, Side};
+use faer::{Conj, Mat, Par, Side};
+
+/// Sparse Cholesky with the symbolic analysis (AMD ordering, supernodes) done once and the
+/// numeric factorisation refilled per iteration. Supernodal is forced: faer's automatic
+/// choice picks the simplicial kernel for these meshes, which measured ~3x slower. Runs
+/// sequentially, so the factors are bit-for-bit reproducible.
+struct Cholesky {
+    symbolic: SymbolicCholesky<usize>,
+    values: Vec<f64>,
+    factor_mem: MemBuffer,
+    solve_mem: MemBuffer,
+}
+
+impl Cholesky {
+    fn new(pattern: faer::sparse::SymbolicSparseColMatRef<'_, usize>) -> Result<Cholesky> {
+        let params = CholeskySymbolicParams {
+            supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
+            ..Default::default()
+        };
+        let symbolic =
+            factorize_symbolic_cholesky(pattern, Side::Upper, SymmetricOrdering::Amd, params)
+                .map_err(|e| Error::Solver(format!("symbolic Cholesky failed: {e:?}")))?;
+        let factor_mem =
+            MemBuffer::new(symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()));
+        let solve_mem = MemBuffer::new(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq));
+        Ok(Cholesky {
+            values: vec![0.0; symbolic.len_val()],
+            symbolic,
+            factor_mem,
+            solve_mem,
+        })
+    }
+
+    /// Factor `a`; false when it is not numerically positive definite.
+    fn factor(&mut self, a: SparseColMatRef<'_, usize, f64>) -> bool {
+        self.symbolic
+            .factorize_numeric_llt(
+                &mut self.values,
+                a,
+                Side::Upper,
+                Default::default(),
+                Par::Seq,
+                MemStack::new(&mut self.factor_mem),
+                Default::default(),
+            )
+            .is_ok()
+    }
+
+    /// Solve with the last successful factorisation.
+    fn solve(&mut self, rhs: &mut Mat<f64>) {
+        faer::sparse::linalg::cholesky::LltRef::new(&self.symbolic, &self.values)
+            .solve_in_place_with_conj(Conj::No, rhs.as_mut(), Par::Seq, MemStack::new(&mut self.solve_mem));
+    }
+}
 
 /// How the Hessian is made PSD away from the minimum.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -196,8 +252,7 @@ pub fn minimize(
     let n = free.len();
     let pattern = Pattern::new(model, &free_of, n);
     let symbolic = pattern.symbolic();
-    let sym_llt = SymbolicLlt::try_new(symbolic.as_ref(), Side::Upper)
-        .map_err(|e| Error::Solver(format!("symbolic Cholesky failed: {e:?}")))?;
+    let mut chol = Cholesky::new(symbolic.as_ref())?;
 
     let total = |q: &[f64]| {
         let (s, b) = model.energy(q);
@@ -275,7 +330,7 @@ pub fn minimize(
         let mean_diag =
             pattern.diag_pos.iter().map(|&p| values[p].abs()).sum::<f64>() / n as f64;
         let mut shift = 0.0;
-        let llt = loop {
+        loop {
             let mut shifted;
             let vals: &[f64] = if shift > 0.0 {
                 shifted = values.clone();
@@ -289,22 +344,22 @@ pub fn minimize(
                 &values
             };
             let mat = SparseColMatRef::new(symbolic.as_ref(), vals);
-            match Llt::try_new_with_symbolic(sym_llt.clone(), mat, Side::Upper) {
-                Ok(l) => break l,
-                Err(_) => {
+            match chol.factor(mat) {
+                true => break,
+                false => {
                     shift = if shift == 0.0 { 1e-10 * mean_diag.max(1e-300) } else { shift * 10.0 };
                     if shift > 1e10 * mean_diag.max(1e-300) {
                         return Err(Error::Solver("Hessian factorisation failed".into()));
                     }
                 }
             }
-        };
+        }
         if exact && shift > 0.0 {
             // Not yet in the convex basin: go back to the PSD Hessian until rel shrinks more.
             exact_failed = true;
         }
         let mut rhs = Mat::<f64>::from_fn(n, 1, |i, _| -g[i]);
-        llt.solve_in_place(rhs.as_mut());
+        chol.solve(&mut rhs);
         let mut d: Vec<f64> = (0..n).map(|i| rhs[(i, 0)]).collect();
         let mut slope: f64 = d.iter().zip(&g).map(|(a, b)| a * b).sum();
         if !(slope < 0.0) || d.iter().any(|v| !v.is_finite()) {

@@ -1,0 +1,63 @@
+//! `cargo bench --bench solver`: the overcurvature case (R = 100, w = 10,
+//! theta0 = 180 deg, t = 0.5, nu = 0.5, kappa w = pi/2) at 900, 3500 and 14000 triangles:
+//! wall time, Newton iterations and lambda. Pass triangle counts as arguments to override,
+//! `--kw X` for another kappa w, `--clamp` for eigen-clamped instead of Gauss-Newton Hessians.
+use ribbonfab::shell::{solve, Convexify, Kappa, Problem, SolveOptions};
+use ribbonfab::spec::Span;
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let mut sizes = Vec::new();
+    let mut kw = std::f64::consts::FRAC_PI_2;
+    let mut convexify = Convexify::GaussNewton;
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        match a.as_str() {
+            "--kw" => kw = it.next().and_then(|v| v.parse().ok()).expect("--kw needs a number"),
+            "--clamp" => convexify = Convexify::Clamp,
+            "--bench" => {}
+            s => {
+                if let Ok(n) = s.parse::<usize>() {
+                    sizes.push(n)
+                }
+            }
+        }
+    }
+    if sizes.is_empty() {
+        sizes = vec![900, 3500, 14000];
+    }
+    let problem = Problem {
+        mid_radius_mm: 100.0,
+        width_mm: 10.0,
+        span: Span::Arc {
+            opening_rad: std::f64::consts::PI,
+        },
+        thickness_mm: 0.5,
+        poisson: 0.5,
+        kappa: Kappa::Constant(kw / 10.0),
+    };
+    println!(
+        "kappa w = {kw:.4}, lambda formula = {:.4}",
+        ribbonfab::theory::overcurvature(kw)
+    );
+    println!("| target | triangles | wall (s) | Newton iterations | lambda | stop |");
+    println!("|---|---|---|---|---|---|");
+    for n in sizes {
+        let opts = SolveOptions {
+            target_triangles: n,
+            convexify,
+            ..SolveOptions::default()
+        };
+        match solve(&problem, &opts) {
+            Ok(s) => println!(
+                "| {n} | {} | {:.3} | {} | {:.5} | {} |",
+                s.triangles,
+                s.wall_s,
+                s.iterations,
+                s.overcurvature.unwrap_or(f64::NAN),
+                s.stop.as_str()
+            ),
+            Err(e) => println!("| {n} | error: {e} |"),
+        }
+    }
+}
