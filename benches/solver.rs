@@ -10,11 +10,18 @@ fn main() {
     let mut sizes = Vec::new();
     let mut kw = std::f64::consts::FRAC_PI_2;
     let mut convexify = Convexify::GaussNewton;
+    let mut thickness_mm = 0.5;
+    let mut initial = ribbonfab::spec::Initial::Flat;
     let mut it = args.iter();
     while let Some(a) = it.next() {
         match a.as_str() {
             "--kw" => kw = it.next().and_then(|v| v.parse().ok()).expect("--kw needs a number"),
             "--clamp" => convexify = Convexify::Clamp,
+            "--t" => {
+                thickness_mm = it.next().and_then(|v| v.parse().ok()).expect("--t needs a number")
+            }
+            "--toroidal" => initial = ribbonfab::spec::Initial::Toroidal,
+            "--overcurved" => initial = ribbonfab::spec::Initial::Overcurved,
             "--bench" => {}
             s => {
                 if let Ok(n) = s.parse::<usize>() {
@@ -32,7 +39,7 @@ fn main() {
         span: Span::Arc {
             opening_rad: std::f64::consts::PI,
         },
-        thickness_mm: 0.5,
+        thickness_mm,
         poisson: 0.5,
         kappa: Kappa::Constant(kw / 10.0),
     };
@@ -46,16 +53,21 @@ fn main() {
         let opts = SolveOptions {
             target_triangles: n,
             convexify,
+            initial,
             ..SolveOptions::default()
         };
         match solve(&problem, &opts) {
             Ok(s) => println!(
-                "| {n} | {} | {:.3} | {} | {:.5} | {} |",
+                "| {n} | {} | {:.3} | {} | {:.5} | {} | U = {:.6e} (S {:.4e}, B {:.4e}), k_cs = {:.4} |",
                 s.triangles,
                 s.wall_s,
                 s.iterations,
                 s.overcurvature.unwrap_or(f64::NAN),
-                s.stop.as_str()
+                s.stop.as_str(),
+                s.energy.total,
+                s.energy.stretching,
+                s.energy.bending,
+                s.cross_section_curvature_per_mm
             ),
             Err(e) => println!("| {n} | error: {e} |"),
         }
