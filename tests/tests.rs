@@ -3,4 +3,5 @@
 
 mod common;
 mod spec;
+mod shell;
 mod theory;

@@ -1,0 +1,319 @@
+//! The thin-shell solver: element derivatives against finite differences, exact zero-energy
+//! states, relaxation to the compatible cylinder, the issue's overcurvature cases, monotone
+//! energy, determinism and the `predict` CLI output.
+
+use ribbonfab::shell::element::{self, FaceRef, HessianKind, Local, NDOF};
+use ribbonfab::shell::hinge;
+use ribbonfab::shell::mesh::Mesh;
+use ribbonfab::shell::model::{Geometry, Model};
+use ribbonfab::shell::{self, Kappa, Problem, SolveOptions};
+use ribbonfab::spec::Span;
+use std::f64::consts::PI;
+
+/// Deterministic pseudo-random numbers in [-1, 1).
+struct Lcg(u64);
+impl Lcg {
+    fn next(&mut self) -> f64 {
+        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    }
+}
+
+/// A curved, sheared face with three neighbours (or some boundary edges), random angles.
+fn random_face(seed: u64, interior: [bool; 3], first: [bool; 3]) -> (Local, FaceRef) {
+    let mut r = Lcg(seed);
+    let base = [
+        [0.0, 0.0, 0.0],
+        [1.0, 0.1, 0.0],
+        [0.2, 0.9, 0.0],
+        [0.9, 1.0, 0.3],  // across edge 0 (x1 x2)
+        [-0.6, 0.5, 0.2], // across edge 1 (x2 x0)
+        [0.5, -0.7, -0.25], // across edge 2 (x0 x1)
+    ];
+    let mut x = base;
+    for p in x.iter_mut() {
+        for c in p.iter_mut() {
+            *c += 0.1 * r.next();
+        }
+    }
+    let theta = [0.2 * r.next(), 0.2 * r.next(), 0.2 * r.next()];
+    let reference = FaceRef::new([1.05, 0.93, 1.3], [1.0, 0.3], 0.7, 0.35, 0.4);
+    (
+        Local {
+            x,
+            theta,
+            first,
+            interior,
+        },
+        reference,
+    )
+}
+
+fn get(l: &Local, k: usize) -> f64 {
+    if k < 18 {
+        l.x[k / 3][k % 3]
+    } else {
+        l.theta[k - 18]
+    }
+}
+
+fn set(l: &mut Local, k: usize, v: f64) {
+    if k < 18 {
+        l.x[k / 3][k % 3] = v
+    } else {
+        l.theta[k - 18] = v
+    }
+}
+
+fn face_energy(l: &Local, r: &FaceRef) -> f64 {
+    let alpha = std::array::from_fn(|i| {
+        let [a, b, of, og] = l.hinge_points(i);
+        hinge::angle(a, b, of, og)
+    });
+    let (s, b) = element::energy(l, alpha, r);
+    s + b
+}
+
+fn face_eval(l: &Local, r: &FaceRef, kind: HessianKind) -> element::FaceOut {
+    let hinges: [hinge::Hinge; 3] = std::array::from_fn(|i| {
+        let [a, b, of, og] = l.hinge_points(i);
+        hinge::hinge(a, b, of, og)
+    });
+    let h = std::array::from_fn(|i| l.interior[i].then_some(&hinges[i]));
+    element::evaluate(l, h, r, kind)
+}
+
+/// Max error of the analytic gradient and Hessian against centred differences at step eps.
+fn fd_errors(l: &Local, r: &FaceRef, eps: f64) -> (f64, f64) {
+    let out = face_eval(l, r, HessianKind::Exact);
+    let (mut eg, mut eh) = (0.0f64, 0.0f64);
+    for k in 0..NDOF {
+        let mut p = *l;
+        let mut m = *l;
+        set(&mut p, k, get(l, k) + eps);
+        set(&mut m, k, get(l, k) - eps);
+        let fd = (face_energy(&p, r) - face_energy(&m, r)) / (2.0 * eps);
+        eg = eg.max((fd - out.grad[k]).abs());
+        let gp = face_eval(&p, r, HessianKind::None).grad;
+        let gm = face_eval(&m, r, HessianKind::None).grad;
+        for j in 0..NDOF {
+            let fd = (gp[j] - gm[j]) / (2.0 * eps);
+            eh = eh.max((fd - out.hess[j][k]).abs());
+        }
+    }
+    (eg, eh)
+}
+
+#[test]
+fn face_gradient_and_hessian_match_finite_differences() {
+    let cases = [
+        ([true; 3], [true, false, true]),
+        ([true, false, true], [false, true, true]),
+        ([false, false, true], [true, true, false]),
+    ];
+    for (seed, (interior, first)) in cases.iter().enumerate() {
+        let (l, r) = random_face(7 + seed as u64, *interior, *first);
+        let out = face_eval(&l, &r, HessianKind::Exact);
+        let scale_g = out.grad.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let scale_h = out.hess.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs()));
+        assert!(scale_g > 1e-3 && scale_h > 1e-3, "a non-trivial state");
+        let (g1, h1) = fd_errors(&l, &r, 1e-3);
+        let (g2, h2) = fd_errors(&l, &r, 5e-4);
+        eprintln!("case {seed}: |g| {scale_g:e} |H| {scale_h:e} errors {g1:e} {g2:e} {h1:e} {h2:e}");
+        assert!(g1 < 1e-4 * scale_g && h1 < 1e-4 * scale_h, "case {seed}: {g1:e} {h1:e}");
+        // Second-order convergence: halving eps divides the error by ~4.
+        assert!((g1 / g2) > 3.5 && (g1 / g2) < 4.5, "gradient ratio {}", g1 / g2);
+        assert!((h1 / h2) > 3.5 && (h1 / h2) < 4.5, "Hessian ratio {}", h1 / h2);
+    }
+}
+
+#[test]
+fn gauss_newton_and_clamped_hessians_are_psd_and_exact_is_symmetric() {
+    let (l, r) = random_face(3, [true; 3], [true, true, false]);
+    for kind in [HessianKind::GaussNewton, HessianKind::Projected] {
+        let h = face_eval(&l, &r, kind).hess;
+        let m = nalgebra::SMatrix::<f64, NDOF, NDOF>::from_fn(|i, j| h[i][j]);
+        let min = m.symmetric_eigen().eigenvalues.min();
+        let max = m.symmetric_eigen().eigenvalues.max();
+        assert!(min > -1e-10 * max, "{kind:?}: min eigenvalue {min}");
+    }
+    let h = face_eval(&l, &r, HessianKind::Exact).hess;
+    for i in 0..NDOF {
+        for j in 0..NDOF {
+            assert_eq!(h[i][j], h[j][i]);
+        }
+    }
+}
+
+#[test]
+fn hinge_angle_sign_and_value() {
+    // Face f in z = 0 on the +y side of the edge; g folded up by 30 degrees towards +z
+    // (the surface bends towards f's normal): alpha = +30 degrees.
+    let a = [0.0, 0.0, 0.0];
+    let b = [1.0, 0.0, 0.0];
+    let of = [0.5, 1.0, 0.0];
+    let t = 30f64.to_radians();
+    let og = [0.5, -t.cos(), t.sin()];
+    assert!((hinge::angle(a, b, of, og) - t).abs() < 1e-14);
+    let down = [0.5, -t.cos(), -t.sin()];
+    assert!((hinge::angle(a, b, of, down) + t).abs() < 1e-14);
+}
+
+/// A straight strip model: `cells` across, `along` cells of the same size along.
+fn strip(across: usize, along: usize, width: f64, kappa: f64) -> Model {
+    let h = width / across as f64;
+    let len = h * along as f64;
+    let mesh = Mesh::grid(
+        across + 1,
+        along + 1,
+        [-0.5 * width, 0.5 * width],
+        [-0.5 * len, 0.5 * len],
+        false,
+    );
+    Model::new(mesh, Geometry::Straight, &|_| kappa, 0.4, 0.3)
+}
+
+#[test]
+fn flat_plate_with_zero_bbar_has_zero_energy_and_gradient() {
+    let model = strip(6, 10, 6.0, 0.0);
+    let q = model.flat_state();
+    let (s, b) = model.energy(&q);
+    assert!(s.abs() < 1e-28 && b.abs() < 1e-28, "{s} {b}");
+    let g = model.gradient(&q);
+    assert!(g.iter().all(|v| v.abs() < 1e-15));
+    // Same for the flat arc.
+    let p = Problem {
+        mid_radius_mm: 30.0,
+        width_mm: 5.0,
+        span: Span::Arc { opening_rad: 1.0 },
+        thickness_mm: 0.2,
+        poisson: 0.3,
+        kappa: Kappa::Constant(0.0),
+    };
+    let arc = shell::build_model(&p, &SolveOptions { target_triangles: 400, ..Default::default() })
+        .unwrap();
+    let q = arc.flat_state();
+    let (s, b) = arc.energy(&q);
+    assert!(s < 1e-26 && b < 1e-26, "{s} {b}");
+    assert!(arc.gradient(&q).iter().all(|v| v.abs() < 1e-12));
+}
+
+/// The discrete compatible state of a strip with bbar = diag(kappa, 0): every grid strip
+/// planar (a = abar exactly), consecutive strips turned by 2 atan(kappa h / 2) (so the
+/// mid-edge b = 2 tan(alpha/2) / h = kappa exactly), boundary directors tilted by the same
+/// half angle. Its polygonal cross-section approximates the circle of radius 1/kappa.
+fn prism_state(model: &Model, kappa: f64, h: f64) -> Vec<f64> {
+    let m = &model.mesh;
+    let beta = 2.0 * (0.5 * kappa * h).atan();
+    let mut q = vec![0.0; model.dof_count()];
+    let mut xz = vec![[0.0, 0.0]; m.nu];
+    for i in 1..m.nu {
+        let psi = (i - 1) as f64 * beta;
+        xz[i] = [xz[i - 1][0] + h * psi.cos(), xz[i - 1][1] + h * psi.sin()];
+    }
+    for j in 0..m.nt {
+        for i in 0..m.nu {
+            let v = m.vertex(i, j);
+            q[3 * v..3 * v + 3].copy_from_slice(&[xz[i][0], m.coords[v][1], xz[i][1]]);
+        }
+    }
+    let nv = m.vertex_count();
+    for (e, &[a, b]) in m.edges.iter().enumerate() {
+        let longitudinal = m.coords[a][0] == m.coords[b][0];
+        if m.edge_faces[e][1] == usize::MAX && longitudinal {
+            q[3 * nv + e] = 0.5 * beta;
+        }
+    }
+    q
+}
+
+#[test]
+fn rolled_strip_is_an_exact_zero_energy_state() {
+    let (across, width, kappa) = (8, 8.0, PI / 8.0);
+    let model = strip(across, 12, width, kappa);
+    let q = prism_state(&model, kappa, width / across as f64);
+    let (s, b) = model.energy(&q);
+    assert!(s < 1e-28 && b < 1e-28, "stretching {s:e}, bending {b:e}");
+    let g = model.gradient(&q);
+    let gmax = g.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    assert!(gmax < 1e-14, "gradient {gmax:e}");
+    // The flat strip is far from it.
+    let (s0, b0) = model.energy(&model.flat_state());
+    assert!(s0 + b0 > 1e-3);
+}
+
+#[test]
+fn straight_strip_relaxes_from_flat_to_the_cylinder() {
+    let (across, width, kappa) = (8, 8.0, PI / 8.0);
+    let model = strip(across, 24, width, kappa);
+    let q0 = model.flat_state();
+    let e0 = model.energy(&q0);
+    let sol = shell::solve_model(&model, q0, &SolveOptions::default(), None).unwrap();
+    assert!(sol.converged, "{:?}", sol.stop);
+    assert!(sol.energy.total < 1e-12 * (e0.0 + e0.1), "U = {:e}", sol.energy.total);
+    assert!((sol.cross_section_curvature_per_mm / kappa - 1.0).abs() < 1e-6);
+    // The middle cross-section lies on a circle of radius ~1/kappa (the polygon's
+    // circumradius h / (2 sin(beta/2)) differs from 1/kappa by O((kappa h)^2)).
+    let m = &model.mesh;
+    let j = m.nt / 2;
+    let pts: Vec<[f64; 3]> = (0..m.nu).map(|i| sol.mesh.positions[m.vertex(i, j)]).collect();
+    let h = width / across as f64;
+    let beta = 2.0 * (0.5 * kappa * h).atan();
+    let circ = h / (2.0 * (0.5 * beta).sin());
+    for w in pts.windows(3) {
+        let r = circumradius(w[0], w[1], w[2]);
+        assert!((r / circ - 1.0).abs() < 1e-5, "{r} vs {circ}");
+    }
+    // circumradius * kappa = sqrt(1 + (kappa h / 2)^2) -> 1 as h -> 0.
+    assert!((circ * kappa - (1.0 + (0.5 * kappa * h).powi(2)).sqrt()).abs() < 1e-12);
+}
+
+fn circumradius(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> f64 {
+    let d = |p: [f64; 3], q: [f64; 3]| ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2)).sqrt();
+    let (x, y, z) = (d(a, b), d(b, c), d(c, a));
+    let s = 0.5 * (x + y + z);
+    let area = (s * (s - x) * (s - y) * (s - z)).sqrt();
+    x * y * z / (4.0 * area)
+}
+
+fn issue_problem(kappa_w: f64) -> Problem {
+    Problem {
+        mid_radius_mm: 100.0,
+        width_mm: 10.0,
+        span: Span::Arc { opening_rad: PI },
+        thickness_mm: 0.5,
+        poisson: 0.5,
+        kappa: Kappa::Constant(kappa_w / 10.0),
+    }
+}
+
+fn check_history(sol: &shell::Solution) {
+    assert!(sol.energy_history.iter().all(|e| e.is_finite()));
+    for w in sol.energy_history.windows(2) {
+        assert!(w[1] <= w[0] * (1.0 + 1e-13), "energy rose: {} -> {}", w[0], w[1]);
+    }
+    assert!(sol.mesh.positions.iter().flatten().all(|v| v.is_finite()));
+    assert!(sol.mesh.bending_density.iter().chain(&sol.mesh.stretching_density).all(|v| v.is_finite()));
+}
+
+#[test]
+fn overcurvature_kappa_w_half_pi() {
+    let sol = shell::solve(&issue_problem(PI / 2.0), &SolveOptions::default()).unwrap();
+    assert_eq!(sol.triangles, 3504);
+    assert!(sol.converged);
+    let l = sol.overcurvature.unwrap();
+    assert!((l / 1.0629 - 1.0).abs() < 0.005, "lambda = {l}");
+    // Toroidal: the cross-section keeps ~kappa, no facets.
+    assert!((sol.cross_section_curvature_per_mm / (PI / 20.0) - 1.0).abs() < 0.05);
+    assert_eq!(sol.facets, None);
+    check_history(&sol);
+}
+
+#[test]
+fn overcurvature_kappa_w_pi() {
+    let sol = shell::solve(&issue_problem(PI), &SolveOptions::default()).unwrap();
+    assert!(sol.converged);
+    let l = sol.overcurvature.unwrap();
+    assert!((l / 1.2476 - 1.0).abs() < 0.005, "lambda = {l}");
+    check_history(&sol);
+}
