@@ -22,7 +22,7 @@
 //! components, PSD for nu in [0, 1/2]; the face's share of the dimensionless energy U is
 //! `weight * (da^T Q da + t^2/3 db^T Q db)`, weight = reference area / total reference area.
 
-use super::dual::{cross3, dot3, norm3, sub3, Dual2, V3};
+use super::dual::{cross3, dot3, norm3, sub3, Dual1, Dual2, V3};
 use super::hinge::Hinge;
 
 /// Local DOF count.
@@ -245,6 +245,48 @@ pub struct FaceOut {
     pub hess: [[f64; NDOF]; NDOF],
 }
 
+impl FaceOut {
+    pub fn zero() -> FaceOut {
+        FaceOut {
+            stretching: 0.0,
+            bending: 0.0,
+            grad: [0.0; NDOF],
+            hess: [[0.0; NDOF]; NDOF],
+        }
+    }
+}
+
+/// Metric [a11, a12, a22] and altitudes [h0, h1, h2] of the face from e1, e2.
+fn metric_kernel<T: super::dual::Scalar>(d1: V3<T>, d2: V3<T>) -> ([T; 3], [T; 3]) {
+    let nn = norm3(cross3(d1, d2));
+    (
+        [dot3(d1, d1), dot3(d1, d2), dot3(d2, d2)],
+        [nn / norm3(sub3(d2, d1)), nn / norm3(d2), nn / norm3(d1)],
+    )
+}
+
+/// Derivatives over (e1, e2) lifted to (x0, x1, x2): d/dx0 = -(d/de1 + d/de2).
+fn lift(g6: &[f64; 6], h6: Option<&[[f64; 6]; 6]>) -> ([f64; 9], [[f64; 9]; 9]) {
+    let mut g = [0.0; 9];
+    let mut hh = [[0.0; 9]; 9];
+    for r6 in 0..6 {
+        g[3 + r6] = g6[r6];
+        g[r6 % 3] -= g6[r6];
+    }
+    if let Some(h6) = h6 {
+        for r6 in 0..6 {
+            for s6 in 0..6 {
+                let v = h6[r6][s6];
+                hh[3 + r6][3 + s6] += v;
+                hh[r6 % 3][3 + s6] -= v;
+                hh[3 + r6][s6 % 3] -= v;
+                hh[r6 % 3][s6 % 3] += v;
+            }
+        }
+    }
+    (g, hh)
+}
+
 /// Energy, gradient and Hessian of one face. `hinges[i]` must be the hinge of edge i
 /// (derivatives in its first face's (a, b, o_f, o_g) order) for interior edges.
 pub fn evaluate(
@@ -253,39 +295,45 @@ pub fn evaluate(
     r: &FaceRef,
     kind: HessianKind,
 ) -> FaceOut {
+    let mut out = FaceOut::zero();
+    evaluate_into(local, hinges, r, kind, &mut out);
+    out
+}
+
+/// [`evaluate`] writing into `out` (with `HessianKind::None`, `out.hess` is left as it was).
+pub fn evaluate_into(
+    local: &Local,
+    hinges: [Option<&Hinge>; 3],
+    r: &FaceRef,
+    kind: HessianKind,
+    out: &mut FaceOut,
+) {
     let second = matches!(kind, HessianKind::Exact | HessianKind::Projected);
-    // Metric and altitudes with derivatives over (e1, e2), lifted to (x0, x1, x2).
+    // Metric and altitudes with derivatives over (e1, e2), lifted to (x0, x1, x2); second
+    // derivatives only when the true Hessian is wanted.
     let e1 = sub3(local.x[1], local.x[0]);
     let e2 = sub3(local.x[2], local.x[0]);
-    let d1: V3<Dual2<6>> = std::array::from_fn(|c| Dual2::var(e1[c], c));
-    let d2: V3<Dual2<6>> = std::array::from_fn(|c| Dual2::var(e2[c], 3 + c));
-    let nn = norm3(cross3(d1, d2));
-    let a6 = [dot3(d1, d1), dot3(d1, d2), dot3(d2, d2)];
-    let h6 = [
-        nn / norm3(sub3(d2, d1)),
-        nn / norm3(d2),
-        nn / norm3(d1),
-    ];
-    let lift = |d: &Dual2<6>| -> ([f64; 9], [[f64; 9]; 9]) {
-        let mut g = [0.0; 9];
-        let mut hh = [[0.0; 9]; 9];
-        for r6 in 0..6 {
-            g[3 + r6] = d.g[r6];
-            g[r6 % 3] -= d.g[r6];
-        }
-        for r6 in 0..6 {
-            for s6 in 0..6 {
-                let v = d.h[r6][s6];
-                hh[3 + r6][3 + s6] += v;
-                hh[r6 % 3][3 + s6] -= v;
-                hh[3 + r6][s6 % 3] -= v;
-                hh[r6 % 3][s6 % 3] += v;
-            }
-        }
-        (g, hh)
+    let (a_v, h_v, a_d, h_d): ([f64; 3], [f64; 3], [([f64; 9], [[f64; 9]; 9]); 3], [([f64; 9], [[f64; 9]; 9]); 3]) = if second {
+        let d1: V3<Dual2<6>> = std::array::from_fn(|c| Dual2::var(e1[c], c));
+        let d2: V3<Dual2<6>> = std::array::from_fn(|c| Dual2::var(e2[c], 3 + c));
+        let (a6, h6) = metric_kernel(d1, d2);
+        (
+            a6.map(|d| d.v),
+            h6.map(|d| d.v),
+            std::array::from_fn(|k| lift(&a6[k].g, Some(&a6[k].h))),
+            std::array::from_fn(|k| lift(&h6[k].g, Some(&h6[k].h))),
+        )
+    } else {
+        let d1: V3<Dual1<6>> = std::array::from_fn(|c| Dual1::var(e1[c], c));
+        let d2: V3<Dual1<6>> = std::array::from_fn(|c| Dual1::var(e2[c], 3 + c));
+        let (a6, h6) = metric_kernel(d1, d2);
+        (
+            a6.map(|d| d.v),
+            h6.map(|d| d.v),
+            std::array::from_fn(|k| lift(&a6[k].g, None)),
+            std::array::from_fn(|k| lift(&h6[k].g, None)),
+        )
     };
-    let a_d: [([f64; 9], [[f64; 9]; 9]); 3] = std::array::from_fn(|k| lift(&a6[k]));
-    let h_d: [([f64; 9], [[f64; 9]; 9]); 3] = std::array::from_fn(|k| lift(&h6[k]));
 
     // s_i with derivatives over the 21 local DOFs.
     let mut s = [0.0; 3];
@@ -322,7 +370,7 @@ pub fn evaluate(
         let t = phi.tan();
         let t1 = 1.0 + t * t;
         let t2 = 2.0 * t * t1;
-        let hv = h6[i].v;
+        let hv = h_v[i];
         let (gh, hh) = &h_d[i];
         s[i] = t * hv;
         for k in 0..NDOF {
@@ -346,7 +394,7 @@ pub fn evaluate(
         }
     }
 
-    let a = [a6[0].v, a6[1].v, a6[2].v];
+    let a = a_v;
     let b = [2.0 * (s[0] + s[1]), 2.0 * s[0], 2.0 * (s[0] + s[2])];
     let (stretching, bending) = strains_energy(a, b, r);
     let da = [a[0] - r.abar[0], a[1] - r.abar[1], a[2] - r.abar[2]];
@@ -374,7 +422,7 @@ pub fn evaluate(
         }
         grad[k] = v;
     }
-    let mut hess = [[0.0; NDOF]; NDOF];
+    let hess = &mut out.hess;
     if kind != HessianKind::None {
         // J^T Q J for both parts.
         let qja: [[f64; 9]; 3] = std::array::from_fn(|m| {
@@ -416,15 +464,12 @@ pub fn evaluate(
             }
         }
         if kind == HessianKind::Projected {
-            project_psd(&mut hess);
+            project_psd(hess);
         }
     }
-    FaceOut {
-        stretching,
-        bending,
-        grad,
-        hess,
-    }
+    out.stretching = stretching;
+    out.bending = bending;
+    out.grad = grad;
 }
 
 /// Clamp the negative eigenvalues of a symmetric matrix to zero.

@@ -237,6 +237,14 @@ impl Model {
 
     /// Every face's energy, local gradient and local Hessian of the requested kind.
     pub fn evaluate(&self, q: &[f64], kind: HessianKind) -> Vec<FaceOut> {
+        let mut out = Vec::new();
+        self.evaluate_into(q, kind, &mut out);
+        out
+    }
+
+    /// [`Model::evaluate`] into a reused buffer (no per-iteration allocation of the
+    /// per-face Hessians).
+    pub fn evaluate_into(&self, q: &[f64], kind: HessianKind, out: &mut Vec<FaceOut>) {
         let second = matches!(kind, HessianKind::Exact | HessianKind::Projected);
         let hinges: Vec<Option<Hinge>> = self
             .hinge_vertices
@@ -252,14 +260,16 @@ impl Model {
                 })
             })
             .collect();
-        (0..self.mesh.faces.len())
-            .into_par_iter()
-            .map(|f| {
-                let h: [Option<&Hinge>; 3] =
-                    std::array::from_fn(|i| hinges[self.mesh.face_edges[f][i]].as_ref());
-                element::evaluate(&self.local(q, f), h, &self.refs[f], kind)
-            })
-            .collect()
+        let nf = self.mesh.faces.len();
+        if out.len() != nf {
+            out.clear();
+            out.resize(nf, FaceOut::zero());
+        }
+        out.par_iter_mut().enumerate().for_each(|(f, o)| {
+            let h: [Option<&Hinge>; 3] =
+                std::array::from_fn(|i| hinges[self.mesh.face_edges[f][i]].as_ref());
+            element::evaluate_into(&self.local(q, f), h, &self.refs[f], kind, o);
+        });
     }
 
     /// The global gradient of U (serial scatter, deterministic).

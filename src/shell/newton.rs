@@ -160,30 +160,28 @@ struct Pattern {
 
 impl Pattern {
     fn new(model: &Model, free_of: &[usize], n: usize) -> Pattern {
-        let mut pairs: Vec<(usize, usize)> = (0..n).map(|i| (i, i)).collect();
+        // Rows of each column (upper triangle), sorted and deduplicated per column: many
+        // small sorts are much cheaper than one sort of every face pair.
+        let mut cols: Vec<Vec<usize>> = (0..n).map(|i| vec![i]).collect();
         for dofs in &model.face_dofs {
-            for &gk in dofs {
-                for &gl in dofs {
-                    if gk == NONE || gl == NONE {
-                        continue;
-                    }
-                    let (fk, fl) = (free_of[gk], free_of[gl]);
-                    if fk != NONE && fl != NONE && fk <= fl {
-                        pairs.push((fl, fk));
-                    }
-                }
+            let fr: Vec<usize> = dofs
+                .iter()
+                .filter(|&&g| g != NONE && free_of[g] != NONE)
+                .map(|&g| free_of[g])
+                .collect();
+            for &c in &fr {
+                cols[c].extend(fr.iter().copied().filter(|&r| r < c));
             }
         }
-        pairs.sort_unstable();
-        pairs.dedup();
         let mut col_ptr = vec![0usize; n + 1];
-        for &(c, _) in &pairs {
-            col_ptr[c + 1] += 1;
+        let mut row_idx = Vec::new();
+        for (c, rows) in cols.iter_mut().enumerate() {
+            rows.sort_unstable();
+            rows.dedup();
+            row_idx.extend_from_slice(rows);
+            col_ptr[c + 1] = row_idx.len();
         }
-        for c in 0..n {
-            col_ptr[c + 1] += col_ptr[c];
-        }
-        let row_idx: Vec<usize> = pairs.iter().map(|&(_, r)| r).collect();
+        drop(cols);
         let find = |r: usize, c: usize| -> usize {
             let rows = &row_idx[col_ptr[c]..col_ptr[c + 1]];
             col_ptr[c] + rows.binary_search(&r).expect("pattern holds every face pair")
@@ -271,6 +269,7 @@ pub fn minimize(
     let mut gnorm = f64::INFINITY;
     let mut iterations = 0;
     let mut exact_failed = false;
+    let mut outs = Vec::new();
 
     for it in 0..=settings.max_iterations {
         let exact = rel < settings.exact_below && !exact_failed;
@@ -282,7 +281,7 @@ pub fn minimize(
                 Convexify::Clamp => HessianKind::Projected,
             }
         };
-        let outs = model.evaluate(&q, kind);
+        model.evaluate_into(&q, kind, &mut outs);
         let mut g = vec![0.0; n];
         values.iter_mut().for_each(|v| *v = 0.0);
         for (f, o) in outs.iter().enumerate() {
@@ -302,7 +301,6 @@ pub fn minimize(
                 }
             }
         }
-        drop(outs);
         gnorm = g.iter().map(|v| v * v).sum::<f64>().sqrt();
         if !gnorm.is_finite() {
             return Err(Error::Solver(format!("non-finite gradient at iteration {it}")));
