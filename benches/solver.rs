@@ -11,6 +11,7 @@ fn main() {
     let mut kw = std::f64::consts::FRAC_PI_2;
     let mut convexify = Convexify::GaussNewton;
     let mut thickness_mm = 0.5;
+    let mut exact_below = SolveOptions::default().exact_below;
     let mut initial = ribbonfab::spec::Initial::Flat;
     let mut it = args.iter();
     while let Some(a) = it.next() {
@@ -19,6 +20,9 @@ fn main() {
             "--clamp" => convexify = Convexify::Clamp,
             "--t" => {
                 thickness_mm = it.next().and_then(|v| v.parse().ok()).expect("--t needs a number")
+            }
+            "--exact-below" => {
+                exact_below = it.next().and_then(|v| v.parse().ok()).expect("a number")
             }
             "--toroidal" => initial = ribbonfab::spec::Initial::Toroidal,
             "--overcurved" => initial = ribbonfab::spec::Initial::Overcurved,
@@ -54,6 +58,7 @@ fn main() {
             target_triangles: n,
             convexify,
             initial,
+            exact_below,
             ..SolveOptions::default()
         };
         match solve(&problem, &opts) {

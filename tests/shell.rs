@@ -2,6 +2,7 @@
 //! states, relaxation to the compatible cylinder, the issue's overcurvature cases, monotone
 //! energy, determinism and the `predict` CLI output.
 
+use crate::common;
 use ribbonfab::shell::element::{self, FaceRef, HessianKind, Local, NDOF};
 use ribbonfab::shell::hinge;
 use ribbonfab::shell::mesh::Mesh;
@@ -316,4 +317,135 @@ fn overcurvature_kappa_w_pi() {
     let l = sol.overcurvature.unwrap();
     assert!((l / 1.2476 - 1.0).abs() < 0.005, "lambda = {l}");
     check_history(&sol);
+}
+
+#[test]
+fn solves_are_deterministic() {
+    let opts = SolveOptions {
+        target_triangles: 600,
+        ..Default::default()
+    };
+    let p = issue_problem(1.0);
+    let a = shell::solve(&p, &opts).unwrap();
+    let b = shell::solve(&p, &opts).unwrap();
+    assert_eq!(a.mesh, b.mesh);
+    assert_eq!(a.energy_history, b.energy_history);
+    assert_eq!(a.overcurvature, b.overcurvature);
+}
+
+#[test]
+fn facet_counter_finds_corner_peaks() {
+    let p = Problem {
+        span: Span::Closed,
+        ..issue_problem(1.0)
+    };
+    let model = shell::build_model(&p, &SolveOptions { target_triangles: 2000, ..Default::default() }).unwrap();
+    let m = &model.mesh;
+    let per_col = 2 * (m.nu - 1);
+    let ncols = m.faces.len() / per_col;
+    // Smooth density: no facets.
+    let smooth: Vec<f64> = (0..m.faces.len()).map(|f| 1.0 + 0.1 * ((f / per_col) as f64 * 0.05).sin()).collect();
+    assert_eq!(shell::measure::facets(&model, &smooth), None);
+    // Five sharp peaks around the ring: five tubular sections.
+    let peaks: Vec<f64> = (0..m.faces.len())
+        .map(|f| {
+            let c = f / per_col;
+            if c % (ncols / 5) == 3 { 20.0 } else { 1.0 }
+        })
+        .collect();
+    assert_eq!(shell::measure::facets(&model, &peaks), Some(5));
+}
+
+#[test]
+fn problem_from_spec_names_missing_keys() {
+    let text = "[ribbon]\nmid_radius_mm = 60.0\nwidth_mm = 10.0\nopening_deg = 180.0\nkappa_per_mm = 0.1\npoisson = 0.4\n";
+    let spec = ribbonfab::Spec::parse(text).unwrap();
+    let err = Problem::from_spec(&spec).unwrap_err().to_string();
+    assert!(err.contains("ribbon.thickness_mm"), "{err}");
+    let text = text.replace("poisson = 0.4\n", "thickness_mm = 0.3\n");
+    let err = Problem::from_spec(&ribbonfab::Spec::parse(&text).unwrap()).unwrap_err().to_string();
+    assert!(err.contains("ribbon.poisson"), "{err}");
+}
+
+#[test]
+fn predict_cli_writes_json_ply_and_obj() {
+    let dir = common::tempdir("predict");
+    let spec = dir.join("arc.toml");
+    std::fs::write(
+        &spec,
+        "name = \"arc\"\n[ribbon]\nmid_radius_mm = 60.0\nwidth_mm = 8.0\nopening_deg = 120.0\nthickness_mm = 0.3\nkappa_w = 1.2\npoisson = 0.4\n[solver]\ntarget_triangles = 800\n",
+    )
+    .unwrap();
+    let out = std::process::Command::new(common::bin())
+        .args(["predict", spec.to_str().unwrap(), "--json", "-o", dir.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for key in [
+        "converged",
+        "iterations",
+        "gradient_norm",
+        "triangles",
+        "wall_s",
+        "energy",
+        "overcurvature",
+        "cross_section_curvature_per_mm",
+        "facets",
+    ] {
+        assert!(json.get(key).is_some(), "missing {key}");
+    }
+    assert_eq!(json["converged"], true);
+    let e = &json["energy"];
+    let (s, b, t) = (e["stretching"].as_f64().unwrap(), e["bending"].as_f64().unwrap(), e["total"].as_f64().unwrap());
+    assert!((s + b - t).abs() <= 1e-15 * t);
+    let lambda = json["overcurvature"].as_f64().unwrap();
+    assert!(lambda > 1.0 && lambda < ribbonfab::theory::overcurvature(1.2) * 1.02);
+
+    // PLY round trip: the actuated surface is nearly isometric to the flat arc, so its
+    // area matches the reference area S = theta0 R w to the strain level; and the
+    // per-face densities average (area-weighted) to U.
+    let ply = std::fs::read_to_string(dir.join("arc.ply")).unwrap();
+    let (header, body) = ply.split_once("end_header\n").unwrap();
+    let count = |el: &str| -> usize {
+        header.lines().find(|l| l.starts_with(&format!("element {el} "))).unwrap().split_whitespace().nth(2).unwrap().parse().unwrap()
+    };
+    let (nv, nf) = (count("vertex"), count("face"));
+    assert_eq!(nf as u64, json["triangles"].as_u64().unwrap());
+    assert!(header.contains("property double stretching_density") && header.contains("property double bending_density"));
+    let lines: Vec<&str> = body.lines().collect();
+    assert_eq!(lines.len(), nv + nf);
+    let verts: Vec<[f64; 3]> = lines[..nv]
+        .iter()
+        .map(|l| {
+            let v: Vec<f64> = l.split_whitespace().map(|x| x.parse().unwrap()).collect();
+            [v[0], v[1], v[2]]
+        })
+        .collect();
+    let (mut area, mut u_sum) = (0.0, 0.0);
+    for l in &lines[nv..] {
+        let v: Vec<f64> = l.split_whitespace().map(|x| x.parse().unwrap()).collect();
+        assert_eq!(v[0], 3.0);
+        let [a, b, c] = [v[1] as usize, v[2] as usize, v[3] as usize].map(|i| verts[i]);
+        let e1 = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
+        let e2 = [c[0] - a[0], c[1] - a[1], c[2] - a[2]];
+        let n = [e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]];
+        let da = 0.5 * (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+        area += da;
+        u_sum += da * (v[4] + v[5]);
+    }
+    let s_ref = 120f64.to_radians() * 60.0 * 8.0;
+    assert!((area / s_ref - 1.0).abs() < 1e-2, "area {area} vs {s_ref}");
+    assert!((u_sum / area / t - 1.0).abs() < 0.05, "{} vs {t}", u_sum / area);
+    let obj = std::fs::read_to_string(dir.join("arc.obj")).unwrap();
+    assert_eq!(obj.lines().filter(|l| l.starts_with("v ")).count(), nv);
+    assert_eq!(obj.lines().filter(|l| l.starts_with("f ")).count(), nf);
+    // Same spec, same bytes.
+    let first = std::fs::read(dir.join("arc.ply")).unwrap();
+    let again = std::process::Command::new(common::bin())
+        .args(["predict", spec.to_str().unwrap(), "-q", "-o", dir.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(again.status.success());
+    assert_eq!(first, std::fs::read(dir.join("arc.ply")).unwrap());
 }
