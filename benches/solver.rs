@@ -16,10 +16,18 @@ fn main() {
     let mut it = args.iter();
     while let Some(a) = it.next() {
         match a.as_str() {
-            "--kw" => kw = it.next().and_then(|v| v.parse().ok()).expect("--kw needs a number"),
+            "--kw" => {
+                kw = it
+                    .next()
+                    .and_then(|v| v.parse().ok())
+                    .expect("--kw needs a number")
+            }
             "--clamp" => convexify = Convexify::Clamp,
             "--t" => {
-                thickness_mm = it.next().and_then(|v| v.parse().ok()).expect("--t needs a number")
+                thickness_mm = it
+                    .next()
+                    .and_then(|v| v.parse().ok())
+                    .expect("--t needs a number")
             }
             "--exact-below" => {
                 exact_below = it.next().and_then(|v| v.parse().ok()).expect("a number")

@@ -2,6 +2,9 @@
 //! states, relaxation to the compatible cylinder, the issue's overcurvature cases, monotone
 //! energy, determinism and the `predict` CLI output.
 
+// Index loops over local DOFs and grid rows mirror the maths.
+#![allow(clippy::needless_range_loop)]
+
 use crate::common;
 use ribbonfab::shell::element::{self, FaceRef, HessianKind, Local, NDOF};
 use ribbonfab::shell::hinge;
@@ -15,7 +18,10 @@ use std::f64::consts::PI;
 struct Lcg(u64);
 impl Lcg {
     fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
     }
 }
@@ -27,8 +33,8 @@ fn random_face(seed: u64, interior: [bool; 3], first: [bool; 3]) -> (Local, Face
         [0.0, 0.0, 0.0],
         [1.0, 0.1, 0.0],
         [0.2, 0.9, 0.0],
-        [0.9, 1.0, 0.3],  // across edge 0 (x1 x2)
-        [-0.6, 0.5, 0.2], // across edge 1 (x2 x0)
+        [0.9, 1.0, 0.3],    // across edge 0 (x1 x2)
+        [-0.6, 0.5, 0.2],   // across edge 1 (x2 x0)
         [0.5, -0.7, -0.25], // across edge 2 (x0 x1)
     ];
     let mut x = base;
@@ -116,15 +122,32 @@ fn face_gradient_and_hessian_match_finite_differences() {
         let (l, r) = random_face(7 + seed as u64, *interior, *first);
         let out = face_eval(&l, &r, HessianKind::Exact);
         let scale_g = out.grad.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        let scale_h = out.hess.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs()));
+        let scale_h = out
+            .hess
+            .iter()
+            .flatten()
+            .fold(0.0f64, |m, v| m.max(v.abs()));
         assert!(scale_g > 1e-3 && scale_h > 1e-3, "a non-trivial state");
         let (g1, h1) = fd_errors(&l, &r, 1e-3);
         let (g2, h2) = fd_errors(&l, &r, 5e-4);
-        eprintln!("case {seed}: |g| {scale_g:e} |H| {scale_h:e} errors {g1:e} {g2:e} {h1:e} {h2:e}");
-        assert!(g1 < 1e-4 * scale_g && h1 < 1e-4 * scale_h, "case {seed}: {g1:e} {h1:e}");
+        eprintln!(
+            "case {seed}: |g| {scale_g:e} |H| {scale_h:e} errors {g1:e} {g2:e} {h1:e} {h2:e}"
+        );
+        assert!(
+            g1 < 1e-4 * scale_g && h1 < 1e-4 * scale_h,
+            "case {seed}: {g1:e} {h1:e}"
+        );
         // Second-order convergence: halving eps divides the error by ~4.
-        assert!((g1 / g2) > 3.5 && (g1 / g2) < 4.5, "gradient ratio {}", g1 / g2);
-        assert!((h1 / h2) > 3.5 && (h1 / h2) < 4.5, "Hessian ratio {}", h1 / h2);
+        assert!(
+            (g1 / g2) > 3.5 && (g1 / g2) < 4.5,
+            "gradient ratio {}",
+            g1 / g2
+        );
+        assert!(
+            (h1 / h2) > 3.5 && (h1 / h2) < 4.5,
+            "Hessian ratio {}",
+            h1 / h2
+        );
     }
 }
 
@@ -191,8 +214,14 @@ fn flat_plate_with_zero_bbar_has_zero_energy_and_gradient() {
         poisson: 0.3,
         kappa: Kappa::Constant(0.0),
     };
-    let arc = shell::build_model(&p, &SolveOptions { target_triangles: 400, ..Default::default() })
-        .unwrap();
+    let arc = shell::build_model(
+        &p,
+        &SolveOptions {
+            target_triangles: 400,
+            ..Default::default()
+        },
+    )
+    .unwrap();
     let q = arc.flat_state();
     let (s, b) = arc.energy(&q);
     assert!(s < 1e-26 && b < 1e-26, "{s} {b}");
@@ -251,13 +280,19 @@ fn straight_strip_relaxes_from_flat_to_the_cylinder() {
     let e0 = model.energy(&q0);
     let sol = shell::solve_model(&model, q0, &SolveOptions::default(), None).unwrap();
     assert!(sol.converged, "{:?}", sol.stop);
-    assert!(sol.energy.total < 1e-12 * (e0.0 + e0.1), "U = {:e}", sol.energy.total);
+    assert!(
+        sol.energy.total < 1e-12 * (e0.0 + e0.1),
+        "U = {:e}",
+        sol.energy.total
+    );
     assert!((sol.cross_section_curvature_per_mm / kappa - 1.0).abs() < 1e-6);
     // The middle cross-section lies on a circle of radius ~1/kappa (the polygon's
     // circumradius h / (2 sin(beta/2)) differs from 1/kappa by O((kappa h)^2)).
     let m = &model.mesh;
     let j = m.nt / 2;
-    let pts: Vec<[f64; 3]> = (0..m.nu).map(|i| sol.mesh.positions[m.vertex(i, j)]).collect();
+    let pts: Vec<[f64; 3]> = (0..m.nu)
+        .map(|i| sol.mesh.positions[m.vertex(i, j)])
+        .collect();
     let h = width / across as f64;
     let beta = 2.0 * (0.5 * kappa * h).atan();
     let circ = h / (2.0 * (0.5 * beta).sin());
@@ -270,7 +305,9 @@ fn straight_strip_relaxes_from_flat_to_the_cylinder() {
 }
 
 fn circumradius(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> f64 {
-    let d = |p: [f64; 3], q: [f64; 3]| ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2)).sqrt();
+    let d = |p: [f64; 3], q: [f64; 3]| {
+        ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2)).sqrt()
+    };
     let (x, y, z) = (d(a, b), d(b, c), d(c, a));
     let s = 0.5 * (x + y + z);
     let area = (s * (s - x) * (s - y) * (s - z)).sqrt();
@@ -291,10 +328,20 @@ fn issue_problem(kappa_w: f64) -> Problem {
 fn check_history(sol: &shell::Solution) {
     assert!(sol.energy_history.iter().all(|e| e.is_finite()));
     for w in sol.energy_history.windows(2) {
-        assert!(w[1] <= w[0] * (1.0 + 1e-13), "energy rose: {} -> {}", w[0], w[1]);
+        assert!(
+            w[1] <= w[0] * (1.0 + 1e-13),
+            "energy rose: {} -> {}",
+            w[0],
+            w[1]
+        );
     }
     assert!(sol.mesh.positions.iter().flatten().all(|v| v.is_finite()));
-    assert!(sol.mesh.bending_density.iter().chain(&sol.mesh.stretching_density).all(|v| v.is_finite()));
+    assert!(sol
+        .mesh
+        .bending_density
+        .iter()
+        .chain(&sol.mesh.stretching_density)
+        .all(|v| v.is_finite()));
 }
 
 #[test]
@@ -339,18 +386,31 @@ fn facet_counter_finds_corner_peaks() {
         span: Span::Closed,
         ..issue_problem(1.0)
     };
-    let model = shell::build_model(&p, &SolveOptions { target_triangles: 2000, ..Default::default() }).unwrap();
+    let model = shell::build_model(
+        &p,
+        &SolveOptions {
+            target_triangles: 2000,
+            ..Default::default()
+        },
+    )
+    .unwrap();
     let m = &model.mesh;
     let per_col = 2 * (m.nu - 1);
     let ncols = m.faces.len() / per_col;
     // Smooth density: no facets.
-    let smooth: Vec<f64> = (0..m.faces.len()).map(|f| 1.0 + 0.1 * ((f / per_col) as f64 * 0.05).sin()).collect();
+    let smooth: Vec<f64> = (0..m.faces.len())
+        .map(|f| 1.0 + 0.1 * ((f / per_col) as f64 * 0.05).sin())
+        .collect();
     assert_eq!(shell::measure::facets(&model, &smooth), None);
     // Five sharp peaks around the ring: five tubular sections.
     let peaks: Vec<f64> = (0..m.faces.len())
         .map(|f| {
             let c = f / per_col;
-            if c % (ncols / 5) == 3 { 20.0 } else { 1.0 }
+            if c % (ncols / 5) == 3 {
+                20.0
+            } else {
+                1.0
+            }
         })
         .collect();
     assert_eq!(shell::measure::facets(&model, &peaks), Some(5));
@@ -363,7 +423,9 @@ fn problem_from_spec_names_missing_keys() {
     let err = Problem::from_spec(&spec).unwrap_err().to_string();
     assert!(err.contains("ribbon.thickness_mm"), "{err}");
     let text = text.replace("poisson = 0.4\n", "thickness_mm = 0.3\n");
-    let err = Problem::from_spec(&ribbonfab::Spec::parse(&text).unwrap()).unwrap_err().to_string();
+    let err = Problem::from_spec(&ribbonfab::Spec::parse(&text).unwrap())
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("ribbon.poisson"), "{err}");
 }
 
@@ -377,10 +439,20 @@ fn predict_cli_writes_json_ply_and_obj() {
     )
     .unwrap();
     let out = std::process::Command::new(common::bin())
-        .args(["predict", spec.to_str().unwrap(), "--json", "-o", dir.to_str().unwrap()])
+        .args([
+            "predict",
+            spec.to_str().unwrap(),
+            "--json",
+            "-o",
+            dir.to_str().unwrap(),
+        ])
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     for key in [
         "converged",
@@ -397,7 +469,11 @@ fn predict_cli_writes_json_ply_and_obj() {
     }
     assert_eq!(json["converged"], true);
     let e = &json["energy"];
-    let (s, b, t) = (e["stretching"].as_f64().unwrap(), e["bending"].as_f64().unwrap(), e["total"].as_f64().unwrap());
+    let (s, b, t) = (
+        e["stretching"].as_f64().unwrap(),
+        e["bending"].as_f64().unwrap(),
+        e["total"].as_f64().unwrap(),
+    );
     assert!((s + b - t).abs() <= 1e-15 * t);
     let lambda = json["overcurvature"].as_f64().unwrap();
     assert!(lambda > 1.0 && lambda < ribbonfab::theory::overcurvature(1.2) * 1.02);
@@ -408,11 +484,22 @@ fn predict_cli_writes_json_ply_and_obj() {
     let ply = std::fs::read_to_string(dir.join("arc.ply")).unwrap();
     let (header, body) = ply.split_once("end_header\n").unwrap();
     let count = |el: &str| -> usize {
-        header.lines().find(|l| l.starts_with(&format!("element {el} "))).unwrap().split_whitespace().nth(2).unwrap().parse().unwrap()
+        header
+            .lines()
+            .find(|l| l.starts_with(&format!("element {el} ")))
+            .unwrap()
+            .split_whitespace()
+            .nth(2)
+            .unwrap()
+            .parse()
+            .unwrap()
     };
     let (nv, nf) = (count("vertex"), count("face"));
     assert_eq!(nf as u64, json["triangles"].as_u64().unwrap());
-    assert!(header.contains("property double stretching_density") && header.contains("property double bending_density"));
+    assert!(
+        header.contains("property double stretching_density")
+            && header.contains("property double bending_density")
+    );
     let lines: Vec<&str> = body.lines().collect();
     assert_eq!(lines.len(), nv + nf);
     let verts: Vec<[f64; 3]> = lines[..nv]
@@ -429,21 +516,35 @@ fn predict_cli_writes_json_ply_and_obj() {
         let [a, b, c] = [v[1] as usize, v[2] as usize, v[3] as usize].map(|i| verts[i]);
         let e1 = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
         let e2 = [c[0] - a[0], c[1] - a[1], c[2] - a[2]];
-        let n = [e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]];
+        let n = [
+            e1[1] * e2[2] - e1[2] * e2[1],
+            e1[2] * e2[0] - e1[0] * e2[2],
+            e1[0] * e2[1] - e1[1] * e2[0],
+        ];
         let da = 0.5 * (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
         area += da;
         u_sum += da * (v[4] + v[5]);
     }
     let s_ref = 120f64.to_radians() * 60.0 * 8.0;
     assert!((area / s_ref - 1.0).abs() < 1e-2, "area {area} vs {s_ref}");
-    assert!((u_sum / area / t - 1.0).abs() < 0.05, "{} vs {t}", u_sum / area);
+    assert!(
+        (u_sum / area / t - 1.0).abs() < 0.05,
+        "{} vs {t}",
+        u_sum / area
+    );
     let obj = std::fs::read_to_string(dir.join("arc.obj")).unwrap();
     assert_eq!(obj.lines().filter(|l| l.starts_with("v ")).count(), nv);
     assert_eq!(obj.lines().filter(|l| l.starts_with("f ")).count(), nf);
     // Same spec, same bytes.
     let first = std::fs::read(dir.join("arc.ply")).unwrap();
     let again = std::process::Command::new(common::bin())
-        .args(["predict", spec.to_str().unwrap(), "-q", "-o", dir.to_str().unwrap()])
+        .args([
+            "predict",
+            spec.to_str().unwrap(),
+            "-q",
+            "-o",
+            dir.to_str().unwrap(),
+        ])
         .output()
         .unwrap();
     assert!(again.status.success());

@@ -2,6 +2,6 @@
 //! its own module.
 
 mod common;
-mod spec;
 mod shell;
+mod spec;
 mod theory;

@@ -3,7 +3,7 @@
 
 use super::{Context, Outcome};
 use crate::error::Result;
-use crate::shell::{self, Problem, Progress, SolveOptions, Solution};
+use crate::shell::{self, Problem, Progress, Solution, SolveOptions};
 use crate::spec::{Route, Spec};
 use std::io::IsTerminal;
 use std::path::Path;
@@ -14,7 +14,12 @@ pub fn run(spec: &Path, out: Option<&Path>, ctx: &Context) -> Result<Outcome> {
 }
 
 /// `ribbonfab predict`; with `json` the summary is one JSON document.
-pub fn run_with(spec_path: &Path, out: Option<&Path>, json: bool, ctx: &Context) -> Result<Outcome> {
+pub fn run_with(
+    spec_path: &Path,
+    out: Option<&Path>,
+    json: bool,
+    ctx: &Context,
+) -> Result<Outcome> {
     let (spec, warnings) = Spec::load(spec_path)?;
     let mut outcome = Outcome {
         warnings: warnings.iter().map(|w| w.to_string()).collect(),
@@ -68,7 +73,9 @@ pub fn run_with(spec_path: &Path, out: Option<&Path>, json: bool, ctx: &Context)
     }
     let lambda_formula = crate::theory::overcurvature(spec.ribbon.kappa_w());
     if json {
-        outcome.summary.push(to_json(&spec, &solution, lambda_formula).to_string());
+        outcome
+            .summary
+            .push(to_json(&spec, &solution, lambda_formula).to_string());
     } else {
         outcome.summary = summary(&spec, &solution, lambda_formula);
     }
@@ -103,7 +110,11 @@ fn summary(spec: &Spec, s: &Solution, lambda_formula: f64) -> Vec<String> {
         format!(
             "{}: {} after {} Newton iterations ({} triangles, {:.2} s), |g|/|g0| = {:.1e}",
             spec.name,
-            if s.converged { "converged" } else { s.stop.as_str() },
+            if s.converged {
+                "converged"
+            } else {
+                s.stop.as_str()
+            },
             s.iterations,
             s.triangles,
             s.wall_s,

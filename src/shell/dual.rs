@@ -187,7 +187,11 @@ impl<const N: usize> Scalar for Dual2<N> {
         let r2 = y * y + xv * xv;
         let r4 = r2 * r2;
         let (py, px) = (xv / r2, -y / r2);
-        let (pyy, pxx, pxy) = (-2.0 * xv * y / r4, 2.0 * xv * y / r4, (y * y - xv * xv) / r4);
+        let (pyy, pxx, pxy) = (
+            -2.0 * xv * y / r4,
+            2.0 * xv * y / r4,
+            (y * y - xv * xv) / r4,
+        );
         let mut out = Dual2 {
             v: y.atan2(xv),
             g: [0.0; N],

@@ -22,6 +22,9 @@
 //! components, PSD for nu in [0, 1/2]; the face's share of the dimensionless energy U is
 //! `weight * (da^T Q da + t^2/3 db^T Q db)`, weight = reference area / total reference area.
 
+// Dense index arithmetic over the 21 local DOFs reads best as explicit loops.
+#![allow(clippy::needless_range_loop)]
+
 use super::dual::{cross3, dot3, norm3, sub3, Dual1, Dual2, V3};
 use super::hinge::Hinge;
 
@@ -69,7 +72,11 @@ impl FaceRef {
         thickness_mm: f64,
     ) -> FaceRef {
         let [l01, l02, l12] = lengths;
-        let abar = [l01 * l01, 0.5 * (l01 * l01 + l02 * l02 - l12 * l12), l02 * l02];
+        let abar = [
+            l01 * l01,
+            0.5 * (l01 * l01 + l02 * l02 - l12 * l12),
+            l02 * l02,
+        ];
         let bbar = [
             kappa_per_mm * du[0] * du[0],
             kappa_per_mm * du[0] * du[1],
@@ -96,7 +103,10 @@ impl FaceRef {
 /// matrix [[d0, d1], [d1, d2]]; built by polarisation of the exact quadratic.
 pub fn quad_form(abar: [f64; 3], poisson: f64) -> [[f64; 3]; 3] {
     let det = abar[0] * abar[2] - abar[1] * abar[1];
-    let p = [[abar[2] / det, -abar[1] / det], [-abar[1] / det, abar[0] / det]];
+    let p = [
+        [abar[2] / det, -abar[1] / det],
+        [-abar[1] / det, abar[0] / det],
+    ];
     let f = |d: [f64; 3]| {
         let dm = [[d[0], d[1]], [d[1], d[2]]];
         let mut m = [[0.0; 2]; 2];
@@ -193,11 +203,7 @@ fn metric_f64(x: &[[f64; 3]; 6]) -> ([f64; 3], [f64; 3]) {
     let e2 = sub3(x[2], x[0]);
     let a = [dot3(e1, e1), dot3(e1, e2), dot3(e2, e2)];
     let n = norm3(cross3(e1, e2));
-    let h = [
-        n / norm3(sub3(e2, e1)),
-        n / norm3(e2),
-        n / norm3(e1),
-    ];
+    let h = [n / norm3(sub3(e2, e1)), n / norm3(e2), n / norm3(e1)];
     (a, h)
 }
 
@@ -265,12 +271,15 @@ fn metric_kernel<T: super::dual::Scalar>(d1: V3<T>, d2: V3<T>) -> ([T; 3], [T; 3
     )
 }
 
+/// Gradient and Hessian over the face's own 9 vertex coordinates.
+type Lifted = ([f64; 9], [[f64; 9]; 9]);
+
 /// Derivatives over (e1, e2) lifted to (x0, x1, x2): d/dx0 = -(d/de1 + d/de2).
-fn lift(g6: &[f64; 6], h6: Option<&[[f64; 6]; 6]>) -> ([f64; 9], [[f64; 9]; 9]) {
+fn lift(g6: &[f64; 6], h6: Option<&[[f64; 6]; 6]>) -> Lifted {
     let mut g = [0.0; 9];
     let mut hh = [[0.0; 9]; 9];
+    g[3..9].copy_from_slice(g6);
     for r6 in 0..6 {
-        g[3 + r6] = g6[r6];
         g[r6 % 3] -= g6[r6];
     }
     if let Some(h6) = h6 {
@@ -313,7 +322,7 @@ pub fn evaluate_into(
     // derivatives only when the true Hessian is wanted.
     let e1 = sub3(local.x[1], local.x[0]);
     let e2 = sub3(local.x[2], local.x[0]);
-    let (a_v, h_v, a_d, h_d): ([f64; 3], [f64; 3], [([f64; 9], [[f64; 9]; 9]); 3], [([f64; 9], [[f64; 9]; 9]); 3]) = if second {
+    let (a_v, h_v, a_d, h_d): ([f64; 3], [f64; 3], [Lifted; 3], [Lifted; 3]) = if second {
         let d1: V3<Dual2<6>> = std::array::from_fn(|c| Dual2::var(e1[c], c));
         let d2: V3<Dual2<6>> = std::array::from_fn(|c| Dual2::var(e2[c], 3 + c));
         let (a6, h6) = metric_kernel(d1, d2);
@@ -437,8 +446,8 @@ pub fn evaluate_into(
         });
         for k in 0..NDOF {
             for l in k..NDOF {
-                let mut v = wb
-                    * (jb[0][k] * qjb[0][l] + jb[1][k] * qjb[1][l] + jb[2][k] * qjb[2][l]);
+                let mut v =
+                    wb * (jb[0][k] * qjb[0][l] + jb[1][k] * qjb[1][l] + jb[2][k] * qjb[2][l]);
                 if k < 9 && l < 9 {
                     v += wa * (ja[0][k] * qja[0][l] + ja[1][k] * qja[1][l] + ja[2][k] * qja[2][l]);
                 }
@@ -452,7 +461,9 @@ pub fn evaluate_into(
                 for l in k..NDOF {
                     let mut v = c0 * dds[0][k][l] + c1 * dds[1][k][l] + c2 * dds[2][k][l];
                     if k < 9 && l < 9 {
-                        v += ga[0] * a_d[0].1[k][l] + ga[1] * a_d[1].1[k][l] + ga[2] * a_d[2].1[k][l];
+                        v += ga[0] * a_d[0].1[k][l]
+                            + ga[1] * a_d[1].1[k][l]
+                            + ga[2] * a_d[2].1[k][l];
                     }
                     hess[k][l] += v;
                 }
@@ -480,7 +491,8 @@ fn project_psd(h: &mut [[f64; NDOF]; NDOF]) {
         return;
     }
     let lam = eig.eigenvalues.map(|l| l.max(0.0));
-    let p = &eig.eigenvectors * nalgebra::SMatrix::<f64, NDOF, NDOF>::from_diagonal(&lam)
+    let p = eig.eigenvectors
+        * nalgebra::SMatrix::<f64, NDOF, NDOF>::from_diagonal(&lam)
         * eig.eigenvectors.transpose();
     for i in 0..NDOF {
         for j in 0..NDOF {

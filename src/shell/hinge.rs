@@ -7,6 +7,9 @@
 //! (so z = c x^2 / 2 with normal +z has alpha > 0 for c > 0). The formula is symmetric in
 //! (f, g), so both faces of an edge see the same alpha.
 
+// Explicit index loops mirror the block structure of the derivative maps.
+#![allow(clippy::needless_range_loop)]
+
 use super::dual::{cross3, dot3, norm3, sub3, Dual1, Dual2, Scalar, V3};
 
 /// alpha and its derivatives with respect to (a, b, o_f, o_g), 12 coordinates in that order.
@@ -40,8 +43,8 @@ pub fn hinge_gradient(a: [f64; 3], b: [f64; 3], of: [f64; 3], og: [f64; 3]) -> H
     let g = [v(2, 0), v(2, 1), v(2, 2)];
     let d = angle_rel(e, f, g);
     let mut grad = [0.0; 12];
+    grad[3..12].copy_from_slice(&d.g);
     for r in 0..9 {
-        grad[3 + r] = d.g[r];
         grad[r % 3] -= d.g[r];
     }
     Hinge {
@@ -63,8 +66,8 @@ pub fn hinge(a: [f64; 3], b: [f64; 3], of: [f64; 3], og: [f64; 3]) -> Hinge {
     // Relative coordinate r (0..9) = column 3 + r of the 12 minus column c (0..3) of a.
     let mut grad = [0.0; 12];
     let mut hess = [[0.0; 12]; 12];
+    grad[3..12].copy_from_slice(&d.g);
     for r in 0..9 {
-        grad[3 + r] = d.g[r];
         grad[r % 3] -= d.g[r];
     }
     // H12 = T^T H9 T with T = [-I -I -I; I 0 0; 0 I 0; 0 0 I]^T blocks.

@@ -17,7 +17,13 @@ fn roll(kappa: f64, u: f64) -> (f64, f64) {
 
 /// The initial DOF vector (positions; edge angles start at 0). `kappa_mid` is kappa at the
 /// midline, `span_rad` the coordinate span (theta0 or 2 pi), `width_mm` scales the lobes.
-pub fn state(model: &Model, initial: Initial, kappa_mid: f64, span_rad: f64, width_mm: f64) -> Vec<f64> {
+pub fn state(
+    model: &Model,
+    initial: Initial,
+    kappa_mid: f64,
+    span_rad: f64,
+    width_mm: f64,
+) -> Vec<f64> {
     let mut q = model.flat_state();
     let closed = model.mesh.closed;
     for (v, c) in model.mesh.coords.iter().enumerate() {
@@ -38,10 +44,20 @@ pub fn state(model: &Model, initial: Initial, kappa_mid: f64, span_rad: f64, wid
                     continue;
                 }
                 let l = overcurvature(kappa_mid * width_mm);
-                [(r / l + u) * (l * s).cos(), (r / l + u) * (l * s).sin(), 0.0]
+                [
+                    (r / l + u) * (l * s).cos(),
+                    (r / l + u) * (l * s).sin(),
+                    0.0,
+                ]
             }
             (Geometry::Straight, Initial::Overcurved) => continue,
-            (g, Initial::Lobes { lobes, amplitude_mm }) => {
+            (
+                g,
+                Initial::Lobes {
+                    lobes,
+                    amplitude_mm,
+                },
+            ) => {
                 let a = amplitude_mm.unwrap_or(0.1 * width_mm);
                 let span = match g {
                     Geometry::Arc { .. } => span_rad,
@@ -69,7 +85,11 @@ pub fn rigid_fix(q: &[f64], a: usize, b: usize, c: usize) -> Vec<usize> {
         ab[2] * ac[0] - ab[0] * ac[2],
         ab[0] * ac[1] - ab[1] * ac[0],
     ];
-    let argmax = |v: [f64; 3]| (0..3).max_by(|&i, &j| v[i].abs().total_cmp(&v[j].abs())).unwrap_or(0);
+    let argmax = |v: [f64; 3]| {
+        (0..3)
+            .max_by(|&i, &j| v[i].abs().total_cmp(&v[j].abs()))
+            .unwrap_or(0)
+    };
     let dom = argmax(ab);
     let mut fixed = vec![3 * a, 3 * a + 1, 3 * a + 2];
     fixed.extend((0..3).filter(|&k| k != dom).map(|k| 3 * b + k));

@@ -14,7 +14,10 @@ pub fn overcurvature(points: &[[f64; 3]], theta0_rad: f64) -> Option<f64> {
         return None;
     }
     let n = points.len() as f64;
-    let mean = points.iter().fold(Vector3::zeros(), |m, p| m + Vector3::from(*p)) / n;
+    let mean = points
+        .iter()
+        .fold(Vector3::zeros(), |m, p| m + Vector3::from(*p))
+        / n;
     let mut cov = Matrix3::zeros();
     for p in points {
         let d = Vector3::from(*p) - mean;
@@ -23,7 +26,10 @@ pub fn overcurvature(points: &[[f64; 3]], theta0_rad: f64) -> Option<f64> {
     let eig = cov.symmetric_eigen();
     let mut order = [0usize, 1, 2];
     order.sort_by(|&i, &j| eig.eigenvalues[j].total_cmp(&eig.eigenvalues[i]));
-    let (ex, ey) = (eig.eigenvectors.column(order[0]), eig.eigenvectors.column(order[1]));
+    let (ex, ey) = (
+        eig.eigenvectors.column(order[0]),
+        eig.eigenvectors.column(order[1]),
+    );
     let xy: Vec<[f64; 2]> = points
         .iter()
         .map(|p| {
@@ -85,7 +91,8 @@ pub fn cross_section_curvature(model: &Model, ab: &[([f64; 3], [f64; 3])]) -> f6
         let (ds1, ds2) = (c1[1] - c0[1], c2[1] - c0[1]);
         let det = du1 * ds2 - du2 * ds1;
         let c = [ds2 / det, -ds1 / det];
-        let form = |t: &[f64; 3]| c[0] * c[0] * t[0] + 2.0 * c[0] * c[1] * t[1] + c[1] * c[1] * t[2];
+        let form =
+            |t: &[f64; 3]| c[0] * c[0] * t[0] + 2.0 * c[0] * c[1] * t[1] + c[1] * c[1] * t[2];
         let w = model.refs[f].weight;
         num += w * form(b) / form(a);
         den += w;
@@ -109,7 +116,11 @@ pub fn facets(model: &Model, bending_density: &[f64]) -> Option<usize> {
         sum[col] += d;
         cnt[col] += 1;
     }
-    let dens: Vec<f64> = sum.iter().zip(&cnt).map(|(s, &c)| s / c.max(1) as f64).collect();
+    let dens: Vec<f64> = sum
+        .iter()
+        .zip(&cnt)
+        .map(|(s, &c)| s / c.max(1) as f64)
+        .collect();
     let mut sorted = dens.clone();
     sorted.sort_by(f64::total_cmp);
     let median = sorted[sorted.len() / 2];

@@ -100,7 +100,11 @@ impl Problem {
         }
         if let Span::Arc { opening_rad } = self.span {
             if !(opening_rad > 0.0 && opening_rad < std::f64::consts::TAU) {
-                return bad("ribbon.opening_deg", opening_rad.to_degrees(), "expected (0, 360)");
+                return bad(
+                    "ribbon.opening_deg",
+                    opening_rad.to_degrees(),
+                    "expected (0, 360)",
+                );
             }
         }
         for u in [-0.5 * self.width_mm, 0.0, 0.5 * self.width_mm] {
@@ -287,7 +291,9 @@ pub fn solve_model(
     let res = newton::minimize(model, q0, &fixed, &settings, progress)?;
     let q = &res.state;
     if q.iter().any(|v| !v.is_finite()) {
-        return Err(Error::Solver("the solve produced non-finite positions".into()));
+        return Err(Error::Solver(
+            "the solve produced non-finite positions".into(),
+        ));
     }
     let dens = model.face_densities(q);
     let (stretching, bending) = model.energy(q);
@@ -312,7 +318,9 @@ pub fn solve_model(
         facets: measure::facets(model, &bending_density),
         energy_history: res.energy_history,
         mesh: ActuatedMesh {
-            positions: (0..nv).map(|v| [q[3 * v], q[3 * v + 1], q[3 * v + 2]]).collect(),
+            positions: (0..nv)
+                .map(|v| [q[3 * v], q[3 * v + 1], q[3 * v + 2]])
+                .collect(),
             faces: m.faces.clone(),
             coords: m.coords.clone(),
             stretching_density: dens.iter().map(|d| d.0).collect(),

@@ -213,7 +213,13 @@ impl Model {
         let angles = self.edge_angles(q);
         (0..self.mesh.faces.len())
             .into_par_iter()
-            .map(|f| element::energy(&self.local(q, f), self.face_alphas(&angles, f), &self.refs[f]))
+            .map(|f| {
+                element::energy(
+                    &self.local(q, f),
+                    self.face_alphas(&angles, f),
+                    &self.refs[f],
+                )
+            })
             .collect()
     }
 
@@ -230,7 +236,11 @@ impl Model {
         (0..self.mesh.faces.len())
             .into_par_iter()
             .map(|f| {
-                element::densities(&self.local(q, f), self.face_alphas(&angles, f), &self.refs[f])
+                element::densities(
+                    &self.local(q, f),
+                    self.face_alphas(&angles, f),
+                    &self.refs[f],
+                )
             })
             .collect()
     }

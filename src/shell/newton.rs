@@ -40,8 +40,9 @@ impl Cholesky {
         let symbolic =
             factorize_symbolic_cholesky(pattern, Side::Upper, SymmetricOrdering::Amd, params)
                 .map_err(|e| Error::Solver(format!("symbolic Cholesky failed: {e:?}")))?;
-        let factor_mem =
-            MemBuffer::new(symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()));
+        let factor_mem = MemBuffer::new(
+            symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()),
+        );
         let solve_mem = MemBuffer::new(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq));
         Ok(Cholesky {
             values: vec![0.0; symbolic.len_val()],
@@ -69,7 +70,12 @@ impl Cholesky {
     /// Solve with the last successful factorisation.
     fn solve(&mut self, rhs: &mut Mat<f64>) {
         faer::sparse::linalg::cholesky::LltRef::new(&self.symbolic, &self.values)
-            .solve_in_place_with_conj(Conj::No, rhs.as_mut(), Par::Seq, MemStack::new(&mut self.solve_mem));
+            .solve_in_place_with_conj(
+                Conj::No,
+                rhs.as_mut(),
+                Par::Seq,
+                MemStack::new(&mut self.solve_mem),
+            );
     }
 }
 
@@ -184,7 +190,10 @@ impl Pattern {
         drop(cols);
         let find = |r: usize, c: usize| -> usize {
             let rows = &row_idx[col_ptr[c]..col_ptr[c + 1]];
-            col_ptr[c] + rows.binary_search(&r).expect("pattern holds every face pair")
+            col_ptr[c]
+                + rows
+                    .binary_search(&r)
+                    .expect("pattern holds every face pair")
         };
         let face_pos = model
             .face_dofs
@@ -259,7 +268,9 @@ pub fn minimize(
     let mut q = q0;
     let mut energy = total(&q);
     if !energy.is_finite() {
-        return Err(Error::Solver("the initial state has a non-finite energy".into()));
+        return Err(Error::Solver(
+            "the initial state has a non-finite energy".into(),
+        ));
     }
     let mut history = vec![energy];
     let mut g0_norm = None;
@@ -303,7 +314,9 @@ pub fn minimize(
         }
         gnorm = g.iter().map(|v| v * v).sum::<f64>().sqrt();
         if !gnorm.is_finite() {
-            return Err(Error::Solver(format!("non-finite gradient at iteration {it}")));
+            return Err(Error::Solver(format!(
+                "non-finite gradient at iteration {it}"
+            )));
         }
         let g0 = *g0_norm.get_or_insert(gnorm);
         rel = if g0 > 0.0 { gnorm / g0 } else { 0.0 };
@@ -325,8 +338,12 @@ pub fn minimize(
 
         // Factor; on failure shift the diagonal (a true Hessian that is indefinite first
         // falls back to the PSD one on the next iteration).
-        let mean_diag =
-            pattern.diag_pos.iter().map(|&p| values[p].abs()).sum::<f64>() / n as f64;
+        let mean_diag = pattern
+            .diag_pos
+            .iter()
+            .map(|&p| values[p].abs())
+            .sum::<f64>()
+            / n as f64;
         let mut shift = 0.0;
         loop {
             let mut shifted;
@@ -345,7 +362,11 @@ pub fn minimize(
             match chol.factor(mat) {
                 true => break,
                 false => {
-                    shift = if shift == 0.0 { 1e-10 * mean_diag.max(1e-300) } else { shift * 10.0 };
+                    shift = if shift == 0.0 {
+                        1e-10 * mean_diag.max(1e-300)
+                    } else {
+                        shift * 10.0
+                    };
                     if shift > 1e10 * mean_diag.max(1e-300) {
                         return Err(Error::Solver("Hessian factorisation failed".into()));
                     }
@@ -360,7 +381,7 @@ pub fn minimize(
         chol.solve(&mut rhs);
         let mut d: Vec<f64> = (0..n).map(|i| rhs[(i, 0)]).collect();
         let mut slope: f64 = d.iter().zip(&g).map(|(a, b)| a * b).sum();
-        if !(slope < 0.0) || d.iter().any(|v| !v.is_finite()) {
+        if slope.is_nan() || slope >= 0.0 || d.iter().any(|v| !v.is_finite()) {
             d = g.iter().map(|v| -v).collect();
             slope = -gnorm * gnorm;
         }
