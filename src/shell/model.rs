@@ -51,6 +51,14 @@ impl Geometry {
     }
 }
 
+/// Buffers reused across evaluations.
+#[derive(Debug, Clone, Default)]
+pub struct Workspace {
+    /// Per-face results of the last evaluation.
+    pub faces: Vec<FaceOut>,
+    hinges: Vec<Option<Hinge>>,
+}
+
 /// A mesh with its reference tensors: everything needed to evaluate the energy.
 #[derive(Debug, Clone)]
 pub struct Model {
@@ -247,20 +255,21 @@ impl Model {
 
     /// Every face's energy, local gradient and local Hessian of the requested kind.
     pub fn evaluate(&self, q: &[f64], kind: HessianKind) -> Vec<FaceOut> {
-        let mut out = Vec::new();
-        self.evaluate_into(q, kind, &mut out);
-        out
+        let mut ws = Workspace::default();
+        self.evaluate_into(q, kind, &mut ws);
+        ws.faces
     }
 
-    /// [`Model::evaluate`] into a reused buffer (no per-iteration allocation of the
-    /// per-face Hessians).
-    pub fn evaluate_into(&self, q: &[f64], kind: HessianKind, out: &mut Vec<FaceOut>) {
+    /// [`Model::evaluate`] into reused buffers (no per-iteration allocation of the per-edge
+    /// hinge derivatives and per-face Hessians).
+    pub fn evaluate_into(&self, q: &[f64], kind: HessianKind, ws: &mut Workspace) {
         let second = matches!(kind, HessianKind::Exact | HessianKind::Projected);
-        let hinges: Vec<Option<Hinge>> = self
-            .hinge_vertices
-            .par_iter()
-            .map(|hv| {
-                hv.map(|hv| {
+        ws.hinges.resize(self.hinge_vertices.len(), None);
+        ws.hinges
+            .par_iter_mut()
+            .zip(self.hinge_vertices.par_iter())
+            .for_each(|(h, hv)| {
+                *h = hv.map(|hv| {
                     let [a, b, of, og] = Self::hinge_points(q, hv);
                     if second {
                         hinge::hinge(a, b, of, og)
@@ -268,14 +277,14 @@ impl Model {
                         hinge::hinge_gradient(a, b, of, og)
                     }
                 })
-            })
-            .collect();
+            });
         let nf = self.mesh.faces.len();
-        if out.len() != nf {
-            out.clear();
-            out.resize(nf, FaceOut::zero());
+        if ws.faces.len() != nf {
+            ws.faces.clear();
+            ws.faces.resize(nf, FaceOut::zero());
         }
-        out.par_iter_mut().enumerate().for_each(|(f, o)| {
+        let hinges = &ws.hinges;
+        ws.faces.par_iter_mut().enumerate().for_each(|(f, o)| {
             let h: [Option<&Hinge>; 3] =
                 std::array::from_fn(|i| hinges[self.mesh.face_edges[f][i]].as_ref());
             element::evaluate_into(&self.local(q, f), h, &self.refs[f], kind, o);

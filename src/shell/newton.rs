@@ -10,7 +10,7 @@
 
 use super::element::{HessianKind, NDOF};
 use super::mesh::NONE;
-use super::model::Model;
+use super::model::{Model, Workspace};
 use crate::error::{Error, Result};
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::sparse::linalg::cholesky::{
@@ -280,7 +280,41 @@ pub fn minimize(
     let mut gnorm = f64::INFINITY;
     let mut iterations = 0;
     let mut exact_failed = false;
-    let mut outs = Vec::new();
+    let mut ws = Workspace::default();
+    let report = |iteration: usize, energy: f64, gradient_norm: f64| {
+        if let Some(p) = progress {
+            p(Progress {
+                iteration,
+                energy,
+                gradient_norm,
+            });
+        }
+    };
+    // Scatter per-face gradients (and Hessians) into the free-DOF system, serially in face
+    // order (deterministic); returns |g|.
+    let scatter = |ws: &Workspace, g: &mut [f64], mut values: Option<&mut Vec<f64>>| -> f64 {
+        g.iter_mut().for_each(|v| *v = 0.0);
+        for (f, o) in ws.faces.iter().enumerate() {
+            let dofs = &model.face_dofs[f];
+            let pos = &pattern.face_pos[f];
+            for k in 0..NDOF {
+                let gk = dofs[k];
+                if gk == NONE || free_of[gk] == NONE {
+                    continue;
+                }
+                g[free_of[gk]] += o.grad[k];
+                if let Some(vals) = values.as_deref_mut() {
+                    for l in k..NDOF {
+                        let p = pos[k * NDOF + l];
+                        if p != u32::MAX {
+                            vals[p as usize] += o.hess[k][l];
+                        }
+                    }
+                }
+            }
+        }
+        g.iter().map(|v| v * v).sum::<f64>().sqrt()
+    };
 
     for it in 0..=settings.max_iterations {
         let exact = rel < settings.exact_below && !exact_failed;
@@ -292,27 +326,23 @@ pub fn minimize(
                 Convexify::Clamp => HessianKind::Projected,
             }
         };
-        model.evaluate_into(&q, kind, &mut outs);
+        // In the true-Hessian phase convergence is likely: test it on the (cheaper)
+        // gradient before paying for second derivatives.
         let mut g = vec![0.0; n];
-        values.iter_mut().for_each(|v| *v = 0.0);
-        for (f, o) in outs.iter().enumerate() {
-            let dofs = &model.face_dofs[f];
-            let pos = &pattern.face_pos[f];
-            for k in 0..NDOF {
-                let gk = dofs[k];
-                if gk == NONE || free_of[gk] == NONE {
-                    continue;
-                }
-                g[free_of[gk]] += o.grad[k];
-                for l in k..NDOF {
-                    let p = pos[k * NDOF + l];
-                    if p != u32::MAX {
-                        values[p as usize] += o.hess[k][l];
-                    }
-                }
+        if exact {
+            model.evaluate_into(&q, HessianKind::None, &mut ws);
+            gnorm = scatter(&ws, &mut g, None);
+            let g0 = g0_norm.unwrap_or(gnorm);
+            if g0 == 0.0 || gnorm / g0 < settings.tolerance {
+                rel = if g0 > 0.0 { gnorm / g0 } else { 0.0 };
+                report(it, energy, rel);
+                stop = StopReason::Converged;
+                break;
             }
         }
-        gnorm = g.iter().map(|v| v * v).sum::<f64>().sqrt();
+        model.evaluate_into(&q, kind, &mut ws);
+        values.iter_mut().for_each(|v| *v = 0.0);
+        gnorm = scatter(&ws, &mut g, Some(&mut values));
         if !gnorm.is_finite() {
             return Err(Error::Solver(format!(
                 "non-finite gradient at iteration {it}"
@@ -320,13 +350,7 @@ pub fn minimize(
         }
         let g0 = *g0_norm.get_or_insert(gnorm);
         rel = if g0 > 0.0 { gnorm / g0 } else { 0.0 };
-        if let Some(p) = progress {
-            p(Progress {
-                iteration: it,
-                energy,
-                gradient_norm: rel,
-            });
-        }
+        report(it, energy, rel);
         if rel < settings.tolerance || gnorm == 0.0 {
             stop = StopReason::Converged;
             break;
