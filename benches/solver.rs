@@ -1,7 +1,9 @@
 //! `cargo bench --bench solver`: the overcurvature case (R = 100, w = 10,
 //! theta0 = 180 deg, t = 0.5, nu = 0.5, kappa w = pi/2) at 900, 3500 and 14000 triangles:
 //! wall time, Newton iterations and lambda. Pass triangle counts as arguments to override,
-//! `--kw X` for another kappa w, `--clamp` for eigen-clamped instead of Gauss-Newton Hessians.
+//! `--kw X` for another kappa w, `--t T` for another thickness, `--clamp` for eigen-clamped
+//! instead of Gauss-Newton Hessians, `--exact-below X` for the true-Hessian switch,
+//! `--toroidal` / `--overcurved` for the initial state.
 use ribbonfab::shell::{solve, Convexify, Kappa, Problem, SolveOptions};
 use ribbonfab::spec::Span;
 
@@ -59,8 +61,8 @@ fn main() {
         "kappa w = {kw:.4}, lambda formula = {:.4}",
         ribbonfab::theory::overcurvature(kw)
     );
-    println!("| target | triangles | wall (s) | Newton iterations | lambda | stop |");
-    println!("|---|---|---|---|---|---|");
+    println!("| target | triangles | wall (s) | Newton iterations | lambda | stop | energy U, cross-section curvature |");
+    println!("|---|---|---|---|---|---|---|");
     for n in sizes {
         let opts = SolveOptions {
             target_triangles: n,
@@ -71,7 +73,7 @@ fn main() {
         };
         match solve(&problem, &opts) {
             Ok(s) => println!(
-                "| {n} | {} | {:.3} | {} | {:.5} | {} | U = {:.6e} (S {:.4e}, B {:.4e}), k_cs = {:.4} |",
+                "| {n} | {} | {:.3} | {} | {:.5} | {} | U = {:.4e} (S {:.4e}, B {:.4e}), {:.4}/mm |",
                 s.triangles,
                 s.wall_s,
                 s.iterations,
