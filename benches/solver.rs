@@ -1,7 +1,8 @@
 //! `cargo bench --bench solver`: the issue's overcurvature case (R = 100, w = 10,
 //! theta0 = 180 deg, t = 0.5, nu = 0.5, kappa w = pi/2) at 900, 3500 and 14000 triangles:
 //! wall time, Newton iterations and lambda. Pass triangle counts as arguments to override,
-//! `--kw X` for another kappa w, `--t T` for another thickness, `--clamp` for eigen-clamped
+//! `--kw X` for another kappa w, `--t T` for another thickness, `--nu N` for another Poisson ratio, `--r R` for another
+//! mid-radius, `--closed` for a ring, `--clamp` for eigen-clamped
 //! instead of Gauss-Newton Hessians, `--exact-below X` for the true-Hessian switch,
 //! `--toroidal` / `--overcurved` for the initial state.
 use ribbonfab::shell::{solve, Convexify, Kappa, Problem, SolveOptions};
@@ -13,6 +14,9 @@ fn main() {
     let mut kw = std::f64::consts::FRAC_PI_2;
     let mut convexify = Convexify::GaussNewton;
     let mut thickness_mm = 0.5;
+    let mut poisson = 0.5;
+    let mut mid_radius_mm = 100.0;
+    let mut closed = false;
     let mut exact_below = SolveOptions::default().exact_below;
     let mut initial = ribbonfab::spec::Initial::Flat;
     let mut it = args.iter();
@@ -34,6 +38,9 @@ fn main() {
             "--exact-below" => {
                 exact_below = it.next().and_then(|v| v.parse().ok()).expect("a number")
             }
+            "--nu" => poisson = it.next().and_then(|v| v.parse().ok()).expect("a number"),
+            "--r" => mid_radius_mm = it.next().and_then(|v| v.parse().ok()).expect("a number"),
+            "--closed" => closed = true,
             "--toroidal" => initial = ribbonfab::spec::Initial::Toroidal,
             "--overcurved" => initial = ribbonfab::spec::Initial::Overcurved,
             "--bench" => {}
@@ -48,13 +55,17 @@ fn main() {
         sizes = vec![900, 3500, 14000];
     }
     let problem = Problem {
-        mid_radius_mm: 100.0,
+        mid_radius_mm,
         width_mm: 10.0,
-        span: Span::Arc {
-            opening_rad: std::f64::consts::PI,
+        span: if closed {
+            Span::Closed
+        } else {
+            Span::Arc {
+                opening_rad: std::f64::consts::PI,
+            }
         },
         thickness_mm,
-        poisson: 0.5,
+        poisson,
         kappa: Kappa::Constant(kw / 10.0),
     };
     println!(
