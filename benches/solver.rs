@@ -72,7 +72,7 @@ fn main() {
         "kappa w = {kw:.4}, lambda formula = {:.4}",
         ribbonfab::theory::overcurvature(kw)
     );
-    println!("| target | triangles | wall (s) | Newton iterations | lambda | stop | energy U, cross-section curvature |");
+    println!("| target | triangles | wall (s), min / median of 3 | Newton iterations | lambda | stop | energy U, cross-section curvature |");
     println!("|---|---|---|---|---|---|---|");
     for n in sizes {
         let opts = SolveOptions {
@@ -82,19 +82,29 @@ fn main() {
             exact_below,
             ..SolveOptions::default()
         };
-        match solve(&problem, &opts) {
-            Ok(s) => println!(
-                "| {n} | {} | {:.3} | {} | {:.5} | {} | U = {:.4e} (S {:.4e}, B {:.4e}), {:.4}/mm |",
-                s.triangles,
-                s.wall_s,
-                s.iterations,
-                s.overcurvature.unwrap_or(f64::NAN),
-                s.stop.as_str(),
-                s.energy.total,
-                s.energy.stretching,
-                s.energy.bending,
-                s.cross_section_curvature_per_mm
-            ),
+        // Three runs: the machine is shared, so report the fastest and the median wall time.
+        let runs: Vec<_> = (0..3).map(|_| solve(&problem, &opts)).collect();
+        match &runs[0] {
+            Ok(s) => {
+                let mut walls: Vec<f64> = runs
+                    .iter()
+                    .map(|r| r.as_ref().map_or(f64::NAN, |s| s.wall_s))
+                    .collect();
+                walls.sort_by(f64::total_cmp);
+                println!(
+                    "| {n} | {} | {:.3} / {:.3} | {} | {:.5} | {} | U = {:.4e} (S {:.4e}, B {:.4e}), {:.4}/mm |",
+                    s.triangles,
+                    walls[0],
+                    walls[1],
+                    s.iterations,
+                    s.overcurvature.unwrap_or(f64::NAN),
+                    s.stop.as_str(),
+                    s.energy.total,
+                    s.energy.stretching,
+                    s.energy.bending,
+                    s.cross_section_curvature_per_mm
+                )
+            }
             Err(e) => println!("| {n} | error: {e} |"),
         }
     }

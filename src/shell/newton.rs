@@ -369,17 +369,15 @@ pub fn minimize(
             .sum::<f64>()
             / n as f64;
         let mut shift = 0.0;
+        let mut shifted = Vec::new();
         loop {
-            let mut shifted;
             let vals: &[f64] = if shift > 0.0 {
-                shifted = values.clone();
+                shifted.clone_from(&values);
                 for &p in &pattern.diag_pos {
                     shifted[p] += shift;
                 }
                 &shifted
             } else {
-                shifted = Vec::new();
-                let _ = &shifted;
                 &values
             };
             let mat = SparseColMatRef::new(symbolic.as_ref(), vals);
