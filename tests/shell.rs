@@ -575,3 +575,75 @@ fn predict_cli_writes_json_ply_and_obj() {
     assert!(again.status.success());
     assert_eq!(first, std::fs::read(dir.join("arc.ply")).unwrap());
 }
+
+#[test]
+fn initial_states_reach_the_same_toroidal_minimum() {
+    // The paper's convergence check: flat, toroidal and pre-overcurved starts agree.
+    use ribbonfab::spec::Initial;
+    let p = issue_problem(PI / 2.0);
+    let lambda = |initial| {
+        let opts = SolveOptions {
+            target_triangles: 900,
+            initial,
+            ..Default::default()
+        };
+        let sol = shell::solve(&p, &opts).unwrap();
+        assert!(sol.converged, "{initial:?}: {:?}", sol.stop);
+        check_history(&sol);
+        (sol.overcurvature.unwrap(), sol.energy.total)
+    };
+    let (l0, e0) = lambda(Initial::Flat);
+    for init in [Initial::Toroidal, Initial::Overcurved] {
+        let (l, e) = lambda(init);
+        assert!(
+            (l - l0).abs() < 1e-6 && (e / e0 - 1.0).abs() < 1e-9,
+            "{init:?}: {l} vs {l0}"
+        );
+    }
+}
+
+#[test]
+fn latex_kappa_profile_sets_the_cross_section_curvature() {
+    use ribbonfab::theory::latex::LatexCurvature;
+    use ribbonfab::theory::{Bilayer, Layer};
+    let bilayer = Bilayer {
+        first: Layer {
+            thickness_mm: 0.25,
+            young_mpa: 1.0,
+        },
+        second: Layer {
+            thickness_mm: 0.25,
+            young_mpa: 1.0,
+        },
+    };
+    // Strips from r = 40 to 80 mm: kappa varies by ~25% across a 10 mm ribbon at R = 60.
+    let latex = LatexCurvature::for_target(bilayer, 40.0, 80.0, 60.0, 0.1);
+    let p = Problem {
+        mid_radius_mm: 60.0,
+        width_mm: 10.0,
+        span: Span::Arc {
+            opening_rad: PI / 2.0,
+        },
+        thickness_mm: 0.5,
+        poisson: 0.45,
+        kappa: Kappa::Latex(latex),
+    };
+    assert!((p.kappa.at(60.0, -5.0) / p.kappa.at(60.0, 5.0) - 65.0 / 55.0).abs() < 1e-12);
+    let opts = SolveOptions {
+        target_triangles: 1200,
+        ..Default::default()
+    };
+    let sol = shell::solve(&p, &opts).unwrap();
+    assert!(sol.converged);
+    // Bending dominated: the cross-section follows kappa(u); its mean matches the
+    // width-average of kappa(r) = k0 / r to the same ~1% as for constant kappa.
+    let n = 1000;
+    let mean: f64 = (0..n)
+        .map(|i| p.kappa.at(60.0, -5.0 + 10.0 * (i as f64 + 0.5) / n as f64))
+        .sum::<f64>()
+        / n as f64;
+    let k = sol.cross_section_curvature_per_mm;
+    assert!((k / mean - 1.0).abs() < 0.02, "{k} vs {mean}");
+    let l = sol.overcurvature.unwrap();
+    assert!(l > 1.0 && l < 1.1, "lambda = {l}");
+}
