@@ -8,6 +8,7 @@ mod print;
 mod props;
 mod report;
 mod scene;
+mod shell;
 mod spec;
 mod sweep;
 mod theory;

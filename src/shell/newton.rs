@@ -10,12 +10,74 @@
 
 use super::element::{HessianKind, NDOF};
 use super::mesh::NONE;
-use super::model::Model;
+use super::model::{Model, Workspace};
 use crate::error::{Error, Result};
-use faer::linalg::solvers::Solve;
-use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::sparse::linalg::cholesky::{
+    factorize_symbolic_cholesky, CholeskySymbolicParams, SymbolicCholesky, SymmetricOrdering,
+};
+use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
-use faer::{Mat, Side};
+use faer::{Conj, Mat, Par, Side};
+
+/// Sparse Cholesky with the symbolic analysis (AMD ordering, supernodes) done once and the
+/// numeric factorisation refilled per iteration. Supernodal is forced: faer's automatic
+/// choice picks the simplicial kernel for these meshes, which measured ~3x slower. Runs
+/// sequentially, so the factors are bit-for-bit reproducible.
+struct Cholesky {
+    symbolic: SymbolicCholesky<usize>,
+    values: Vec<f64>,
+    factor_mem: MemBuffer,
+    solve_mem: MemBuffer,
+}
+
+impl Cholesky {
+    fn new(pattern: faer::sparse::SymbolicSparseColMatRef<'_, usize>) -> Result<Cholesky> {
+        let params = CholeskySymbolicParams {
+            supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
+            ..Default::default()
+        };
+        let symbolic =
+            factorize_symbolic_cholesky(pattern, Side::Upper, SymmetricOrdering::Amd, params)
+                .map_err(|e| Error::Solver(format!("symbolic Cholesky failed: {e:?}")))?;
+        let factor_mem = MemBuffer::new(
+            symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()),
+        );
+        let solve_mem = MemBuffer::new(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq));
+        Ok(Cholesky {
+            values: vec![0.0; symbolic.len_val()],
+            symbolic,
+            factor_mem,
+            solve_mem,
+        })
+    }
+
+    /// Factor `a`; false when it is not numerically positive definite.
+    fn factor(&mut self, a: SparseColMatRef<'_, usize, f64>) -> bool {
+        self.symbolic
+            .factorize_numeric_llt(
+                &mut self.values,
+                a,
+                Side::Upper,
+                Default::default(),
+                Par::Seq,
+                MemStack::new(&mut self.factor_mem),
+                Default::default(),
+            )
+            .is_ok()
+    }
+
+    /// Solve with the last successful factorisation.
+    fn solve(&mut self, rhs: &mut Mat<f64>) {
+        faer::sparse::linalg::cholesky::LltRef::new(&self.symbolic, &self.values)
+            .solve_in_place_with_conj(
+                Conj::No,
+                rhs.as_mut(),
+                Par::Seq,
+                MemStack::new(&mut self.solve_mem),
+            );
+    }
+}
 
 /// How the Hessian is made PSD away from the minimum.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -104,30 +166,28 @@ struct Pattern {
 
 impl Pattern {
     fn new(model: &Model, free_of: &[usize], n: usize) -> Pattern {
-        let mut pairs: Vec<(usize, usize)> = (0..n).map(|i| (i, i)).collect();
+        // Rows of each column (upper triangle), sorted and deduplicated per column: many
+        // small sorts are much cheaper than one sort of every face pair.
+        let mut cols: Vec<Vec<usize>> = (0..n).map(|i| vec![i]).collect();
         for dofs in &model.face_dofs {
-            for &gk in dofs {
-                for &gl in dofs {
-                    if gk == NONE || gl == NONE {
-                        continue;
-                    }
-                    let (fk, fl) = (free_of[gk], free_of[gl]);
-                    if fk != NONE && fl != NONE && fk <= fl {
-                        pairs.push((fl, fk));
-                    }
-                }
+            let fr: Vec<usize> = dofs
+                .iter()
+                .filter(|&&g| g != NONE && free_of[g] != NONE)
+                .map(|&g| free_of[g])
+                .collect();
+            for &c in &fr {
+                cols[c].extend(fr.iter().copied().filter(|&r| r < c));
             }
         }
-        pairs.sort_unstable();
-        pairs.dedup();
         let mut col_ptr = vec![0usize; n + 1];
-        for &(c, _) in &pairs {
-            col_ptr[c + 1] += 1;
+        let mut row_idx = Vec::new();
+        for (c, rows) in cols.iter_mut().enumerate() {
+            rows.sort_unstable();
+            rows.dedup();
+            row_idx.extend_from_slice(rows);
+            col_ptr[c + 1] = row_idx.len();
         }
-        for c in 0..n {
-            col_ptr[c + 1] += col_ptr[c];
-        }
-        let row_idx: Vec<usize> = pairs.iter().map(|&(_, r)| r).collect();
+        drop(cols);
         let find = |r: usize, c: usize| -> usize {
             let rows = &row_idx[col_ptr[c]..col_ptr[c + 1]];
             col_ptr[c]
@@ -199,8 +259,7 @@ pub fn minimize(
     let n = free.len();
     let pattern = Pattern::new(model, &free_of, n);
     let symbolic = pattern.symbolic();
-    let sym_llt = SymbolicLlt::try_new(symbolic.as_ref(), Side::Upper)
-        .map_err(|e| Error::Solver(format!("symbolic Cholesky failed: {e:?}")))?;
+    let mut chol = Cholesky::new(symbolic.as_ref())?;
 
     let total = |q: &[f64]| {
         let (s, b) = model.energy(q);
@@ -221,6 +280,41 @@ pub fn minimize(
     let mut gnorm = f64::INFINITY;
     let mut iterations = 0;
     let mut exact_failed = false;
+    let mut ws = Workspace::default();
+    let report = |iteration: usize, energy: f64, gradient_norm: f64| {
+        if let Some(p) = progress {
+            p(Progress {
+                iteration,
+                energy,
+                gradient_norm,
+            });
+        }
+    };
+    // Scatter per-face gradients (and Hessians) into the free-DOF system, serially in face
+    // order (deterministic); returns |g|.
+    let scatter = |ws: &Workspace, g: &mut [f64], mut values: Option<&mut Vec<f64>>| -> f64 {
+        g.iter_mut().for_each(|v| *v = 0.0);
+        for (f, o) in ws.faces.iter().enumerate() {
+            let dofs = &model.face_dofs[f];
+            let pos = &pattern.face_pos[f];
+            for k in 0..NDOF {
+                let gk = dofs[k];
+                if gk == NONE || free_of[gk] == NONE {
+                    continue;
+                }
+                g[free_of[gk]] += o.grad[k];
+                if let Some(vals) = values.as_deref_mut() {
+                    for l in k..NDOF {
+                        let p = pos[k * NDOF + l];
+                        if p != u32::MAX {
+                            vals[p as usize] += o.hess[k][l];
+                        }
+                    }
+                }
+            }
+        }
+        g.iter().map(|v| v * v).sum::<f64>().sqrt()
+    };
 
     for it in 0..=settings.max_iterations {
         let exact = rel < settings.exact_below && !exact_failed;
@@ -232,28 +326,23 @@ pub fn minimize(
                 Convexify::Clamp => HessianKind::Projected,
             }
         };
-        let outs = model.evaluate(&q, kind);
+        // In the true-Hessian phase convergence is likely: test it on the (cheaper)
+        // gradient before paying for second derivatives.
         let mut g = vec![0.0; n];
-        values.iter_mut().for_each(|v| *v = 0.0);
-        for (f, o) in outs.iter().enumerate() {
-            let dofs = &model.face_dofs[f];
-            let pos = &pattern.face_pos[f];
-            for k in 0..NDOF {
-                let gk = dofs[k];
-                if gk == NONE || free_of[gk] == NONE {
-                    continue;
-                }
-                g[free_of[gk]] += o.grad[k];
-                for l in k..NDOF {
-                    let p = pos[k * NDOF + l];
-                    if p != u32::MAX {
-                        values[p as usize] += o.hess[k][l];
-                    }
-                }
+        if exact {
+            model.evaluate_into(&q, HessianKind::None, &mut ws);
+            gnorm = scatter(&ws, &mut g, None);
+            let g0 = g0_norm.unwrap_or(gnorm);
+            if g0 == 0.0 || gnorm / g0 < settings.tolerance {
+                rel = if g0 > 0.0 { gnorm / g0 } else { 0.0 };
+                report(it, energy, rel);
+                stop = StopReason::Converged;
+                break;
             }
         }
-        drop(outs);
-        gnorm = g.iter().map(|v| v * v).sum::<f64>().sqrt();
+        model.evaluate_into(&q, kind, &mut ws);
+        values.iter_mut().for_each(|v| *v = 0.0);
+        gnorm = scatter(&ws, &mut g, Some(&mut values));
         if !gnorm.is_finite() {
             return Err(Error::Solver(format!(
                 "non-finite gradient at iteration {it}"
@@ -261,13 +350,7 @@ pub fn minimize(
         }
         let g0 = *g0_norm.get_or_insert(gnorm);
         rel = if g0 > 0.0 { gnorm / g0 } else { 0.0 };
-        if let Some(p) = progress {
-            p(Progress {
-                iteration: it,
-                energy,
-                gradient_norm: rel,
-            });
-        }
+        report(it, energy, rel);
         if rel < settings.tolerance || gnorm == 0.0 {
             stop = StopReason::Converged;
             break;
@@ -286,23 +369,21 @@ pub fn minimize(
             .sum::<f64>()
             / n as f64;
         let mut shift = 0.0;
-        let llt = loop {
-            let mut shifted;
+        let mut shifted = Vec::new();
+        loop {
             let vals: &[f64] = if shift > 0.0 {
-                shifted = values.clone();
+                shifted.clone_from(&values);
                 for &p in &pattern.diag_pos {
                     shifted[p] += shift;
                 }
                 &shifted
             } else {
-                shifted = Vec::new();
-                let _ = &shifted;
                 &values
             };
             let mat = SparseColMatRef::new(symbolic.as_ref(), vals);
-            match Llt::try_new_with_symbolic(sym_llt.clone(), mat, Side::Upper) {
-                Ok(l) => break l,
-                Err(_) => {
+            match chol.factor(mat) {
+                true => break,
+                false => {
                     shift = if shift == 0.0 {
                         1e-10 * mean_diag.max(1e-300)
                     } else {
@@ -313,16 +394,16 @@ pub fn minimize(
                     }
                 }
             }
-        };
+        }
         if exact && shift > 0.0 {
             // Not yet in the convex basin: go back to the PSD Hessian until rel shrinks more.
             exact_failed = true;
         }
         let mut rhs = Mat::<f64>::from_fn(n, 1, |i, _| -g[i]);
-        llt.solve_in_place(rhs.as_mut());
+        chol.solve(&mut rhs);
         let mut d: Vec<f64> = (0..n).map(|i| rhs[(i, 0)]).collect();
         let mut slope: f64 = d.iter().zip(&g).map(|(a, b)| a * b).sum();
-        if !(slope < 0.0) || d.iter().any(|v| !v.is_finite()) {
+        if slope.is_nan() || slope >= 0.0 || d.iter().any(|v| !v.is_finite()) {
             d = g.iter().map(|v| -v).collect();
             slope = -gnorm * gnorm;
         }

@@ -1,0 +1,111 @@
+//! `cargo bench --bench solver`: the issue's overcurvature case (R = 100, w = 10,
+//! theta0 = 180 deg, t = 0.5, nu = 0.5, kappa w = pi/2) at 900, 3500 and 14000 triangles:
+//! wall time, Newton iterations and lambda. Pass triangle counts as arguments to override,
+//! `--kw X` for another kappa w, `--t T` for another thickness, `--nu N` for another Poisson ratio, `--r R` for another
+//! mid-radius, `--closed` for a ring, `--clamp` for eigen-clamped
+//! instead of Gauss-Newton Hessians, `--exact-below X` for the true-Hessian switch,
+//! `--toroidal` / `--overcurved` for the initial state.
+use ribbonfab::shell::{solve, Convexify, Kappa, Problem, SolveOptions};
+use ribbonfab::spec::Span;
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let mut sizes = Vec::new();
+    let mut kw = std::f64::consts::FRAC_PI_2;
+    let mut convexify = Convexify::GaussNewton;
+    let mut thickness_mm = 0.5;
+    let mut poisson = 0.5;
+    let mut mid_radius_mm = 100.0;
+    let mut closed = false;
+    let mut exact_below = SolveOptions::default().exact_below;
+    let mut initial = ribbonfab::spec::Initial::Flat;
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        match a.as_str() {
+            "--kw" => {
+                kw = it
+                    .next()
+                    .and_then(|v| v.parse().ok())
+                    .expect("--kw needs a number")
+            }
+            "--clamp" => convexify = Convexify::Clamp,
+            "--t" => {
+                thickness_mm = it
+                    .next()
+                    .and_then(|v| v.parse().ok())
+                    .expect("--t needs a number")
+            }
+            "--exact-below" => {
+                exact_below = it.next().and_then(|v| v.parse().ok()).expect("a number")
+            }
+            "--nu" => poisson = it.next().and_then(|v| v.parse().ok()).expect("a number"),
+            "--r" => mid_radius_mm = it.next().and_then(|v| v.parse().ok()).expect("a number"),
+            "--closed" => closed = true,
+            "--toroidal" => initial = ribbonfab::spec::Initial::Toroidal,
+            "--overcurved" => initial = ribbonfab::spec::Initial::Overcurved,
+            "--bench" => {}
+            s => {
+                if let Ok(n) = s.parse::<usize>() {
+                    sizes.push(n)
+                }
+            }
+        }
+    }
+    if sizes.is_empty() {
+        sizes = vec![900, 3500, 14000];
+    }
+    let problem = Problem {
+        mid_radius_mm,
+        width_mm: 10.0,
+        span: if closed {
+            Span::Closed
+        } else {
+            Span::Arc {
+                opening_rad: std::f64::consts::PI,
+            }
+        },
+        thickness_mm,
+        poisson,
+        kappa: Kappa::Constant(kw / 10.0),
+    };
+    println!(
+        "kappa w = {kw:.4}, lambda formula = {:.4}",
+        ribbonfab::theory::overcurvature(kw)
+    );
+    println!("| target | triangles | wall (s), min / median of 3 | Newton iterations | lambda | stop | energy U, cross-section curvature |");
+    println!("|---|---|---|---|---|---|---|");
+    for n in sizes {
+        let opts = SolveOptions {
+            target_triangles: n,
+            convexify,
+            initial,
+            exact_below,
+            ..SolveOptions::default()
+        };
+        // Three runs: the machine is shared, so report the fastest and the median wall time.
+        let runs: Vec<_> = (0..3).map(|_| solve(&problem, &opts)).collect();
+        match &runs[0] {
+            Ok(s) => {
+                let mut walls: Vec<f64> = runs
+                    .iter()
+                    .map(|r| r.as_ref().map_or(f64::NAN, |s| s.wall_s))
+                    .collect();
+                walls.sort_by(f64::total_cmp);
+                println!(
+                    "| {n} | {} | {:.3} / {:.3} | {} | {:.5} | {} | U = {:.4e} (S {:.4e}, B {:.4e}), {:.4}/mm |",
+                    s.triangles,
+                    walls[0],
+                    walls[1],
+                    s.iterations,
+                    s.overcurvature.unwrap_or(f64::NAN),
+                    s.stop.as_str(),
+                    s.energy.total,
+                    s.energy.stretching,
+                    s.energy.bending,
+                    s.cross_section_curvature_per_mm
+                )
+            }
+            Err(e) => println!("| {n} | error: {e} |"),
+        }
+    }
+}
