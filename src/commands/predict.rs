@@ -1,11 +1,12 @@
-//! `ribbonfab predict`: solve the thin-shell problem of a spec and report the actuated
-//! shape (human summary or JSON), optionally writing the mesh as PLY and OBJ.
+//! `ribbonfab predict`: solve the thin-shell problem of a spec — with the curvature its
+//! fabrication route really produces, and with facet nucleation where the ribbon may facet —
+//! and report the actuated shape beside the paper's analytic model (human summary or JSON),
+//! optionally writing the mesh as PLY and OBJ.
 
 use super::{Context, Outcome};
-use crate::error::Result;
-use crate::shell::{self, Problem, Progress, Solution, SolveOptions};
-use crate::spec::{Route, Spec};
-use std::io::IsTerminal;
+use crate::error::{Error, Result};
+use crate::predict::run::{self as prun, Prediction};
+use crate::spec::Spec;
 use std::path::Path;
 
 /// Run `ribbonfab predict` with a human summary.
@@ -13,7 +14,7 @@ pub fn run(spec: &Path, out: Option<&Path>, ctx: &Context) -> Result<Outcome> {
     run_with(spec, out, false, ctx)
 }
 
-/// `ribbonfab predict`; with `json` the summary is one JSON document.
+/// `ribbonfab predict`; with `json` the summary is one JSON document ([`prun::Record`]).
 pub fn run_with(
     spec_path: &Path,
     out: Option<&Path>,
@@ -25,118 +26,105 @@ pub fn run_with(
         warnings: warnings.iter().map(|w| w.to_string()).collect(),
         summary: Vec::new(),
     };
-    if matches!(spec.solver.route, Some(Route::Print | Route::Cut)) {
-        outcome.warnings.push(
-            "`solver.route` other than \"target\" is not supported by predict yet; using the target kappa"
-                .into(),
-        );
-    }
-    let problem = Problem::from_spec(&spec)?;
-    let options = SolveOptions::from(&spec.solver);
-    let show_progress = !ctx.quiet && std::io::stderr().is_terminal();
-    let solution = if show_progress {
-        let bar = indicatif::ProgressBar::new_spinner();
-        let report = |p: Progress| {
-            bar.set_message(format!(
-                "Newton iteration {}: U = {:.6e}, |g|/|g0| = {:.2e}",
-                p.iteration, p.energy, p.gradient_norm
-            ));
-            bar.tick();
-        };
-        let s = shell::solve_with_progress(&problem, &options, Some(&report));
-        bar.finish_and_clear();
-        s?
-    } else {
-        shell::solve(&problem, &options)?
-    };
+    let (inputs, w) = prun::inputs(&spec, &ctx.profiles(spec_path))?;
+    outcome.warnings.extend(w);
+    let p = super::progress::solve_with_bar(&inputs, ctx)?;
     if let Some(dir) = out {
-        let comment = format!("ribbonfab predict {}", spec.name);
         let files = vec![
             (
                 dir.join(format!("{}.ply", spec.name)),
-                shell::export::ply(&solution.mesh, &comment).into_bytes(),
+                prun::ply(&p).into_bytes(),
             ),
             (
                 dir.join(format!("{}.obj", spec.name)),
-                shell::export::obj(&solution.mesh, &comment).into_bytes(),
+                prun::obj(&p).into_bytes(),
             ),
         ];
         crate::io::write_all_atomic(&files)?;
     }
-    if !solution.converged {
+    let r = &p.record;
+    if !r.converged {
         outcome.warnings.push(format!(
             "the solve stopped before converging ({}): |g|/|g0| = {:.2e} after {} iterations",
-            solution.stop.as_str(),
-            solution.gradient_norm,
-            solution.iterations
+            r.stop, r.gradient_norm, r.iterations
         ));
     }
-    let lambda_formula = crate::theory::overcurvature(spec.ribbon.kappa_w());
     if json {
-        outcome
-            .summary
-            .push(to_json(&spec, &solution, lambda_formula).to_string());
+        let text = serde_json::to_string_pretty(r).map_err(|e| Error::Solver(e.to_string()))?;
+        outcome.summary.push(text);
     } else {
-        outcome.summary = summary(&spec, &solution, lambda_formula);
+        outcome.summary = summary(&spec, &p);
     }
     Ok(outcome)
 }
 
-/// The JSON report (keys of issue 4, plus `stop`, `lambda_formula`, `name`).
-pub fn to_json(spec: &Spec, s: &Solution, lambda_formula: f64) -> serde_json::Value {
-    serde_json::json!({
-        "name": spec.name,
-        "converged": s.converged,
-        "stop": s.stop.as_str(),
-        "iterations": s.iterations,
-        "gradient_norm": s.gradient_norm,
-        "gradient_norm_absolute": s.gradient_norm_absolute,
-        "triangles": s.triangles,
-        "wall_s": s.wall_s,
-        "energy": {
-            "stretching": s.energy.stretching,
-            "bending": s.energy.bending,
-            "total": s.energy.total,
-        },
-        "overcurvature": s.overcurvature,
-        "lambda_formula": if spec.ribbon.span.is_closed() { None } else { Some(lambda_formula) },
-        "cross_section_curvature_per_mm": s.cross_section_curvature_per_mm,
-        "facets": s.facets,
-    })
-}
-
-fn summary(spec: &Spec, s: &Solution, lambda_formula: f64) -> Vec<String> {
+fn summary(spec: &Spec, p: &Prediction) -> Vec<String> {
+    let r = &p.record;
+    let a = &r.analytic;
     let mut lines = vec![
         format!(
             "{}: {} after {} Newton iterations ({} triangles, {:.2} s), |g|/|g0| = {:.1e}",
             spec.name,
-            if s.converged {
+            if r.converged {
                 "converged"
             } else {
-                s.stop.as_str()
+                r.stop.as_str()
             },
-            s.iterations,
-            s.triangles,
-            s.wall_s,
-            s.gradient_norm
+            r.iterations,
+            r.triangles,
+            r.wall_s,
+            r.gradient_norm
+        ),
+        format!(
+            "regime: {} (analytic model: {}; R t kappa^2 = {:.3e}, kappa w = {:.3})",
+            r.regime, a.regime, a.rtk2, a.kappa_w
         ),
         format!(
             "energy density U = {:.6e} (stretching {:.6e}, bending {:.6e})",
-            s.energy.total, s.energy.stretching, s.energy.bending
+            r.energy.total, r.energy.stretching, r.energy.bending
+        ),
+        format!(
+            "kappa: {:.5} /mm used ({} route), target {:.5} /mm ({:+.1}%)",
+            r.kappa.used_per_mm[1],
+            r.kappa.route,
+            r.kappa.target_per_mm,
+            100.0 * r.kappa.relative_to_target
         ),
     ];
-    if let Some(l) = s.overcurvature {
+    if let Some(l) = r.overcurvature {
         lines.push(format!(
-            "overcurvature lambda = {l:.4} (eq. lambda: {lambda_formula:.4})"
+            "overcurvature lambda = {l:.4} (eq. lambda: {:.4})",
+            a.lambda
         ));
     }
     lines.push(format!(
-        "cross-section curvature = {:.5} /mm (target kappa = {:.5} /mm)",
-        s.cross_section_curvature_per_mm, spec.ribbon.kappa_per_mm
+        "cross-section curvature = {:.5} /mm",
+        r.cross_section_curvature_per_mm
     ));
-    lines.push(match s.facets {
-        Some(n) => format!("facets: {n} tubular sections"),
-        None => "facets: none (toroidal)".into(),
+    lines.push(match r.facets {
+        Some(n) => format!(
+            "facets: {n} tubular sections (eq. theta: theta_c = {:.1} deg, {:.2} sides)",
+            a.theta_c_deg, a.sides
+        ),
+        None if !r.corners_deg.is_empty() => {
+            format!("facets: none; {} localised defects", r.corners_deg.len())
+        }
+        None => "facets: none".into(),
     });
+    if r.attempts.len() > 1 {
+        lines.push(format!(
+            "initial states tried (lowest energy kept): {}",
+            r.attempts
+                .iter()
+                .map(|t| format!(
+                    "{} U = {:.4e}{}",
+                    t.initial,
+                    t.energy_total,
+                    if t.converged { "" } else { " (not converged)" }
+                ))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ));
+    }
     lines
 }
