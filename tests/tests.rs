@@ -4,6 +4,7 @@
 mod classify;
 mod common;
 mod cut;
+mod predict;
 mod print;
 mod props;
 mod report;

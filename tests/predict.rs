@@ -1,0 +1,111 @@
+//! Predictions users act on: regimes and facet counts of solved ribbons against the paper.
+
+use ribbonfab::predict::run::{inputs, predict};
+use ribbonfab::profile::ProfileSet;
+use ribbonfab::spec::Spec;
+use ribbonfab::theory::transitions::Regime;
+use ribbonfab::theory::{facet_angle_rad, overcurvature};
+
+fn ring_spec(r_over_w: f64, triangles: usize) -> Spec {
+    let w = 10.0;
+    Spec::parse(&format!(
+        "[ribbon]\nmid_radius_mm = {}\nwidth_mm = {w}\nclosed = true\nthickness_mm = {}\nkappa_w = {}\npoisson = 0.5\n[solver]\ntarget_triangles = {triangles}\nmax_iterations = 400\n",
+        r_over_w * w,
+        0.005 * w,
+        std::f64::consts::PI
+    ))
+    .unwrap()
+}
+
+/// A closed ring in the stretching-dominated regime (t/w = 0.005, kappa w = pi) facets with
+/// a number of sides within 1 of 2 pi / theta_c (eq. theta); facets nucleate from the lobed
+/// initial states the prediction adds by itself.
+fn check_ring(r_over_w: f64, triangles: usize) {
+    let spec = ring_spec(r_over_w, triangles);
+    let (i, _) = inputs(&spec, &ProfileSet::bundled()).unwrap();
+    assert!(i.candidates.len() > 1, "a thin ring gets lobed seeds");
+    let p = predict(&i, None).unwrap();
+    let sides = std::f64::consts::TAU / facet_angle_rad(10.0 * r_over_w, 10.0);
+    assert_eq!(
+        p.record.regime,
+        Regime::Faceted,
+        "R/w = {r_over_w}: {:?}",
+        p.record
+    );
+    let n = p.record.facets.unwrap() as f64;
+    assert!(
+        (n - sides).abs() <= 1.0,
+        "R/w = {r_over_w}: {n} facets, eq. theta gives {sides:.2}"
+    );
+}
+
+#[test]
+fn ring_r_over_w_3_facets_as_eq_theta_predicts() {
+    check_ring(3.0, 1500);
+}
+
+#[test]
+fn ring_r_over_w_5_facets_as_eq_theta_predicts() {
+    check_ring(5.0, 1500);
+}
+
+/// Known gap (see the issue notes): at R/w = 10 the ring (7.1 sides predicted) tilts out of
+/// plane and the solver stops at its iteration limit with 12-14 defects.
+#[test]
+#[ignore = "solver gap: the R/w = 10 ring does not converge to a 6-8 sided polygon"]
+fn ring_r_over_w_10_facets_as_eq_theta_predicts() {
+    check_ring(10.0, 6000);
+}
+
+#[test]
+fn narrow_thick_ribbon_is_toroidal_with_the_formula_lambda() {
+    // R t kappa^2 = 1.2 at kappa w = pi/2: deep in the bending-dominated regime, one solve.
+    let spec = Spec::parse(
+        "[ribbon]\nmid_radius_mm = 100\nwidth_mm = 10\nopening_deg = 180\nthickness_mm = 0.5\nkappa_w = 1.5707963267948966\npoisson = 0.5\n",
+    )
+    .unwrap();
+    let (i, _) = inputs(&spec, &ProfileSet::bundled()).unwrap();
+    assert_eq!(
+        i.candidates.len(),
+        1,
+        "no nucleation deep in the toroidal regime"
+    );
+    let p = predict(&i, None).unwrap();
+    assert_eq!(p.record.regime, Regime::Toroidal);
+    assert_eq!(p.record.facets, None);
+    let l = p.record.overcurvature.unwrap();
+    let f = overcurvature(std::f64::consts::FRAC_PI_2);
+    assert!((l / f - 1.0).abs() < 0.005, "lambda {l} vs eq. lambda {f}");
+    assert!((p.record.analytic.lambda - f).abs() < 1e-15);
+}
+
+#[test]
+fn print_route_solves_with_the_kappa_the_layers_give() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/half-ring.toml");
+    let (spec, _) = Spec::load(std::path::Path::new(path)).unwrap();
+    let (i, warnings) = inputs(&spec, &ProfileSet::bundled()).unwrap();
+    let (plan, _) = ribbonfab::print::plan::make(&spec, &ProfileSet::bundled()).unwrap();
+    match i.problem.kappa {
+        ribbonfab::shell::Kappa::Constant(k) => assert_eq!(k, plan.kappa_per_mm()),
+        other => panic!("{other:?}"),
+    }
+    assert_eq!(i.problem.thickness_mm, plan.thickness_mm());
+    assert!(
+        warnings.iter().any(|w| w.contains("from the target")),
+        "{warnings:?}"
+    );
+}
+
+#[test]
+fn cut_route_solves_with_the_latex_profile() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/latex-half-ring.toml");
+    let (spec, _) = Spec::load(std::path::Path::new(path)).unwrap();
+    let (i, _) = inputs(&spec, &ProfileSet::bundled()).unwrap();
+    let lc = ribbonfab::cut::latex_curvature(&spec, &ProfileSet::bundled()).unwrap();
+    let k = |u: f64| i.problem.kappa.at(60.0, u);
+    assert!((k(0.0) - 0.157).abs() < 1e-9, "kappa(R) is the target");
+    assert!((k(-5.0) - lc.kappa_per_mm(55.0)).abs() < 1e-15);
+    assert!(k(-5.0) > k(0.0) && k(0.0) > k(5.0), "kappa falls like 1/r");
+    // Latex's Poisson ratio from the material profile.
+    assert_eq!(i.problem.poisson, 0.5);
+}
