@@ -6,13 +6,13 @@ use crate::theory::{facet_angle_rad, overcurvature};
 use serde::{Deserialize, Serialize};
 
 /// Prefactors of the transition laws (eq. trans1, eq. trans2) fitted to the solver sweep
-/// `examples/sweeps/phase.toml` (half-rings, R/w = 10, 900 triangles); the sweep, its
-/// boundary points and the fit are in `docs/calibration.md`. The band is one grid step
-/// (10^0.5) wide: the sweep does not resolve it more finely.
+/// `examples/sweeps/phase.toml` (half-rings, R/w = 10, 3500 triangles); the sweep, its
+/// boundary points and the fit are in `docs/calibration.md`. The grid steps by 10^0.5 in
+/// R t kappa^2, so the boundary is known to about that factor.
 pub const CALIBRATION: Calibration = Calibration {
-    c1: 2.92,
-    c2: 14.1,
-    band: 3.16,
+    c1: 3.21,
+    c2: 11.2,
+    band: 2.15,
 };
 
 /// The analytic model's view of a ribbon.
