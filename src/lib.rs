@@ -9,6 +9,7 @@
 //! The physics is in Siéfert, Levin & Sharon, "Euclidean frustrated ribbons"; equation labels
 //! in the docs refer to that paper.
 
+pub mod bench;
 pub mod commands;
 pub mod cut;
 pub mod error;

@@ -65,6 +65,19 @@ enum Command {
         #[arg(long, value_name = "K/N")]
         shard: Option<String>,
     },
+    /// Benchmark run time against error on the reference ribbons (writes benchmarks.md and
+    /// benchmarks.svg).
+    Bench {
+        /// Output folder.
+        #[arg(short, long, value_name = "DIR", default_value = "docs")]
+        output: PathBuf,
+        /// A short ladder (a minute or so).
+        #[arg(long, conflicts_with = "full")]
+        quick: bool,
+        /// The full ladder, up to about 65 000 triangles (slow).
+        #[arg(long)]
+        full: bool,
+    },
     /// Join sweep shard CSVs into one and redraw the phase diagram.
     Merge {
         /// Shard CSV files.
@@ -104,6 +117,18 @@ fn main() -> ExitCode {
             shard,
         } => commands::sweep::run(sweep, output, shard.as_deref(), &ctx),
         Command::Merge { inputs, output } => commands::sweep::merge(inputs, output),
+        Command::Bench {
+            output,
+            quick,
+            full,
+        } => {
+            let size = match (quick, full) {
+                (true, _) => commands::bench::Size::Quick,
+                (_, true) => commands::bench::Size::Full,
+                _ => commands::bench::Size::Standard,
+            };
+            commands::bench::run(output, size, &ctx)
+        }
     };
     match result {
         Ok(outcome) => {

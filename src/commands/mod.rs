@@ -1,6 +1,7 @@
 //! The CLI's subcommands as library functions: each takes paths and options, does the work,
 //! and returns the lines to show the user. `main.rs` only parses arguments and prints.
 
+pub mod bench;
 pub mod cut;
 pub mod plan;
 pub mod predict;

@@ -1,0 +1,244 @@
+//! The ladder of runs: every reference case over mesh sizes and Newton tolerances, each run's
+//! measured quantity set against the Richardson estimate of its converged value.
+//!
+//! Meshes are given by the number of cells across the width (even, so a vertex row lies on
+//! the midline); the mesh size is h = w / across and the cells along follow from it, so the
+//! triangle count grows as across^2. The converged value is extrapolated (see
+//! [`super::richardson`]) from the three finest meshes at the tightest tolerance; the
+//! extrapolation of the three meshes before those gives a second estimate, and the gap
+//! between the two says how far to trust the first.
+
+use super::cases::{Case, Quantity};
+use super::richardson::{self, Extrapolation};
+use crate::error::{Error, Result};
+use crate::shell::{self, SolveOptions, StopReason};
+
+/// Which meshes and tolerances to run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Plan {
+    /// Cells across the width, coarsest first (even numbers).
+    pub across: Vec<usize>,
+    /// Newton tolerances |g|/|g0| tried on every mesh, loosest first; the last is the
+    /// reference tolerance.
+    pub tolerances: Vec<f64>,
+    /// Tolerances other than the reference one are only run on meshes up to this many cells
+    /// across (the tolerance error does not depend much on the mesh; the time does).
+    pub tolerance_sweep_max_across: usize,
+    pub max_iterations: usize,
+}
+
+impl Plan {
+    /// The default ladder: about 250 to 36 000 triangles on the half-rings (h ratio about
+    /// 1.4), within the time budget of `ribbonfab bench`.
+    pub fn standard() -> Plan {
+        Plan {
+            across: vec![2, 4, 6, 8, 12, 16, 24],
+            tolerances: vec![1e-2, 1e-4, 1e-6, 1e-9],
+            tolerance_sweep_max_across: 12,
+            max_iterations: 200,
+        }
+    }
+    /// A fast ladder (CI, `--quick`).
+    pub fn quick() -> Plan {
+        Plan {
+            across: vec![2, 4, 6, 8, 12],
+            tolerances: vec![1e-3, 1e-9],
+            tolerance_sweep_max_across: 8,
+            max_iterations: 200,
+        }
+    }
+    /// The full ladder, to about 65 000 triangles (`--full`; slow).
+    pub fn full() -> Plan {
+        Plan {
+            across: vec![2, 4, 6, 8, 12, 16, 24, 32],
+            tolerances: vec![1e-2, 1e-4, 1e-6, 1e-9],
+            tolerance_sweep_max_across: 16,
+            max_iterations: 200,
+        }
+    }
+}
+
+/// One solve.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Run {
+    pub across: usize,
+    pub triangles: usize,
+    pub tolerance: f64,
+    pub iterations: usize,
+    pub wall_s: f64,
+    pub stop: StopReason,
+    /// lambda (arcs) or None.
+    pub overcurvature: Option<f64>,
+    pub energy: f64,
+    /// The case's measured quantity.
+    pub value: f64,
+}
+
+/// The estimate of the converged value of one quantity.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Estimate {
+    pub symbol: &'static str,
+    /// From the three finest meshes.
+    pub finest: Extrapolation,
+    /// From the three meshes one step coarser (None if the ladder is too short or the values
+    /// are not monotone).
+    pub coarser: Option<Extrapolation>,
+}
+
+impl Estimate {
+    /// Relative gap between the two estimates (how far the extrapolated value is trusted).
+    pub fn uncertainty(&self) -> Option<f64> {
+        self.coarser
+            .map(|c| ((c.value - self.finest.value) / self.finest.value).abs())
+    }
+}
+
+/// All runs of one case.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CaseResult {
+    pub case: Case,
+    pub runs: Vec<Run>,
+    /// The measured quantity's converged estimate (None if the ladder did not converge
+    /// monotonically, in which case errors are not reported).
+    pub estimate: Option<Estimate>,
+    /// The energy's estimate (the same as `estimate` for energy cases).
+    pub energy_estimate: Option<Estimate>,
+    /// The solve with the spec defaults (`target_triangles = 3500`, tolerance 1e-8), for
+    /// comparison with the ladder (its `across` is 0: the mesh comes from the target count).
+    pub default_run: Run,
+}
+
+impl CaseResult {
+    /// The reference-tolerance runs, coarsest first.
+    pub fn reference_runs(&self) -> Vec<&Run> {
+        let tol = self.runs.iter().map(|r| r.tolerance).fold(f64::INFINITY, f64::min);
+        self.runs.iter().filter(|r| r.tolerance == tol).collect()
+    }
+
+    /// Relative error of a run's measured quantity against the estimate.
+    pub fn error(&self, run: &Run) -> Option<f64> {
+        self.estimate
+            .map(|e| ((run.value - e.finest.value) / e.finest.value).abs())
+    }
+
+    /// Indices of the runs on the Pareto front of (wall time, error): no other run is both
+    /// faster and more accurate.
+    pub fn pareto(&self) -> Vec<usize> {
+        let pts: Vec<(f64, f64)> = self
+            .runs
+            .iter()
+            .map(|r| (r.wall_s, self.error(r).unwrap_or(f64::NAN)))
+            .collect();
+        (0..pts.len())
+            .filter(|&i| {
+                let (ti, ei) = pts[i];
+                ei.is_finite()
+                    && !pts.iter().enumerate().any(|(j, &(tj, ej))| {
+                        j != i && tj <= ti && ej <= ei && (tj < ti || ej < ei)
+                    })
+            })
+            .collect()
+    }
+}
+
+fn estimate(runs: &[&Run], symbol: &'static str, get: impl Fn(&Run) -> f64) -> Option<Estimate> {
+    let n = runs.len();
+    if n < 3 {
+        return None;
+    }
+    let fit = |k: usize| -> Option<Extrapolation> {
+        let r = &runs[k - 3..k];
+        richardson::extrapolate(
+            [0, 1, 2].map(|i| richardson::mesh_size(r[i].triangles)),
+            [0, 1, 2].map(|i| get(r[i])),
+        )
+    };
+    Some(Estimate {
+        symbol,
+        finest: fit(n)?,
+        coarser: if n >= 4 { fit(n - 1) } else { None },
+    })
+}
+
+/// Run one case over a plan. `each` is called after every solve (progress output).
+pub fn run_case(case: &Case, plan: &Plan, each: &mut dyn FnMut(&Run)) -> Result<CaseResult> {
+    let mut runs = Vec::new();
+    let reference_tol = plan
+        .tolerances
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min);
+    for &across in &plan.across {
+        for &tol in &plan.tolerances {
+            if tol != reference_tol && across > plan.tolerance_sweep_max_across {
+                continue;
+            }
+            let run = solve_one(case, across, tol, plan.max_iterations)?;
+            each(&run);
+            runs.push(run);
+        }
+    }
+    let default_run = solve_with(case, 0, &default_options(case))?;
+    each(&default_run);
+    let mut res = CaseResult {
+        case: case.clone(),
+        runs,
+        estimate: None,
+        energy_estimate: None,
+        default_run,
+    };
+    let reference: Vec<&Run> = res.reference_runs();
+    let est = estimate(&reference, case.quantity.symbol(), |r| r.value);
+    let energy_est = match case.quantity {
+        Quantity::Energy => est,
+        Quantity::Overcurvature => estimate(&reference, "U", |r| r.energy),
+    };
+    res.estimate = est;
+    res.energy_estimate = energy_est;
+    Ok(res)
+}
+
+/// The solve options of one rung.
+pub fn options(case: &Case, across: usize, tolerance: f64, max_iterations: usize) -> SolveOptions {
+    SolveOptions {
+        mesh_size_mm: Some(case.problem.width_mm / across as f64),
+        tolerance,
+        max_iterations,
+        initial: case.initial,
+        ..SolveOptions::default()
+    }
+}
+
+/// The spec-default solve options with the case's initial state.
+pub fn default_options(case: &Case) -> SolveOptions {
+    SolveOptions {
+        initial: case.initial,
+        ..SolveOptions::default()
+    }
+}
+
+/// One solve of a case on a mesh of `across` cells across the width.
+pub fn solve_one(case: &Case, across: usize, tolerance: f64, max_iterations: usize) -> Result<Run> {
+    solve_with(case, across, &options(case, across, tolerance, max_iterations))
+}
+
+fn solve_with(case: &Case, across: usize, o: &SolveOptions) -> Result<Run> {
+    let sol = shell::solve(&case.problem, o)?;
+    let value = match case.quantity {
+        Quantity::Energy => sol.energy.total,
+        Quantity::Overcurvature => sol.overcurvature.ok_or_else(|| {
+            Error::Solver(format!("{}: the solve measured no lambda", case.id))
+        })?,
+    };
+    Ok(Run {
+        across,
+        triangles: sol.triangles,
+        tolerance: o.tolerance,
+        iterations: sol.iterations,
+        wall_s: sol.wall_s,
+        stop: sol.stop,
+        overcurvature: sol.overcurvature,
+        energy: sol.energy.total,
+        value,
+    })
+}

@@ -1,0 +1,222 @@
+//! The benchmark's outputs: a markdown document (the tables of `docs/benchmarks.md`) and an
+//! SVG plot of relative error against wall time with each case's Pareto front.
+
+use super::ladder::{CaseResult, Estimate, Run};
+use crate::report::plot::{Axis, Chart, Scale};
+use std::fmt::Write;
+
+/// Where and how the benchmark ran (the machine line of the document).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Machine {
+    pub cpu: String,
+    pub cores: usize,
+    pub rustc: String,
+    /// The command that produced the document.
+    pub command: String,
+}
+
+impl Machine {
+    /// What this process can find out about the machine: the CPU model from
+    /// /proc/cpuinfo, the core count the OS gives, and `rustc --version`.
+    pub fn detect(command: &str) -> Machine {
+        let cpu = std::fs::read_to_string("/proc/cpuinfo")
+            .ok()
+            .and_then(|s| {
+                s.lines()
+                    .find(|l| l.starts_with("model name"))
+                    .and_then(|l| l.split_once(':'))
+                    .map(|(_, v)| v.trim().to_string())
+            })
+            .unwrap_or_else(|| "unknown".into());
+        let cores = std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1);
+        let rustc = std::process::Command::new("rustc")
+            .arg("--version")
+            .output()
+            .ok()
+            .and_then(|o| String::from_utf8(o.stdout).ok())
+            .map(|s| s.trim().to_string())
+            .unwrap_or_else(|| "unknown".into());
+        Machine {
+            cpu,
+            cores,
+            rustc,
+            command: command.into(),
+        }
+    }
+}
+
+fn fmt_err(e: Option<f64>) -> String {
+    match e {
+        Some(e) => format!("{:.2e}", e),
+        None => "-".into(),
+    }
+}
+
+fn estimate_line(e: &Option<Estimate>) -> String {
+    match e {
+        Some(e) => format!(
+            "{} = {:.7} (observed order p = {:.2} in h; the three coarser meshes give {}, a relative gap of {})",
+            e.symbol,
+            e.finest.value,
+            e.finest.order,
+            e.coarser
+                .map_or("no monotone estimate".into(), |c| format!("{:.7}, p = {:.2}", c.value, c.order)),
+            fmt_err(e.uncertainty())
+        ),
+        None => "no monotone Richardson estimate (the ladder does not converge monotonically)".into(),
+    }
+}
+
+fn run_row(out: &mut String, res: &CaseResult, r: &Run, pareto: bool, label: &str) {
+    let _ = writeln!(
+        out,
+        "| {} | {} | {:.0e} | {} | {:.3} | {:.6} | {:.7e} | {} | {} | {} |",
+        label,
+        r.triangles,
+        r.tolerance,
+        r.iterations,
+        r.wall_s,
+        r.value,
+        r.energy,
+        fmt_err(res.error(r)),
+        r.stop.as_str(),
+        if pareto { "*" } else { "" }
+    );
+}
+
+/// The markdown document. `plot` is the SVG's file name (linked from the document).
+pub fn markdown(results: &[CaseResult], machine: &Machine, plot: &str) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "# Benchmarks: run time against error\n");
+    let _ = writeln!(
+        s,
+        "Produced by `{}`. Machine: {} ({} cores available), {}. Wall times are single \
+         solves on a machine shared with other jobs; errors are relative to the Richardson \
+         estimate of the converged value (from the three finest meshes at the tightest \
+         tolerance; see `src/bench/`).\n",
+        machine.command, machine.cpu, machine.cores, machine.rustc
+    );
+    let _ = writeln!(s, "![error against wall time]({plot})\n");
+    let _ = writeln!(s, "## Summary\n");
+    let _ = writeln!(
+        s,
+        "| case | quantity | extrapolated | order p | default mesh (3500 target): triangles, time (s), error |"
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|");
+    for r in results {
+        let (v, p) = r
+            .estimate
+            .map_or(("-".into(), "-".into()), |e| {
+                (format!("{:.7}", e.finest.value), format!("{:.2}", e.finest.order))
+            });
+        let d = &r.default_run;
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {}, {:.3}, {} |",
+            r.case.id,
+            r.case.quantity.symbol(),
+            v,
+            p,
+            d.triangles,
+            d.wall_s,
+            fmt_err(r.error(d))
+        );
+    }
+    let _ = writeln!(s);
+    for r in results {
+        let _ = writeln!(s, "## {}: {}\n", r.case.id, r.case.title);
+        let _ = writeln!(s, "- {}", estimate_line(&r.estimate));
+        if r.case.quantity.symbol() != "U" {
+            let _ = writeln!(s, "- {}", estimate_line(&r.energy_estimate));
+        }
+        let _ = writeln!(s);
+        let _ = writeln!(
+            s,
+            "| cells across | triangles | tolerance | iterations | wall (s) | {} | U | rel. error | stop | Pareto |",
+            r.case.quantity.symbol()
+        );
+        let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|");
+        let front = r.pareto();
+        for (i, run) in r.runs.iter().enumerate() {
+            run_row(&mut s, r, run, front.contains(&i), &run.across.to_string());
+        }
+        run_row(&mut s, r, &r.default_run, false, "default");
+        let _ = writeln!(s);
+    }
+    s
+}
+
+const COLOURS: [&str; 6] = [
+    "#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b",
+];
+
+/// The SVG plot: relative error against wall time, log-log, one colour per case; the Pareto
+/// front of each case joined by a line.
+pub fn plot(results: &[CaseResult]) -> String {
+    let pts: Vec<(f64, f64)> = results
+        .iter()
+        .flat_map(|r| {
+            r.runs
+                .iter()
+                .filter_map(move |run| r.error(run).map(|e| (run.wall_s, e)))
+        })
+        .filter(|(t, e)| *t > 0.0 && *e > 0.0 && t.is_finite() && e.is_finite())
+        .collect();
+    let decade = |v: f64, up: bool| {
+        let l = v.log10();
+        10f64.powf(if up { l.ceil() } else { l.floor() })
+    };
+    let (tmin, tmax, emin, emax) = pts.iter().fold(
+        (f64::INFINITY, 0.0f64, f64::INFINITY, 0.0f64),
+        |(a, b, c, d), &(t, e)| (a.min(t), b.max(t), c.min(e), d.max(e)),
+    );
+    let (tmin, tmax, emin, emax) = if pts.is_empty() {
+        (1e-3, 1.0, 1e-6, 1.0)
+    } else {
+        (
+            decade(tmin, false),
+            decade(tmax, true).max(10.0 * decade(tmin, false)),
+            decade(emin, false),
+            decade(emax, true).max(10.0 * decade(emin, false)),
+        )
+    };
+    let mut c = Chart::new(
+        "Relative error against wall time",
+        Axis {
+            min: tmin,
+            max: tmax,
+            scale: Scale::Log10,
+            label: "wall time (s)".into(),
+        },
+        Axis {
+            min: emin,
+            max: emax,
+            scale: Scale::Log10,
+            label: "relative error vs Richardson estimate".into(),
+        },
+        720.0,
+        480.0,
+    );
+    for (k, r) in results.iter().enumerate() {
+        let colour = COLOURS[k % COLOURS.len()];
+        let mine: Vec<(f64, f64)> = r
+            .runs
+            .iter()
+            .filter_map(|run| r.error(run).map(|e| (run.wall_s, e)))
+            .filter(|(t, e)| *t > 0.0 && *e > 0.0)
+            .collect();
+        let mut front: Vec<(f64, f64)> = r
+            .pareto()
+            .into_iter()
+            .map(|i| (r.runs[i].wall_s, r.error(&r.runs[i]).unwrap_or(f64::NAN)))
+            .filter(|(t, e)| *t > 0.0 && *e > 0.0)
+            .collect();
+        front.sort_by(|a, b| a.0.total_cmp(&b.0));
+        c.line(&front, colour, 1.5, None);
+        let label = format!("{} ({})", r.case.id, r.case.quantity.symbol());
+        c.markers(&mine, colour, 3.5, Some(&label));
+    }
+    c.finish().to_string()
+}
