@@ -45,6 +45,9 @@ pub struct Case {
     pub problem: Problem,
     pub initial: Initial,
     pub quantity: Quantity,
+    /// A slow case (hundreds of Newton iterations per solve): the ladder stops at
+    /// [`super::ladder::Plan::slow_max_across`] and skips the tolerance sweep.
+    pub slow: bool,
 }
 
 fn half_ring(kappa_w: f64) -> Problem {
@@ -67,6 +70,7 @@ pub fn half_ring_half_pi() -> Case {
         problem: half_ring(0.5 * PI),
         initial: Initial::Flat,
         quantity: Quantity::Overcurvature,
+        slow: false,
     }
 }
 
@@ -78,6 +82,7 @@ pub fn half_ring_pi() -> Case {
         problem: half_ring(PI),
         initial: Initial::Flat,
         quantity: Quantity::Overcurvature,
+        slow: false,
     }
 }
 
@@ -100,6 +105,7 @@ pub fn faceted_ring() -> Case {
             amplitude_mm: None,
         },
         quantity: Quantity::Energy,
+        slow: true,
     }
 }
 
@@ -127,6 +133,7 @@ pub fn latex_half_ring() -> Result<Case> {
         },
         initial: Initial::Flat,
         quantity: Quantity::Overcurvature,
+        slow: false,
     })
 }
 

@@ -24,35 +24,40 @@ pub struct Plan {
     /// Tolerances other than the reference one are only run on meshes up to this many cells
     /// across (the tolerance error does not depend much on the mesh; the time does).
     pub tolerance_sweep_max_across: usize,
+    /// The finest mesh of a slow case (cells across).
+    pub slow_max_across: usize,
     pub max_iterations: usize,
 }
 
 impl Plan {
-    /// The default ladder: about 250 to 36 000 triangles on the half-rings (h ratio about
-    /// 1.4), within the time budget of `ribbonfab bench`.
+    /// The default ladder: about 250 to 36 000 triangles on the half-rings (h ratio 1.33 to
+    /// 2), within the time budget of `ribbonfab bench` (minutes).
     pub fn standard() -> Plan {
         Plan {
             across: vec![2, 4, 6, 8, 12, 16, 24],
-            tolerances: vec![1e-2, 1e-4, 1e-6, 1e-9],
+            tolerances: vec![1e-2, 1e-4, 1e-9],
             tolerance_sweep_max_across: 12,
+            slow_max_across: 8,
             max_iterations: 200,
         }
     }
-    /// A fast ladder (CI, `--quick`).
+    /// A short ladder (`--quick`).
     pub fn quick() -> Plan {
         Plan {
             across: vec![2, 4, 6, 8, 12],
             tolerances: vec![1e-3, 1e-9],
             tolerance_sweep_max_across: 8,
+            slow_max_across: 6,
             max_iterations: 200,
         }
     }
-    /// The full ladder, to about 65 000 triangles (`--full`; slow).
+    /// The full ladder, to about 65 000 triangles on the half-rings (`--full`; slow).
     pub fn full() -> Plan {
         Plan {
             across: vec![2, 4, 6, 8, 12, 16, 24, 32],
             tolerances: vec![1e-2, 1e-4, 1e-6, 1e-9],
             tolerance_sweep_max_across: 16,
+            slow_max_across: 12,
             max_iterations: 200,
         }
     }
@@ -169,8 +174,11 @@ pub fn run_case(case: &Case, plan: &Plan, each: &mut dyn FnMut(&Run)) -> Result<
         .copied()
         .fold(f64::INFINITY, f64::min);
     for &across in &plan.across {
+        if case.slow && across > plan.slow_max_across {
+            continue;
+        }
         for &tol in &plan.tolerances {
-            if tol != reference_tol && across > plan.tolerance_sweep_max_across {
+            if tol != reference_tol && (case.slow || across > plan.tolerance_sweep_max_across) {
                 continue;
             }
             let run = solve_one(case, across, tol, plan.max_iterations)?;
