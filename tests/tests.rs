@@ -8,5 +8,6 @@ mod props;
 mod report;
 mod scene;
 mod spec;
+mod stress;
 mod sweep;
 mod theory;

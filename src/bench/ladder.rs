@@ -116,7 +116,11 @@ pub struct CaseResult {
 impl CaseResult {
     /// The reference-tolerance runs, coarsest first.
     pub fn reference_runs(&self) -> Vec<&Run> {
-        let tol = self.runs.iter().map(|r| r.tolerance).fold(f64::INFINITY, f64::min);
+        let tol = self
+            .runs
+            .iter()
+            .map(|r| r.tolerance)
+            .fold(f64::INFINITY, f64::min);
         self.runs.iter().filter(|r| r.tolerance == tol).collect()
     }
 
@@ -124,6 +128,35 @@ impl CaseResult {
     pub fn error(&self, run: &Run) -> Option<f64> {
         self.estimate
             .map(|e| ((run.value - e.finest.value) / e.finest.value).abs())
+    }
+
+    /// The power law `relative error = C n^(-p)` in the cells across the width n, fitted by
+    /// least squares in log-log to the reference-tolerance runs with n >= 4 (the coarsest
+    /// are pre-asymptotic) except the three that made the estimate (their errors are set by
+    /// the extrapolation itself). Returns (C, p); None with fewer than two usable runs.
+    pub fn error_model(&self) -> Option<(f64, f64)> {
+        let refs = self.reference_runs();
+        let usable = refs.len().saturating_sub(3);
+        let pts: Vec<(f64, f64)> = refs[..usable]
+            .iter()
+            .filter(|r| r.across >= 4)
+            .filter_map(|r| {
+                self.error(r)
+                    .filter(|e| *e > 0.0)
+                    .map(|e| ((r.across as f64).ln(), e.ln()))
+            })
+            .collect();
+        if pts.len() < 2 {
+            return None;
+        }
+        let n = pts.len() as f64;
+        let (mx, my) = pts
+            .iter()
+            .fold((0.0, 0.0), |(a, b), (x, y)| (a + x / n, b + y / n));
+        let sxy: f64 = pts.iter().map(|(x, y)| (x - mx) * (y - my)).sum();
+        let sxx: f64 = pts.iter().map(|(x, _)| (x - mx) * (x - mx)).sum();
+        let slope = sxy / sxx;
+        Some(((my - slope * mx).exp(), -slope))
     }
 
     /// Indices of the runs on the Pareto front of (wall time, error): no other run is both
@@ -227,16 +260,20 @@ pub fn default_options(case: &Case) -> SolveOptions {
 
 /// One solve of a case on a mesh of `across` cells across the width.
 pub fn solve_one(case: &Case, across: usize, tolerance: f64, max_iterations: usize) -> Result<Run> {
-    solve_with(case, across, &options(case, across, tolerance, max_iterations))
+    solve_with(
+        case,
+        across,
+        &options(case, across, tolerance, max_iterations),
+    )
 }
 
 fn solve_with(case: &Case, across: usize, o: &SolveOptions) -> Result<Run> {
     let sol = shell::solve(&case.problem, o)?;
     let value = match case.quantity {
         Quantity::Energy => sol.energy.total,
-        Quantity::Overcurvature => sol.overcurvature.ok_or_else(|| {
-            Error::Solver(format!("{}: the solve measured no lambda", case.id))
-        })?,
+        Quantity::Overcurvature => sol
+            .overcurvature
+            .ok_or_else(|| Error::Solver(format!("{}: the solve measured no lambda", case.id)))?,
     };
     Ok(Run {
         across,

@@ -54,15 +54,27 @@ fn fmt_err(e: Option<f64>) -> String {
     }
 }
 
+/// Seven significant digits, plain for values of order one, scientific for small ones.
+fn fmt_value(v: f64) -> String {
+    if v.abs() >= 1e-2 {
+        format!("{v:.7}")
+    } else {
+        format!("{v:.6e}")
+    }
+}
+
 fn estimate_line(e: &Option<Estimate>) -> String {
     match e {
         Some(e) => format!(
-            "{} = {:.7} (observed order p = {:.2} in h; the three coarser meshes give {}, a relative gap of {})",
+            "{} = {} (observed order p = {:.2} in h; the three coarser meshes give {}, a relative gap of {})",
             e.symbol,
-            e.finest.value,
+            fmt_value(e.finest.value),
             e.finest.order,
-            e.coarser
-                .map_or("no monotone estimate".into(), |c| format!("{:.7}, p = {:.2}", c.value, c.order)),
+            e.coarser.map_or("no monotone estimate".into(), |c| format!(
+                "{}, p = {:.2}",
+                fmt_value(c.value),
+                c.order
+            )),
             fmt_err(e.uncertainty())
         ),
         None => "no monotone Richardson estimate (the ladder does not converge monotonically)".into(),
@@ -72,13 +84,13 @@ fn estimate_line(e: &Option<Estimate>) -> String {
 fn run_row(out: &mut String, res: &CaseResult, r: &Run, pareto: bool, label: &str) {
     let _ = writeln!(
         out,
-        "| {} | {} | {:.0e} | {} | {:.3} | {:.6} | {:.7e} | {} | {} | {} |",
+        "| {} | {} | {:.0e} | {} | {:.3} | {} | {:.7e} | {} | {} | {} |",
         label,
         r.triangles,
         r.tolerance,
         r.iterations,
         r.wall_s,
-        r.value,
+        fmt_value(r.value),
         r.energy,
         fmt_err(res.error(r)),
         r.stop.as_str(),
@@ -106,11 +118,9 @@ pub fn markdown(results: &[CaseResult], machine: &Machine, plot: &str) -> String
     );
     let _ = writeln!(s, "|---|---|---|---|---|");
     for r in results {
-        let (v, p) = r
-            .estimate
-            .map_or(("-".into(), "-".into()), |e| {
-                (format!("{:.7}", e.finest.value), format!("{:.2}", e.finest.order))
-            });
+        let (v, p) = r.estimate.map_or(("-".into(), "-".into()), |e| {
+            (fmt_value(e.finest.value), format!("{:.2}", e.finest.order))
+        });
         let d = &r.default_run;
         let _ = writeln!(
             s,
@@ -130,6 +140,14 @@ pub fn markdown(results: &[CaseResult], machine: &Machine, plot: &str) -> String
         let _ = writeln!(s, "- {}", estimate_line(&r.estimate));
         if r.case.quantity.symbol() != "U" {
             let _ = writeln!(s, "- {}", estimate_line(&r.energy_estimate));
+        }
+        if let Some((c, p)) = r.error_model() {
+            let _ = writeln!(
+                s,
+                "- error model (least squares over the meshes with 4 or more cells across, \
+                 the three finest excluded): relative error = {c:.4} n^(-{p:.3}), n the cells \
+                 across the width"
+            );
         }
         let _ = writeln!(s);
         let _ = writeln!(

@@ -25,6 +25,9 @@ pub struct Inputs {
     /// The initial states to try (one unless nucleation is needed).
     pub candidates: Vec<Initial>,
     pub analytic: Analytic,
+    /// The mesh and tolerance chosen for `solver.tolerance_overcurvature` (None when the spec
+    /// names the mesh, or asks for no accuracy).
+    pub accuracy: Option<super::accuracy::Choice>,
 }
 
 /// The route a spec's prediction uses when `[solver] route` is not given: the fabrication
@@ -120,7 +123,17 @@ pub fn inputs(spec: &Spec, profiles: &ProfileSet) -> Result<(Inputs, Vec<String>
         poisson,
         kappa,
     };
-    let options = SolveOptions::from(&spec.solver);
+    let mut options = SolveOptions::from(&spec.solver);
+    // Accuracy on demand (issue 6): the measured error model picks the coarsest mesh.
+    let accuracy = match spec.solver.tolerance_overcurvature {
+        Some(target) if !spec.solver.resolution_given => {
+            let c = super::accuracy::choose(target, r.width_mm);
+            c.apply(&mut options);
+            warnings.push(c.describe(target));
+            Some(c)
+        }
+        _ => None,
+    };
     let an = analytic(r.mid_radius_mm, r.width_mm, thickness_mm, kappa_mid, r.span);
     let candidates = if spec.solver.auto_initial {
         nucleation_candidates(&an, r.span)
@@ -136,6 +149,7 @@ pub fn inputs(spec: &Spec, profiles: &ProfileSet) -> Result<(Inputs, Vec<String>
             kappa_target_per_mm: r.kappa_per_mm,
             candidates,
             analytic: an,
+            accuracy,
         },
         warnings,
     ))

@@ -138,6 +138,9 @@ pub struct SolverSettings {
     /// states itself (one flat solve, plus lobed seeds near or in the faceted regime).
     pub auto_initial: bool,
     pub tolerance_overcurvature: Option<f64>,
+    /// True when the spec names `target_triangles` or `mesh_size_mm` (then
+    /// `tolerance_overcurvature` does not choose the mesh).
+    pub resolution_given: bool,
     pub route: Option<Route>,
     pub young_mpa: Option<f64>,
 }
@@ -152,6 +155,7 @@ impl Default for SolverSettings {
             initial: Initial::Flat,
             auto_initial: true,
             tolerance_overcurvature: None,
+            resolution_given: false,
             route: None,
             young_mpa: None,
         }

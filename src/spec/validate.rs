@@ -339,7 +339,10 @@ fn validate_cut(c: &raw::CutToml) -> Result<CutSettings> {
 }
 
 fn validate_solver(s: &raw::SolverToml) -> Result<SolverSettings> {
-    let mut out = SolverSettings::default();
+    let mut out = SolverSettings {
+        resolution_given: s.target_triangles.is_some() || s.mesh_size_mm.is_some(),
+        ..SolverSettings::default()
+    };
     if let Some(n) = s.target_triangles {
         if !(50..=2_000_000).contains(&n) {
             return Err(Error::invalid(

@@ -1,0 +1,99 @@
+//! Accuracy on demand: `[solver] tolerance_overcurvature = 0.005` asks for lambda
+//! (eq. lambda) within 0.5% of its converged value instead of naming a mesh. The measured
+//! error model of the benchmark ladder (`docs/benchmarks.md`, `ribbonfab bench`) gives the
+//! coarsest mesh and the loosest Newton tolerance that meet it, so nothing finer than needed
+//! is computed.
+//!
+//! The discretisation error of lambda is a power law in the number n of cells across the
+//! width (the bending happens across the width; refining along the ribbon changes lambda an
+//! order of magnitude less): `relative error = C n^(-p)`. The Newton tolerance adds
+//! nothing comparable: on every reference case loosening |g|/|g0| from 1e-9 to 1e-2 moved
+//! lambda by less than 1e-6 relative (the last Newton steps are quadratic), so a loose
+//! tolerance is taken.
+
+use crate::shell::SolveOptions;
+
+/// `relative error of lambda = coefficient * n^(-order)`, n the cells across the width.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ErrorModel {
+    pub coefficient: f64,
+    pub order: f64,
+}
+
+impl ErrorModel {
+    /// The modelled relative error with n cells across.
+    pub fn error(&self, across: usize) -> f64 {
+        self.coefficient * (across as f64).powf(-self.order)
+    }
+}
+
+/// Fitted on the kappa w = pi/2 half-ring's ladder in `docs/benchmarks.md` (its errors are
+/// the largest of the reference cases with a lambda at every n >= 4: the kappa w = pi
+/// half-ring and the latex ribbon lie below it), so it bounds them.
+pub const LAMBDA_MODEL: ErrorModel = ErrorModel {
+    coefficient: 0.087,
+    order: 1.79,
+};
+
+/// The model must promise this factor better than asked (the fit's scatter about the
+/// ladder's points is below 10%; the rest covers ribbons between the reference cases).
+pub const SAFETY: f64 = 1.25;
+
+/// The Newton tolerance used when the accuracy is asked for (see the module doc).
+pub const NEWTON_TOLERANCE: f64 = 1e-4;
+
+/// The finest mesh the chooser will pick (cells across the width).
+pub const MAX_ACROSS: usize = 128;
+
+/// What the chooser picked.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Choice {
+    /// Cells across the width (even, so a vertex row lies on the midline).
+    pub across: usize,
+    pub mesh_size_mm: f64,
+    pub tolerance: f64,
+    /// The model's relative error of lambda for this mesh.
+    pub estimated_error: f64,
+    /// False when even [`MAX_ACROSS`] does not meet the target (the finest is returned).
+    pub meets_target: bool,
+}
+
+/// The coarsest even n whose modelled error times [`SAFETY`] is within `target` (relative).
+pub fn choose(target: f64, width_mm: f64) -> Choice {
+    let mut across = 2;
+    while across < MAX_ACROSS && SAFETY * LAMBDA_MODEL.error(across) > target {
+        across += 2;
+    }
+    let estimated_error = LAMBDA_MODEL.error(across);
+    Choice {
+        across,
+        mesh_size_mm: width_mm / across as f64,
+        tolerance: NEWTON_TOLERANCE,
+        estimated_error,
+        meets_target: SAFETY * estimated_error <= target,
+    }
+}
+
+impl Choice {
+    /// Set the mesh and tolerance of solve options.
+    pub fn apply(&self, options: &mut SolveOptions) {
+        options.mesh_size_mm = Some(self.mesh_size_mm);
+        options.tolerance = self.tolerance;
+    }
+
+    /// A line for the user.
+    pub fn describe(&self, target: f64) -> String {
+        format!(
+            "tolerance_overcurvature = {target}: chose {} cells across the width (mesh size {:.3} mm) and Newton tolerance {:.0e}; estimated error of lambda {:.2}%{}",
+            self.across,
+            self.mesh_size_mm,
+            self.tolerance,
+            100.0 * self.estimated_error,
+            if self.meets_target {
+                String::new()
+            } else {
+                format!(" (the finest mesh allowed, {MAX_ACROSS} across, does not meet the target)")
+            }
+        )
+    }
+}

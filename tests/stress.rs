@@ -1,0 +1,363 @@
+//! Numerical stability over the corners of the parameter space (issue 6, item 3): t/w from
+//! 1e-3 to 0.2, kappa w from 1e-3 to 4 pi, R/w from 0.6 to 1000, nu from 0 to 0.5, open arcs
+//! from 5 to 359 deg and closed rings. Every solve must: not panic, return finite positions,
+//! energies and lambda, never raise the energy between accepted Newton steps, either converge
+//! or name why it stopped, and give bit-identical results when run twice.
+//!
+//! The fast part (CI) solves each corner on a small mesh; the long sweep
+//! (`cargo test --release --test tests -- --ignored stress`) crosses the corners and adds large meshes,
+//! printing a summary.
+
+use ribbonfab::shell::{self, Kappa, Problem, Solution, SolveOptions, StopReason};
+use ribbonfab::spec::{Initial, Span};
+use std::f64::consts::PI;
+
+/// One corner of the parameter space.
+#[derive(Debug, Clone, Copy)]
+struct Corner {
+    t_over_w: f64,
+    kappa_w: f64,
+    r_over_w: f64,
+    nu: f64,
+    /// None: closed ring.
+    opening_deg: Option<f64>,
+    triangles: usize,
+}
+
+const BASE: Corner = Corner {
+    t_over_w: 0.05,
+    kappa_w: 0.5 * PI,
+    r_over_w: 10.0,
+    nu: 0.5,
+    opening_deg: Some(180.0),
+    triangles: 400,
+};
+
+const W_MM: f64 = 10.0;
+
+fn problem(c: &Corner) -> Problem {
+    Problem {
+        mid_radius_mm: c.r_over_w * W_MM,
+        width_mm: W_MM,
+        span: match c.opening_deg {
+            Some(d) => Span::Arc {
+                opening_rad: d.to_radians(),
+            },
+            None => Span::Closed,
+        },
+        thickness_mm: c.t_over_w * W_MM,
+        poisson: c.nu,
+        kappa: Kappa::Constant(c.kappa_w / W_MM),
+    }
+}
+
+fn options(c: &Corner) -> SolveOptions {
+    SolveOptions {
+        target_triangles: c.triangles,
+        initial: Initial::Flat,
+        ..SolveOptions::default()
+    }
+}
+
+/// What went wrong with one solve (empty: nothing).
+fn violations(sol: &Solution) -> Vec<String> {
+    let mut v = Vec::new();
+    if sol.mesh.positions.iter().flatten().any(|x| !x.is_finite()) {
+        v.push("non-finite position".into());
+    }
+    let e = &sol.energy;
+    if !(e.total.is_finite() && e.stretching.is_finite() && e.bending.is_finite()) {
+        v.push(format!("non-finite energy {e:?}"));
+    }
+    if e.stretching < 0.0 || e.bending < 0.0 {
+        v.push(format!("negative energy part {e:?}"));
+    }
+    if let Some(l) = sol.overcurvature {
+        if !l.is_finite() {
+            v.push(format!("non-finite lambda {l}"));
+        }
+    }
+    if sol.energy_history.iter().any(|u| !u.is_finite()) {
+        v.push("non-finite energy in the history".into());
+    }
+    for (k, w) in sol.energy_history.windows(2).enumerate() {
+        if w[1] > w[0] {
+            v.push(format!(
+                "energy rose at accepted step {}: {:e} -> {:e}",
+                k + 1,
+                w[0],
+                w[1]
+            ));
+            break;
+        }
+    }
+    // The reported state is the last accepted one: its energy is the last in the history.
+    if let Some(&last) = sol.energy_history.last() {
+        let rel = (last - e.total).abs() / e.total.abs().max(f64::MIN_POSITIVE);
+        if rel > 1e-9 {
+            v.push(format!(
+                "reported energy {:e} is not the last accepted one {last:e}",
+                e.total
+            ));
+        }
+    }
+    if sol.converged != (sol.stop == StopReason::Converged) {
+        v.push(format!(
+            "converged = {} but stop = {}",
+            sol.converged,
+            sol.stop.as_str()
+        ));
+    }
+    if !sol.gradient_norm.is_finite() {
+        v.push("non-finite gradient norm".into());
+    }
+    v
+}
+
+fn same_bits(a: &Solution, b: &Solution) -> bool {
+    let bits = |s: &Solution| -> Vec<u64> {
+        s.mesh
+            .positions
+            .iter()
+            .flatten()
+            .chain(s.energy_history.iter())
+            .chain(
+                [
+                    s.energy.total,
+                    s.gradient_norm,
+                    s.overcurvature.unwrap_or(0.0),
+                ]
+                .iter(),
+            )
+            .map(|x| x.to_bits())
+            .collect()
+    };
+    a.iterations == b.iterations && a.stop == b.stop && bits(a) == bits(b)
+}
+
+/// The outcome of one corner.
+#[derive(Debug)]
+enum Outcome {
+    Ok(Solution),
+    /// The solver returned an error (what it said).
+    Error(String),
+    /// The solver panicked.
+    Panic(String),
+}
+
+fn run(c: &Corner) -> Outcome {
+    let p = problem(c);
+    let o = options(c);
+    match std::panic::catch_unwind(|| shell::solve(&p, &o)) {
+        Ok(Ok(s)) => Outcome::Ok(s),
+        Ok(Err(e)) => Outcome::Error(e.to_string()),
+        Err(e) => Outcome::Panic(
+            e.downcast_ref::<String>()
+                .cloned()
+                .or_else(|| e.downcast_ref::<&str>().map(|s| s.to_string()))
+                .unwrap_or_default(),
+        ),
+    }
+}
+
+/// Solve a corner twice and assert every property.
+fn check(c: Corner) -> Solution {
+    let a = match run(&c) {
+        Outcome::Ok(s) => s,
+        other => panic!("{c:?}: {other:?}"),
+    };
+    let v = violations(&a);
+    assert!(v.is_empty(), "{c:?}: {v:?}");
+    let b = match run(&c) {
+        Outcome::Ok(s) => s,
+        other => panic!("{c:?} (second run): {other:?}"),
+    };
+    assert!(same_bits(&a, &b), "{c:?}: two runs differ");
+    a
+}
+
+fn with(f: impl FnOnce(&mut Corner)) -> Corner {
+    let mut c = BASE;
+    f(&mut c);
+    c
+}
+
+#[test]
+fn stress_base_converges_near_the_analytic_lambda() {
+    let s = check(BASE);
+    assert!(s.converged, "{:?}", s.stop);
+    let l = s.overcurvature.unwrap();
+    // eq. lambda gives 1.063 for kappa w = pi/2; a 400-triangle mesh is within a few percent.
+    let analytic = ribbonfab::theory::overcurvature(BASE.kappa_w);
+    assert!((l - analytic).abs() < 0.03, "lambda {l} vs {analytic}");
+}
+
+#[test]
+fn stress_thin() {
+    check(with(|c| c.t_over_w = 1e-3));
+}
+
+#[test]
+fn stress_thick() {
+    check(with(|c| c.t_over_w = 0.2));
+}
+
+#[test]
+fn stress_nearly_flat_reference_gives_lambda_one() {
+    // kappa w -> 0: no frustration, lambda -> 1 (eq. lambda, 1 + (kw)^2/40).
+    let s = check(with(|c| c.kappa_w = 1e-3));
+    let l = s.overcurvature.unwrap();
+    assert!((l - 1.0).abs() < 1e-3, "lambda {l}");
+}
+
+#[test]
+fn stress_strongly_curved() {
+    check(with(|c| c.kappa_w = 4.0 * PI));
+}
+
+#[test]
+fn stress_tight_radius() {
+    check(with(|c| c.r_over_w = 0.6));
+}
+
+#[test]
+fn stress_huge_radius() {
+    check(with(|c| c.r_over_w = 1000.0));
+}
+
+#[test]
+fn stress_poisson_zero() {
+    check(with(|c| c.nu = 0.0));
+}
+
+#[test]
+fn stress_short_arc() {
+    check(with(|c| c.opening_deg = Some(5.0)));
+}
+
+#[test]
+fn stress_nearly_closed_arc() {
+    check(with(|c| c.opening_deg = Some(359.0)));
+}
+
+#[test]
+fn stress_closed_ring() {
+    check(with(|c| c.opening_deg = None));
+}
+
+#[test]
+fn stress_coarsest_mesh() {
+    check(with(|c| c.triangles = 200));
+}
+
+#[test]
+fn stress_thin_strongly_curved_ring() {
+    check(with(|c| {
+        c.t_over_w = 1e-3;
+        c.kappa_w = 4.0 * PI;
+        c.opening_deg = None;
+    }));
+}
+
+#[test]
+fn stress_thick_tight_short_arc() {
+    check(with(|c| {
+        c.t_over_w = 0.2;
+        c.r_over_w = 0.6;
+        c.opening_deg = Some(5.0);
+        c.nu = 0.0;
+    }));
+}
+
+/// The long sweep: the corners crossed, plus the largest meshes. Prints a summary; fails on
+/// any violation (panic, NaN, energy rise, non-determinism); non-convergence with a named
+/// reason is reported, not failed.
+#[test]
+#[ignore]
+fn stress_sweep() {
+    let mut corners = Vec::new();
+    for &t_over_w in &[1e-3, 0.2] {
+        for &kappa_w in &[1e-3, PI, 4.0 * PI] {
+            for &r_over_w in &[0.6, 1000.0] {
+                for &nu in &[0.0, 0.5] {
+                    for &opening_deg in &[Some(5.0), Some(359.0), None] {
+                        corners.push(Corner {
+                            t_over_w,
+                            kappa_w,
+                            r_over_w,
+                            nu,
+                            opening_deg,
+                            triangles: 200,
+                        });
+                    }
+                }
+            }
+        }
+    }
+    for triangles in [20_000, 100_000] {
+        corners.push(Corner { triangles, ..BASE });
+    }
+    let mut converged = 0;
+    let mut stopped: Vec<String> = Vec::new();
+    let mut failed: Vec<String> = Vec::new();
+    for (k, c) in corners.iter().enumerate() {
+        let start = std::time::Instant::now();
+        let line = match run(c) {
+            Outcome::Ok(s) => {
+                let mut v = violations(&s);
+                // Determinism on the small corners (a second solve of the big ones is slow).
+                if c.triangles <= 1000 {
+                    if let Outcome::Ok(b) = run(c) {
+                        if !same_bits(&s, &b) {
+                            v.push("two runs differ".into());
+                        }
+                    }
+                }
+                let desc = format!(
+                    "{}, {} it, |g|/|g0| = {:.1e}, U = {:.3e}, lambda = {}",
+                    s.stop.as_str(),
+                    s.iterations,
+                    s.gradient_norm,
+                    s.energy.total,
+                    s.overcurvature.map_or("-".into(), |l| format!("{l:.4}"))
+                );
+                if !v.is_empty() {
+                    failed.push(format!("{c:?}: {desc}: {v:?}"));
+                } else if s.converged {
+                    converged += 1;
+                } else {
+                    stopped.push(format!("{c:?}: {desc}"));
+                }
+                desc
+            }
+            Outcome::Error(e) => {
+                failed.push(format!("{c:?}: error: {e}"));
+                format!("error: {e}")
+            }
+            Outcome::Panic(e) => {
+                failed.push(format!("{c:?}: panic: {e}"));
+                format!("panic: {e}")
+            }
+        };
+        eprintln!(
+            "[{}/{}] {c:?}: {line} ({:.2} s)",
+            k + 1,
+            corners.len(),
+            start.elapsed().as_secs_f64()
+        );
+    }
+    eprintln!(
+        "stress sweep: {} corners, {} converged, {} stopped with a reason, {} failed",
+        corners.len(),
+        converged,
+        stopped.len(),
+        failed.len()
+    );
+    for s in &stopped {
+        eprintln!("  stopped: {s}");
+    }
+    for f in &failed {
+        eprintln!("  FAILED: {f}");
+    }
+    assert!(failed.is_empty(), "{} corners failed", failed.len());
+}
