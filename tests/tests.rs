@@ -1,6 +1,7 @@
 //! The one integration-test binary (one link of the heavy dependency stack); each route has
 //! its own module.
 
+mod accuracy;
 mod classify;
 mod common;
 mod cut;

@@ -1,0 +1,120 @@
+//! Accuracy on demand (issue 6, item 2): `[solver] tolerance_overcurvature` picks the
+//! coarsest mesh the measured error model says meets the target; checked against a
+//! Richardson estimate computed here, and against the work of the default mesh.
+
+use ribbonfab::bench::richardson;
+use ribbonfab::predict::accuracy::{self, LAMBDA_MODEL, SAFETY};
+use ribbonfab::predict::run::inputs;
+use ribbonfab::profile::ProfileSet;
+use ribbonfab::shell::{self, SolveOptions};
+use ribbonfab::spec::Spec;
+
+/// The solver issue's kappa w = pi/2 half-ring, with an optional `[solver]` table.
+fn half_ring(solver: &str) -> Spec {
+    let text = format!(
+        "name = \"acc\"\n[ribbon]\nmid_radius_mm = 100.0\nwidth_mm = 10.0\nopening_deg = 180.0\n\
+         thickness_mm = 0.5\npoisson = 0.5\nkappa_w = {:?}\n{solver}",
+        std::f64::consts::FRAC_PI_2
+    );
+    Spec::parse(&text).unwrap()
+}
+
+#[test]
+fn asked_for_half_a_percent_the_chosen_mesh_delivers_it_for_less_work() {
+    let target = 0.005;
+    let spec = half_ring("[solver]\ntolerance_overcurvature = 0.005\ninitial = \"flat\"\n");
+    let (chosen, warnings) = inputs(&spec, &ProfileSet::bundled()).unwrap();
+    let choice = chosen.accuracy.expect("the chooser ran");
+    assert!(warnings.iter().any(|w| w.contains("estimated error")));
+    assert!(SAFETY * choice.estimated_error <= target && choice.meets_target);
+    let (default, _) = inputs(
+        &half_ring("[solver]\ninitial = \"flat\"\n"),
+        &ProfileSet::bundled(),
+    )
+    .unwrap();
+    assert!(default.accuracy.is_none());
+
+    let a = shell::solve(&chosen.problem, &chosen.options).unwrap();
+    let d = shell::solve(&default.problem, &default.options).unwrap();
+    assert!(a.converged && d.converged);
+
+    // The converged lambda, from three meshes finer than both runs.
+    let fine: Vec<shell::Solution> = [8usize, 12, 16]
+        .iter()
+        .map(|&n| {
+            let o = SolveOptions {
+                mesh_size_mm: Some(10.0 / n as f64),
+                tolerance: 1e-9,
+                ..SolveOptions::default()
+            };
+            shell::solve(&chosen.problem, &o).unwrap()
+        })
+        .collect();
+    let h = [0, 1, 2].map(|i| richardson::mesh_size(fine[i].triangles));
+    let f = [0, 1, 2].map(|i| fine[i].overcurvature.unwrap());
+    let est = richardson::extrapolate(h, f).expect("monotone convergence");
+    // The element is second order in h (the ladder observes p = 1.8 .. 1.9).
+    assert!((1.5..2.5).contains(&est.order), "order {}", est.order);
+    let lambda = a.overcurvature.unwrap();
+    let err = ((lambda - est.value) / est.value).abs();
+    assert!(err < target, "lambda {lambda} vs {} : {err}", est.value);
+    eprintln!(
+        "chosen: {} across, {} triangles x {} it, {:.3} s, lambda {lambda:.7}, error {err:.2e} (model {:.2e}); default: {} triangles x {} it, {:.3} s; extrapolated {:.7} (p = {:.2})",
+        choice.across, a.triangles, a.iterations, a.wall_s, choice.estimated_error,
+        d.triangles, d.iterations, d.wall_s, est.value, est.order
+    );
+    // The model's estimate holds within its safety factor.
+    assert!(
+        err <= SAFETY * choice.estimated_error,
+        "{err} vs {choice:?}"
+    );
+    // Less work than the default mesh: triangles x Newton iterations.
+    assert!(
+        a.triangles * a.iterations < d.triangles * d.iterations,
+        "chosen {} x {} vs default {} x {}",
+        a.triangles,
+        a.iterations,
+        d.triangles,
+        d.iterations
+    );
+}
+
+#[test]
+fn a_given_mesh_wins_over_the_accuracy_target() {
+    let spec = half_ring("[solver]\ntolerance_overcurvature = 0.005\nmesh_size_mm = 0.5\n");
+    let (i, _) = inputs(&spec, &ProfileSet::bundled()).unwrap();
+    assert!(i.accuracy.is_none());
+    assert_eq!(i.options.mesh_size_mm, Some(0.5));
+}
+
+#[test]
+fn tighter_targets_choose_finer_meshes_that_meet_them() {
+    let mut last = 0;
+    for target in [0.05, 0.01, 0.005, 0.002, 0.001, 0.0005] {
+        let c = accuracy::choose(target, 10.0);
+        assert!(c.across >= last && c.across % 2 == 0, "{c:?}");
+        assert!(c.meets_target && SAFETY * c.estimated_error <= target);
+        // The coarsest such mesh: two fewer cells would miss the target.
+        if c.across > 2 {
+            assert!(SAFETY * LAMBDA_MODEL.error(c.across - 2) > target, "{c:?}");
+        }
+        assert!((c.mesh_size_mm - 10.0 / c.across as f64).abs() < 1e-15);
+        last = c.across;
+    }
+    // Beyond the finest allowed mesh the chooser says so.
+    let c = accuracy::choose(1e-9, 10.0);
+    assert!(!c.meets_target && c.across == accuracy::MAX_ACROSS);
+}
+
+#[test]
+fn richardson_recovers_a_known_order_on_unequal_ratios() {
+    let h = [1.0, 0.7, 0.45];
+    let f = h.map(|x: f64| 1.25 + 0.04 * x.powf(2.0));
+    let e = richardson::extrapolate(h, f).unwrap();
+    assert!(
+        (e.order - 2.0).abs() < 1e-9 && (e.value - 1.25).abs() < 1e-13,
+        "{e:?}"
+    );
+    // Oscillating values have no order.
+    assert!(richardson::extrapolate(h, [1.0, 1.2, 1.1]).is_none());
+}
