@@ -366,3 +366,158 @@ fn stress_sweep() {
     }
     assert!(failed.is_empty(), "{} corners failed", failed.len());
 }
+
+/// Bad input everywhere (issue 6, item 4): random valid specs give G-code, laser files and a
+/// prediction that pass their invariants; random broken spec files give a clean error and
+/// leave no file behind.
+mod props {
+    use proptest::prelude::*;
+    use ribbonfab::commands::{self, Context};
+    use ribbonfab::predict::run::{inputs, predict};
+    use ribbonfab::profile::ProfileSet;
+    use ribbonfab::spec::{Span, Spec};
+
+    fn print_spec(r: f64, w: f64, open_deg: Option<f64>, kw: f64) -> String {
+        let span = open_deg.map_or("closed = true".into(), |d| format!("opening_deg = {d:?}"));
+        format!(
+            "name = \"p\"\n[ribbon]\nmid_radius_mm = {r:?}\nwidth_mm = {w:?}\n{span}\nkappa_w = {kw:?}\npoisson = 0.36\n\
+             [print]\nprinter = \"prusa-mk3s\"\nmaterial = \"pla\"\npassive_layer_mm = 0.15\nactive_layer_mm = 0.05\n\
+             centre_mm = [125.0, 105.0]\n"
+        )
+    }
+
+    fn cut_spec(r: f64, w: f64, open_deg: Option<f64>, kw: f64) -> String {
+        let span = open_deg.map_or("closed = true".into(), |d| format!("opening_deg = {d:?}"));
+        format!(
+            "name = \"c\"\n[ribbon]\nmid_radius_mm = {r:?}\nwidth_mm = {w:?}\n{span}\nkappa_w = {kw:?}\n\
+             [cut]\nlaser = \"generic\"\nactive = \"latex\"\npassive = \"latex\"\n"
+        )
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 12, ..ProptestConfig::default() })]
+
+        /// G-code that reads back, lays material, and puts it where the ribbon is: every
+        /// extrusion within the ribbon's annulus about the centre (plus a line width), and
+        /// the outermost extrusion reaching its outer edge.
+        #[test]
+        fn random_print_specs_give_gcode_on_the_ribbon(
+            r in 30.0f64..80.0, w in 5.0f64..15.0,
+            open in proptest::option::of(30.0f64..330.0), kw in 0.5f64..3.0,
+        ) {
+            let spec = Spec::parse(&print_spec(r, w, open, kw)).unwrap();
+            let printed = ribbonfab::print::generate(&spec, &ProfileSet::bundled())
+                .map_err(|e| TestCaseError::fail(format!("{e}")))?;
+            let g = ribbonfab::print::parse::parse(&printed.gcode.text)
+                .map_err(TestCaseError::fail)?;
+            let ext: Vec<_> = g.moves.iter().filter(|m| m.is_extrusion()).collect();
+            prop_assert!(!ext.is_empty());
+            let mut r_max: f64 = 0.0;
+            for m in &ext {
+                for p in [m.from, m.to] {
+                    prop_assert!(p.iter().all(|v| v.is_finite()));
+                    let rho = (p[0] - 125.0).hypot(p[1] - 105.0);
+                    prop_assert!(rho > r - 0.5 * w - 1.0 && rho < r + 0.5 * w + 1.0,
+                        "extrusion at radius {} outside [{}, {}]", rho, r - 0.5 * w, r + 0.5 * w);
+                    r_max = r_max.max(rho);
+                }
+            }
+            prop_assert!(r_max > r + 0.5 * w - 1.0, "outer edge {} not reached", r_max);
+            prop_assert!(g.layers.len() >= 2, "a bilayer has at least two layers");
+        }
+
+        /// Laser files that a strict XML reader and the DXF reader load.
+        #[test]
+        fn random_cut_specs_give_files_that_load(
+            r in 40.0f64..90.0, w in 5.0f64..20.0,
+            open in proptest::option::of(30.0f64..330.0), kw in 0.3f64..2.0,
+        ) {
+            let spec = Spec::parse(&cut_spec(r, w, open, kw)).unwrap();
+            let plan = match ribbonfab::cut::plan(&spec, &ProfileSet::bundled()) {
+                Ok(p) => p,
+                // A clean refusal (sheet too large, strain too high) names the key.
+                Err(e) => { prop_assert!(!e.to_string().is_empty()); return Ok(()); }
+            };
+            let files = ribbonfab::cut::render_files(&plan);
+            prop_assert_eq!(files.len(), 4);
+            for (name, text) in files {
+                if name.ends_with(".svg") {
+                    prop_assert!(roxmltree::Document::parse(&text).is_ok(), "{} does not parse", name);
+                } else {
+                    let d = dxf::Drawing::load(&mut std::io::Cursor::new(text.as_bytes()));
+                    prop_assert!(d.is_ok(), "{} does not load", name);
+                    prop_assert!(d.unwrap().entities().count() > 0);
+                }
+            }
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 6, ..ProptestConfig::default() })]
+
+        /// A small prediction with finite outputs, lambda near eq. lambda's range.
+        #[test]
+        fn random_target_specs_give_a_finite_prediction(
+            r in 20.0f64..200.0, w in 5.0f64..15.0,
+            open in proptest::option::of(30.0f64..330.0), kw in 0.1f64..4.0,
+            t_frac in 0.01f64..0.1, nu in 0.0f64..0.5,
+        ) {
+            let span = open.map_or("closed = true".into(), |d| format!("opening_deg = {d:?}"));
+            let text = format!(
+                "name = \"t\"\n[ribbon]\nmid_radius_mm = {r:?}\nwidth_mm = {w:?}\n{span}\nkappa_w = {kw:?}\n\
+                 thickness_mm = {:?}\npoisson = {nu:?}\n[solver]\ntarget_triangles = 200\ninitial = \"flat\"\nmax_iterations = 60\n",
+                t_frac * w
+            );
+            let spec = Spec::parse(&text).unwrap();
+            let (i, _) = inputs(&spec, &ProfileSet::bundled()).unwrap();
+            let p = predict(&i, None).map_err(|e| TestCaseError::fail(format!("{e}")))?;
+            let rec = &p.record;
+            prop_assert!(rec.energy.total.is_finite() && rec.energy.total >= 0.0);
+            prop_assert!(p.mesh.positions_mm.iter().flatten().all(|v| v.is_finite()));
+            match spec.ribbon.span {
+                Span::Arc { .. } => {
+                    let l = rec.overcurvature.expect("an arc has a lambda");
+                    // Frustration only ever over-curves (eq. lambda >= 1), never past 2.5.
+                    prop_assert!(l.is_finite() && l > 0.95 && l < 2.5, "lambda {}", l);
+                }
+                Span::Closed => prop_assert!(rec.overcurvature.is_none()),
+            }
+        }
+
+        /// Truncated or byte-mutated spec files: `cut` and `print` fail cleanly or succeed,
+        /// never panic, and a failure writes nothing.
+        #[test]
+        fn broken_spec_files_give_a_clean_error_and_no_file(cut in 0usize..600, pos in 0usize..600, byte in any::<u8>()) {
+            let text = cut_spec(60.0, 10.0, Some(180.0), 1.57);
+            let mut bytes = text.clone().into_bytes();
+            bytes.truncate(cut.min(bytes.len()));
+            if !bytes.is_empty() {
+                let p = pos % bytes.len();
+                bytes[p] = byte;
+            }
+            let dir = crate::common::tempdir("broken-spec");
+            let spec_path = dir.join("spec.toml");
+            std::fs::write(&spec_path, &bytes).unwrap();
+            let out = dir.join("out");
+            std::fs::create_dir_all(&out).unwrap();
+            let ctx = Context { profiles_dir: None, quiet: true };
+            let res = std::panic::catch_unwind(|| commands::cut::run(&spec_path, Some(&out), &ctx));
+            prop_assert!(res.is_ok(), "cut panicked");
+            let written = std::fs::read_dir(&out).unwrap().count();
+            match res.unwrap() {
+                Ok(_) => prop_assert_eq!(written, 4),
+                Err(e) => {
+                    prop_assert!(!e.to_string().is_empty());
+                    prop_assert_eq!(written, 0, "a failed cut left files");
+                }
+            }
+            let gcode = dir.join("out.gcode");
+            let res = std::panic::catch_unwind(|| commands::print::run(&spec_path, Some(&gcode), &ctx));
+            prop_assert!(res.is_ok(), "print panicked");
+            if res.unwrap().is_err() {
+                prop_assert!(!gcode.exists(), "a failed print left a file");
+            }
+            let _ = std::fs::remove_dir_all(&dir);
+        }
+    }
+}

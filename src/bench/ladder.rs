@@ -75,6 +75,8 @@ pub struct Run {
     /// lambda (arcs) or None.
     pub overcurvature: Option<f64>,
     pub energy: f64,
+    /// The facets the solver counted (rings).
+    pub facets: Option<usize>,
     /// The case's measured quantity.
     pub value: f64,
 }
@@ -284,6 +286,7 @@ fn solve_with(case: &Case, across: usize, o: &SolveOptions) -> Result<Run> {
         stop: sol.stop,
         overcurvature: sol.overcurvature,
         energy: sol.energy.total,
+        facets: sol.facets,
         value,
     })
 }

@@ -84,7 +84,7 @@ fn estimate_line(e: &Option<Estimate>) -> String {
 fn run_row(out: &mut String, res: &CaseResult, r: &Run, pareto: bool, label: &str) {
     let _ = writeln!(
         out,
-        "| {} | {} | {:.0e} | {} | {:.3} | {} | {:.7e} | {} | {} | {} |",
+        "| {} | {} | {:.0e} | {} | {:.3} | {} | {:.7e} | {} | {} | {} | {} |",
         label,
         r.triangles,
         r.tolerance,
@@ -93,6 +93,7 @@ fn run_row(out: &mut String, res: &CaseResult, r: &Run, pareto: bool, label: &st
         fmt_value(r.value),
         r.energy,
         fmt_err(res.error(r)),
+        r.facets.map_or("-".into(), |f| f.to_string()),
         r.stop.as_str(),
         if pareto { "*" } else { "" }
     );
@@ -111,6 +112,7 @@ pub fn markdown(results: &[CaseResult], machine: &Machine, plot: &str) -> String
         machine.command, machine.cpu, machine.cores, machine.rustc
     );
     let _ = writeln!(s, "![error against wall time]({plot})\n");
+    let _ = writeln!(s, "{METHOD}");
     let _ = writeln!(s, "## Summary\n");
     let _ = writeln!(
         s,
@@ -152,10 +154,10 @@ pub fn markdown(results: &[CaseResult], machine: &Machine, plot: &str) -> String
         let _ = writeln!(s);
         let _ = writeln!(
             s,
-            "| cells across | triangles | tolerance | iterations | wall (s) | {} | U | rel. error | stop | Pareto |",
+            "| cells across | triangles | tolerance | iterations | wall (s) | {} | U | rel. error | facets | stop | Pareto |",
             r.case.quantity.symbol()
         );
-        let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|");
+        let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|");
         let front = r.pareto();
         for (i, run) in r.runs.iter().enumerate() {
             run_row(&mut s, r, run, front.contains(&i), &run.across.to_string());
@@ -165,6 +167,22 @@ pub fn markdown(results: &[CaseResult], machine: &Machine, plot: &str) -> String
     }
     s
 }
+
+/// How the numbers are made (the document's method section).
+const METHOD: &str = "## Method\n\n\
+- Each case is solved on a ladder of structured meshes given by n, the cells across the \
+width (mesh size h = w/n, so the triangle count grows as n^2), and at several Newton \
+tolerances |g|/|g0| (the tolerance sweep runs on the smaller meshes only).\n\
+- The converged value is the Richardson extrapolation of the three finest meshes at the \
+tightest tolerance, with the observed order p solved from \
+(f1-f2)/(f2-f3) = (h1^p-h2^p)/(h2^p-h3^p), h = N^(-1/2) for N triangles (for a constant \
+ratio r this is p = ln((f1-f2)/(f2-f3))/ln r). The three meshes one step coarser give a \
+second estimate; their gap bounds the estimate's own error.\n\
+- Errors are relative to that estimate; a run is on the Pareto front (*) when no other run \
+of the case is both faster and more accurate. Wall time is one solve (mesh, model, Newton, \
+measurements).\n\
+- The error model fitted here (relative error = C n^(-p)) is the one \
+`[solver] tolerance_overcurvature` uses (`src/predict/accuracy.rs`).\n";
 
 const COLOURS: [&str; 6] = [
     "#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b",
