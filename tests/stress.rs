@@ -410,7 +410,8 @@ mod props {
                 .map_err(|e| TestCaseError::fail(format!("{e}")))?;
             let g = ribbonfab::print::parse::parse(&printed.gcode.text)
                 .map_err(TestCaseError::fail)?;
-            let ext: Vec<_> = g.moves.iter().filter(|m| m.is_extrusion()).collect();
+            // The part's extrusions (the printer's intro line comes before the first layer).
+            let ext: Vec<_> = g.moves.iter().filter(|m| m.is_extrusion() && m.layer.is_some()).collect();
             prop_assert!(!ext.is_empty());
             let mut r_max: f64 = 0.0;
             for m in &ext {
