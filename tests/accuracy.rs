@@ -92,7 +92,7 @@ fn tighter_targets_choose_finer_meshes_that_meet_them() {
     let mut last = 0;
     for target in [0.05, 0.01, 0.005, 0.002, 0.001, 0.0005] {
         let c = accuracy::choose(target, 10.0);
-        assert!(c.across >= last && c.across % 2 == 0, "{c:?}");
+        assert!(c.across >= last && c.across.is_multiple_of(2), "{c:?}");
         assert!(c.meets_target && SAFETY * c.estimated_error <= target);
         // The coarsest such mesh: two fewer cells would miss the target.
         if c.across > 2 {

@@ -138,7 +138,7 @@ fn same_bits(a: &Solution, b: &Solution) -> bool {
 /// The outcome of one corner.
 #[derive(Debug)]
 enum Outcome {
-    Ok(Solution),
+    Ok(Box<Solution>),
     /// The solver returned an error (what it said).
     Error(String),
     /// The solver panicked.
@@ -149,7 +149,7 @@ fn run(c: &Corner) -> Outcome {
     let p = problem(c);
     let o = options(c);
     match std::panic::catch_unwind(|| shell::solve(&p, &o)) {
-        Ok(Ok(s)) => Outcome::Ok(s),
+        Ok(Ok(s)) => Outcome::Ok(Box::new(s)),
         Ok(Err(e)) => Outcome::Error(e.to_string()),
         Err(e) => Outcome::Panic(
             e.downcast_ref::<String>()
@@ -163,13 +163,13 @@ fn run(c: &Corner) -> Outcome {
 /// Solve a corner twice and assert every property.
 fn check(c: Corner) -> Solution {
     let a = match run(&c) {
-        Outcome::Ok(s) => s,
+        Outcome::Ok(s) => *s,
         other => panic!("{c:?}: {other:?}"),
     };
     let v = violations(&a);
     assert!(v.is_empty(), "{c:?}: {v:?}");
     let b = match run(&c) {
-        Outcome::Ok(s) => s,
+        Outcome::Ok(s) => *s,
         other => panic!("{c:?} (second run): {other:?}"),
     };
     assert!(same_bits(&a, &b), "{c:?}: two runs differ");
