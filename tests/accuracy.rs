@@ -118,3 +118,95 @@ fn richardson_recovers_a_known_order_on_unequal_ratios() {
     // Oscillating values have no order.
     assert!(richardson::extrapolate(h, [1.0, 1.2, 1.1]).is_none());
 }
+
+mod report {
+    use ribbonfab::bench::cases;
+    use ribbonfab::bench::ladder::{CaseResult, Estimate, Run};
+    use ribbonfab::bench::report;
+    use ribbonfab::bench::richardson::Extrapolation;
+    use ribbonfab::shell::StopReason;
+
+    fn run(across: usize, tolerance: f64, wall_s: f64, value: f64) -> Run {
+        Run {
+            across,
+            triangles: 60 * across * across,
+            tolerance,
+            iterations: 8,
+            wall_s,
+            stop: StopReason::Converged,
+            overcurvature: Some(value),
+            energy: 1e-6,
+            facets: None,
+            value,
+        }
+    }
+
+    /// lambda = 1 + 0.1 n^-2 exactly, on five meshes, plus a slower loose-tolerance run.
+    fn synthetic() -> CaseResult {
+        let f = |n: usize| 1.0 + 0.1 * (n as f64).powi(-2);
+        let mut runs: Vec<Run> = [4usize, 6, 8, 12, 16, 24]
+            .iter()
+            .map(|&n| run(n, 1e-9, 0.01 * (n * n) as f64, f(n)))
+            .collect();
+        // Dominated: slower than the n = 6 run and less accurate.
+        runs.push(run(4, 1e-2, 0.5, f(4) + 1e-3));
+        let mut r = CaseResult {
+            case: cases::half_ring_half_pi(),
+            runs,
+            estimate: None,
+            energy_estimate: None,
+            default_run: run(8, 1e-8, 0.7, f(8)),
+        };
+        r.estimate = Some(Estimate {
+            symbol: "lambda",
+            finest: Extrapolation {
+                value: 1.0,
+                order: 2.0,
+            },
+            coarser: None,
+        });
+        r
+    }
+
+    #[test]
+    fn pareto_front_and_error_model_of_a_known_power_law() {
+        let r = synthetic();
+        // Every reference run improves on the last and costs more: all on the front; the
+        // loose run is dominated.
+        let front = r.pareto();
+        assert_eq!(front, vec![0, 1, 2, 3, 4, 5]);
+        // The fit sees n = 4, 6, 8 (the three finest made the estimate): C = 0.1, p = 2.
+        let (c, p) = r.error_model().unwrap();
+        assert!((c - 0.1).abs() < 1e-9 && (p - 2.0).abs() < 1e-9, "{c} {p}");
+        let e = r.error(&r.runs[0]).unwrap();
+        assert!((e - 0.1 / 16.0 / 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn document_and_plot_show_every_run() {
+        let r = synthetic();
+        let machine = report::Machine {
+            cpu: "test cpu".into(),
+            cores: 2,
+            rustc: "rustc test".into(),
+            command: "ribbonfab bench -o docs".into(),
+        };
+        let md = report::markdown(std::slice::from_ref(&r), &machine, "benchmarks.svg");
+        assert!(md.contains("ribbonfab bench -o docs") && md.contains("test cpu"));
+        let rows = md
+            .lines()
+            .filter(|l| l.starts_with("| ") && l.contains("converged"))
+            .count();
+        assert_eq!(rows, r.runs.len() + 1, "one row per run plus the default");
+        assert!(md.contains("relative error = 0.1000 n^(-2.000)"), "{md}");
+        let svg = report::plot(std::slice::from_ref(&r));
+        let doc = roxmltree::Document::parse(&svg).unwrap();
+        let markers = doc
+            .descendants()
+            .filter(|n| n.has_tag_name("circle"))
+            .count();
+        assert_eq!(markers, r.runs.len());
+        // Same input, same bytes.
+        assert_eq!(svg, report::plot(std::slice::from_ref(&r)));
+    }
+}
