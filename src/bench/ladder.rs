@@ -135,7 +135,8 @@ impl CaseResult {
     /// The power law `relative error = C n^(-p)` in the cells across the width n, fitted by
     /// least squares in log-log to the reference-tolerance runs with n >= 4 (the coarsest
     /// are pre-asymptotic) except the three that made the estimate (their errors are set by
-    /// the extrapolation itself). Returns (C, p); None with fewer than two usable runs.
+    /// the extrapolation itself). Returns (C, p); None with fewer than two usable runs, or
+    /// when the errors do not fall with n (no power law describes them).
     pub fn error_model(&self) -> Option<(f64, f64)> {
         let refs = self.reference_runs();
         let usable = refs.len().saturating_sub(3);
@@ -158,7 +159,7 @@ impl CaseResult {
         let sxy: f64 = pts.iter().map(|(x, y)| (x - mx) * (y - my)).sum();
         let sxx: f64 = pts.iter().map(|(x, _)| (x - mx) * (x - mx)).sum();
         let slope = sxy / sxx;
-        Some(((my - slope * mx).exp(), -slope))
+        (slope < 0.0).then(|| ((my - slope * mx).exp(), -slope))
     }
 
     /// Indices of the runs on the Pareto front of (wall time, error): no other run is both

@@ -143,13 +143,23 @@ pub fn markdown(results: &[CaseResult], machine: &Machine, plot: &str) -> String
         if r.case.quantity.symbol() != "U" {
             let _ = writeln!(s, "- {}", estimate_line(&r.energy_estimate));
         }
-        if let Some((c, p)) = r.error_model() {
-            let _ = writeln!(
-                s,
-                "- error model (least squares over the meshes with 4 or more cells across, \
-                 the three finest excluded): relative error = {c:.4} n^(-{p:.3}), n the cells \
-                 across the width"
-            );
+        match r.error_model() {
+            Some((c, p)) => {
+                let _ = writeln!(
+                    s,
+                    "- error model (least squares over the meshes with 4 or more cells across, \
+                     the three finest excluded): relative error = {c:.4} n^(-{p:.3}), n the \
+                     cells across the width"
+                );
+            }
+            None if r.estimate.is_some() => {
+                let _ = writeln!(
+                    s,
+                    "- no error model: the errors of the coarser meshes (n = 4 to the fourth \
+                     finest) do not fall with n"
+                );
+            }
+            None => {}
         }
         let _ = writeln!(s);
         let _ = writeln!(

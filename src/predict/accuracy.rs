@@ -27,16 +27,17 @@ impl ErrorModel {
     }
 }
 
-/// Fitted on the kappa w = pi/2 half-ring's ladder in `docs/benchmarks.md` (its errors are
-/// the largest of the reference cases with a lambda at every n >= 4: the kappa w = pi
-/// half-ring and the latex ribbon lie below it), so it bounds them.
+/// The fit printed for the kappa w = pi/2 half-ring in `docs/benchmarks.md` (n = 4, 6, 8).
+/// Its errors are the largest of the reference cases at every n >= 4 (the latex ribbon's fit
+/// is 0.0585 n^-1.644; the kappa w = pi half-ring's errors are below 1.2e-3 from n = 4 on,
+/// though not monotone in n), so it bounds them.
 pub const LAMBDA_MODEL: ErrorModel = ErrorModel {
-    coefficient: 0.087,
-    order: 1.79,
+    coefficient: 0.0694,
+    order: 1.683,
 };
 
 /// The model must promise this factor better than asked (the fit's scatter about the
-/// ladder's points is below 10%; the rest covers ribbons between the reference cases).
+/// ladder's points is a few percent; the rest covers ribbons between the reference cases).
 pub const SAFETY: f64 = 1.25;
 
 /// The Newton tolerance used when the accuracy is asked for (see the module doc).
