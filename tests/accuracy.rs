@@ -90,7 +90,7 @@ fn a_given_mesh_wins_over_the_accuracy_target() {
 #[test]
 fn tighter_targets_choose_finer_meshes_that_meet_them() {
     let mut last = 0;
-    for target in [0.05, 0.01, 0.005, 0.002, 0.001, 0.0005] {
+    for target in [0.05, 0.01, 0.005, 0.002, 0.001, 0.0005, 0.0001] {
         let c = accuracy::choose(target, 10.0);
         assert!(c.across >= last && c.across.is_multiple_of(2), "{c:?}");
         assert!(c.meets_target && SAFETY * c.estimated_error <= target);
@@ -99,6 +99,13 @@ fn tighter_targets_choose_finer_meshes_that_meet_them() {
             assert!(SAFETY * LAMBDA_MODEL.error(c.across - 2) > target, "{c:?}");
         }
         assert!((c.mesh_size_mm - 10.0 / c.across as f64).abs() < 1e-15);
+        // The Newton tolerance's own error stays a tenth of the target.
+        let tol_err = if c.tolerance == accuracy::NEWTON_TOLERANCE {
+            accuracy::NEWTON_TOLERANCE_ERROR
+        } else {
+            0.0
+        };
+        assert!(tol_err <= 0.1 * target, "{c:?}");
         last = c.across;
     }
     // Beyond the finest allowed mesh the chooser says so.

@@ -5,11 +5,12 @@
 //! is computed.
 //!
 //! The discretisation error of lambda is a power law in the number n of cells across the
-//! width (the bending happens across the width; refining along the ribbon changes lambda an
-//! order of magnitude less): `relative error = C n^(-p)`. The Newton tolerance adds
-//! nothing comparable: on every reference case loosening |g|/|g0| from 1e-9 to 1e-2 moved
-//! lambda by less than 1e-6 relative (the last Newton steps are quadratic), so a loose
-//! tolerance is taken.
+//! width (the bending happens across the width; refining along the ribbon matters much
+//! less: the default 3504-triangle mesh, 8 across and 15% coarser along than the
+//! 4016-triangle one, differs from it by 9e-5 in lambda): `relative error = C n^(-p)`. The
+//! Newton tolerance adds little: on the reference ladders loosening |g|/|g0| from 1e-9 to
+//! 1e-4 moved lambda by at most 1.2e-5 relative (to 1e-2: 6.5e-5), so 1e-4 is taken unless
+//! the target is so tight that this would be a tenth of it.
 
 use crate::shell::SolveOptions;
 
@@ -40,8 +41,12 @@ pub const LAMBDA_MODEL: ErrorModel = ErrorModel {
 /// ladder's points is a few percent; the rest covers ribbons between the reference cases).
 pub const SAFETY: f64 = 1.25;
 
-/// The Newton tolerance used when the accuracy is asked for (see the module doc).
+/// The Newton tolerance used when the accuracy is asked for (see the module doc) ...
 pub const NEWTON_TOLERANCE: f64 = 1e-4;
+/// ... the largest relative change of lambda it made on the ladders ...
+pub const NEWTON_TOLERANCE_ERROR: f64 = 1.2e-5;
+/// ... and the tolerance for targets tighter than ten times that.
+pub const TIGHT_NEWTON_TOLERANCE: f64 = 1e-9;
 
 /// The finest mesh the chooser will pick (cells across the width).
 pub const MAX_ACROSS: usize = 128;
@@ -69,7 +74,11 @@ pub fn choose(target: f64, width_mm: f64) -> Choice {
     Choice {
         across,
         mesh_size_mm: width_mm / across as f64,
-        tolerance: NEWTON_TOLERANCE,
+        tolerance: if target >= 10.0 * NEWTON_TOLERANCE_ERROR {
+            NEWTON_TOLERANCE
+        } else {
+            TIGHT_NEWTON_TOLERANCE
+        },
         estimated_error,
         meets_target: SAFETY * estimated_error <= target,
     }
