@@ -1,6 +1,7 @@
 //! The one integration-test binary (one link of the heavy dependency stack); each route has
 //! its own module.
 
+mod accuracy;
 mod classify;
 mod common;
 mod cut;
@@ -11,5 +12,6 @@ mod report;
 mod scene;
 mod shell;
 mod spec;
+mod stress;
 mod sweep;
 mod theory;
