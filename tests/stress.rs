@@ -210,12 +210,10 @@ fn stress_nearly_flat_reference_gives_lambda_one() {
     assert!((l - 1.0).abs() < 1e-3, "lambda {l}");
 }
 
-// Solver failure (routed to the solver owner): with kappa w = 4 pi (t/w = 0.05, R/w = 10,
-// half-ring, 400 triangles) the energy rises at accepted Newton step 64, from
-// 2.3662570599995245e-3 to 2.3662570599995263e-3: newton.rs's "round-off floor" branch
-// accepts a full step that raises U by up to 1e-14 relative.
+// kappa w = 4 pi (t/w = 0.05, R/w = 10, half-ring, 400 triangles) once caught newton.rs's
+// round-off branch accepting a step that raised U by 1e-14 relative (step 64,
+// 2.3662570599995245e-3 -> 2.3662570599995263e-3); that branch now requires no rise.
 #[test]
-#[ignore]
 fn stress_strongly_curved() {
     check(with(|c| c.kappa_w = 4.0 * PI));
 }

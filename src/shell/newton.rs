@@ -422,12 +422,9 @@ pub fn minimize(
                 break;
             }
             // Round-off floor: the decrease Newton predicts is below what the energy can
-            // resolve; accept a full step that does not raise it beyond round-off.
-            if t == 1.0
-                && e.is_finite()
-                && (-slope) < 1e-13 * energy.abs()
-                && e <= energy + 1e-14 * energy.abs()
-            {
+            // resolve, so Armijo cannot be met; accept a full step that does not raise the
+            // energy at all (an accepted step never raises it, not even by round-off).
+            if t == 1.0 && e.is_finite() && (-slope) < 1e-13 * energy.abs() && e <= energy {
                 accepted = Some(e);
                 break;
             }
