@@ -8,6 +8,7 @@ use super::classify::{classify, FaceSample};
 use crate::error::{Error, Result};
 use crate::profile::ProfileSet;
 use crate::scene::cache::{Hasher, CACHE_VERSION};
+use crate::shell::dual::{cross3 as cross, sub3 as sub};
 use crate::shell::{self, Kappa, Problem, Solution, SolveOptions};
 use crate::spec::{Initial, Route, Span, Spec};
 use crate::theory::transitions::Regime;
@@ -336,17 +337,6 @@ pub fn classify_solution(
         sol.energy.bending,
         0.25 * crate::theory::facet_angle_rad(mid_radius_mm, width_mm),
     )
-}
-
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
 }
 
 /// Solve every candidate (in parallel), keep the lowest total energy.

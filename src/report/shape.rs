@@ -2,6 +2,7 @@
 //! coloured by bending-energy density, with a colour bar and a scale bar in mm. Painter's
 //! algorithm per view (faces sorted back to front), so any SVG viewer shows it right.
 
+use crate::shell::dual::{cross3 as cross, sub3 as sub};
 use svg::node::element::{Group, Line, Polygon, Rectangle, Text};
 use svg::Document;
 
@@ -41,17 +42,6 @@ pub fn colour_map(t: f64) -> [f64; 3] {
 fn hex(c: [f64; 3]) -> String {
     let q = |v: f64| (v.clamp(0.0, 1.0) * 255.0).round() as u8;
     format!("#{:02x}{:02x}{:02x}", q(c[0]), q(c[1]), q(c[2]))
-}
-
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
 }
 
 /// Render the three views. Colours are scaled to the 98th percentile of the face values so
