@@ -165,3 +165,34 @@ fn slope_fit_recovers_the_two_laws() {
     );
     let _ = read_rows("");
 }
+
+#[test]
+fn real_points_solve_like_a_prediction() {
+    // The sweep's point solve is the prediction's (same nucleation and classification): a
+    // thick toroidal half-ring gives a converged toroidal row with lambda near eq. lambda.
+    let s = Sweep::parse(
+        &SWEEP
+            .replace("kappa_w = [0.2, 0.4, 0.8, 2.0, 4.0]", "kappa_w = [1.0]")
+            .replace(
+                "rtk2 = { from = 1e-4, to = 10.0, count = 11, log = true }",
+                "rtk2 = [1.0]",
+            )
+            .replace("[grid]", "[solver]\ntarget_triangles = 400\n[grid]"),
+        "real",
+    )
+    .unwrap();
+    let base = ribbonfab::shell::SolveOptions::from(&s.solver);
+    let r = ribbonfab::commands::sweep::solve_point(&s.points[0], &base).unwrap();
+    assert!(r.converged);
+    assert_eq!(
+        (r.regime.as_str(), r.analytic_regime.as_str()),
+        ("toroidal", "toroidal")
+    );
+    let lam = r.lambda.unwrap();
+    assert!(
+        (lam / r.analytic_lambda - 1.0).abs() < 0.02,
+        "{lam} vs {}",
+        r.analytic_lambda
+    );
+    assert_eq!(r.facets, None);
+}

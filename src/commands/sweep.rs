@@ -3,14 +3,15 @@
 use super::{Context, Outcome};
 use crate::error::{Error, Result};
 use crate::predict::analytic::{analytic, CALIBRATION};
-use crate::predict::run::classify_solution;
+use crate::predict::run::{nucleation_candidates, predict, Inputs};
 use crate::report::charts::{phase_chart, Point};
-use crate::shell::{self, Kappa, Problem, SolveOptions};
-use crate::spec::Initial;
+use crate::shell::{Kappa, Problem, SolveOptions};
+use crate::spec::Route;
 use crate::sweep::{fit, row, runner, Row, Shard, Sweep, SweepPoint};
 use std::path::{Path, PathBuf};
 
-/// Solve one sweep point: the flat start, plus lobed seeds where facets may nucleate.
+/// Solve one sweep point as a prediction does: the flat start, plus lobed seeds where the
+/// analytic model says facets may nucleate ([`crate::predict::run::predict`]), lowest energy kept.
 pub fn solve_point(p: &SweepPoint, base: &SolveOptions) -> Result<Row> {
     let problem = Problem {
         mid_radius_mm: p.mid_radius_mm,
@@ -27,28 +28,17 @@ pub fn solve_point(p: &SweepPoint, base: &SolveOptions) -> Result<Row> {
         p.kappa_per_mm,
         p.span,
     );
-    let candidates = crate::predict::run::nucleation_candidates(&an, p.span);
-    let mut best: Option<shell::Solution> = None;
-    for c in candidates {
-        let mut o = base.clone();
-        o.initial = c;
-        let s = shell::solve(&problem, &o)?;
-        let better = best.as_ref().is_none_or(|b| {
-            (s.converged && !b.converged)
-                || (s.converged == b.converged && s.energy.total < b.energy.total)
-        });
-        if better {
-            best = Some(s);
-        }
-        if matches!(c, Initial::Flat)
-            && best.as_ref().is_some_and(|b| b.facets.is_none())
-            && an.regime == crate::theory::transitions::Regime::Toroidal
-        {
-            break;
-        }
-    }
-    let s = best.ok_or_else(|| Error::Solver("no solve".into()))?;
-    let cls = classify_solution(&s, p.span, p.mid_radius_mm, p.width_mm);
+    let inputs = Inputs {
+        name: format!("point-{}", p.index),
+        problem,
+        options: base.clone(),
+        route: Route::Target,
+        kappa_target_per_mm: p.kappa_per_mm,
+        candidates: nucleation_candidates(&an, p.span),
+        analytic: an,
+        accuracy: None,
+    };
+    let r = predict(&inputs, None)?.record;
     Ok(Row {
         index: p.index,
         kappa_w: p.kappa_w,
@@ -59,20 +49,20 @@ pub fn solve_point(p: &SweepPoint, base: &SolveOptions) -> Result<Row> {
         kappa_per_mm: p.kappa_per_mm,
         poisson: p.poisson,
         closed: p.span.is_closed(),
-        converged: s.converged,
-        stop: s.stop.as_str().into(),
-        iterations: s.iterations,
-        triangles: s.triangles,
-        wall_s: s.wall_s,
-        lambda: s.overcurvature,
-        energy_stretching: s.energy.stretching,
-        energy_bending: s.energy.bending,
-        energy_total: s.energy.total,
-        regime: cls.regime.to_string(),
-        facets: cls.facets,
-        analytic_regime: an.regime.to_string(),
-        analytic_lambda: an.lambda,
-        analytic_sides: an.sides,
+        converged: r.converged,
+        stop: r.stop,
+        iterations: r.iterations,
+        triangles: r.triangles,
+        wall_s: r.wall_s,
+        lambda: r.overcurvature,
+        energy_stretching: r.energy.stretching,
+        energy_bending: r.energy.bending,
+        energy_total: r.energy.total,
+        regime: r.regime.to_string(),
+        facets: r.facets,
+        analytic_regime: r.analytic.regime.to_string(),
+        analytic_lambda: r.analytic.lambda,
+        analytic_sides: r.analytic.sides,
     })
 }
 
