@@ -29,6 +29,7 @@ fn main() {
                     .expect("--kw needs a number")
             }
             "--clamp" => convexify = Convexify::Clamp,
+            "--trust" => convexify = Convexify::TrustRegion,
             "--t" => {
                 thickness_mm = it
                     .next()

@@ -18,13 +18,20 @@ fn ring_spec(r_over_w: f64, triangles: usize) -> Spec {
 }
 
 /// A closed ring in the stretching-dominated regime (t/w = 0.005, kappa w = pi) facets with
-/// a number of sides within 1 of 2 pi / theta_c (eq. theta); facets nucleate from the lobed
-/// initial states the prediction adds by itself.
+/// a number of sides within 1 of 2 pi / theta_c (eq. theta), converged to a strict local
+/// minimum; facets nucleate from the faceted seeds the prediction adds by itself.
 fn check_ring(r_over_w: f64, triangles: usize) {
     let spec = ring_spec(r_over_w, triangles);
     let (i, _) = inputs(&spec, &ProfileSet::bundled()).unwrap();
-    assert!(i.candidates.len() > 1, "a thin ring gets lobed seeds");
+    assert!(i.candidates.len() > 1, "a thin ring gets faceted seeds");
     let p = predict(&i, None).unwrap();
+    assert!(
+        p.record.converged && p.record.stable == Some(true),
+        "R/w = {r_over_w}: {} after {} iterations, stable {:?}",
+        p.record.stop,
+        p.record.iterations,
+        p.record.stable
+    );
     let sides = std::f64::consts::TAU / facet_angle_rad(10.0 * r_over_w, 10.0);
     assert_eq!(
         p.record.regime,
@@ -49,12 +56,11 @@ fn ring_r_over_w_5_facets_as_eq_theta_predicts() {
     check_ring(5.0, 1500);
 }
 
-/// Known gap (see the issue notes): at R/w = 10 the ring (7.1 sides predicted) tilts out of
-/// plane and the solver stops at its iteration limit with 12-14 defects.
+/// R/w = 10 (7.1 sides predicted) needs the faceted seeds: lobed seeds did not converge in
+/// 400 iterations; the 7-sided polygon converges in 135 at this mesh.
 #[test]
-#[ignore = "solver gap: the R/w = 10 ring does not converge to a 6-8 sided polygon"]
 fn ring_r_over_w_10_facets_as_eq_theta_predicts() {
-    check_ring(10.0, 6000);
+    check_ring(10.0, 3000);
 }
 
 #[test]

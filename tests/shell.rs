@@ -272,6 +272,37 @@ fn rolled_strip_is_an_exact_zero_energy_state() {
     assert!(s0 + b0 > 1e-3);
 }
 
+/// The energy's prefactors are the paper's (eq. energy): bending a flat-reference strip
+/// (bbar = 0) into the discrete cylinder of curvature c gives U = t^2/3 c^2 and no stretching
+/// (E_B = nu c^2 + (1 - nu) c^2); a uniform dilation by 1 + s gives abar^-1 (a - abar) = m I
+/// with m = (1 + s)^2 - 1, so U = E_S = nu (2m)^2 + (1 - nu) 2 m^2 = 2 (1 + nu) m^2.
+#[test]
+fn energy_prefactors_match_the_paper() {
+    let (across, width, c) = (8, 8.0, PI / 8.0);
+    let model = strip(across, 12, width, 0.0);
+    let (nu, t) = (0.4, 0.3);
+    let (s, b) = model.energy(&prism_state(&model, c, width / across as f64));
+    let expect = t * t / 3.0 * c * c;
+    assert!(s < 1e-28, "stretching {s:e}");
+    assert!(
+        (b / expect - 1.0).abs() < 1e-12,
+        "U_B = {b:e}, expected {expect:e}"
+    );
+    let dil = 0.01;
+    let mut q = model.flat_state();
+    q[..3 * model.vertex_count()]
+        .iter_mut()
+        .for_each(|x| *x *= 1.0 + dil);
+    let (s, b) = model.energy(&q);
+    let m = (1.0 + dil) * (1.0 + dil) - 1.0;
+    let expect = 2.0 * (1.0 + nu) * m * m;
+    assert!(b < 1e-28, "bending {b:e}");
+    assert!(
+        (s / expect - 1.0).abs() < 1e-12,
+        "U_S = {s:e}, expected {expect:e}"
+    );
+}
+
 #[test]
 fn straight_strip_relaxes_from_flat_to_the_cylinder() {
     let (across, width, kappa) = (8, 8.0, PI / 8.0);
@@ -389,6 +420,105 @@ fn overcurvature_kappa_w_pi_is_mesh_converged_and_below_the_formula() {
     assert!((coarse / fine - 1.0).abs() < 1e-3, "{coarse} vs {fine}");
     // Finite R/w and bending lower lambda below the R >> w stretching optimum 4/pi.
     assert!(fine > 1.2 && fine < 4.0 / PI, "lambda = {fine}");
+}
+
+/// A closed ring cut from an annulus with 10% excess angle (an "anticone"): the flat state,
+/// expanded in the plane, is stationary by the z -> -z symmetry but compressed along theta,
+/// so a thin ring would rather buckle. Newton reaches that flat saddle, finds the negative
+/// curvature of the true Hessian and leaves it for a lower, non-planar strict minimum; with
+/// the test off it stops at the saddle.
+#[test]
+fn newton_leaves_a_saddle_along_negative_curvature() {
+    let (r, w, t) = (30.0, 6.0, 0.03);
+    let (nu_v, nt) = (7, 100);
+    let mesh = Mesh::grid(
+        nu_v,
+        nt,
+        [-0.5 * w, 0.5 * w],
+        [0.0, std::f64::consts::TAU],
+        true,
+    );
+    let geometry = Geometry::Arc { mid_radius_mm: r };
+    let mut model = Model::new(mesh, geometry, &|_| 0.0, 0.3, t);
+    // Reference lengths of the same faces on the wider annular sector.
+    let excess = 1.1;
+    let m = &model.mesh;
+    let refs: Vec<FaceRef> = m
+        .faces
+        .iter()
+        .map(|&[a, b, c]| {
+            let p = |v: usize| [m.coords[v][0], excess * m.coords[v][1]];
+            let (pa, pb, pc) = (p(a), p(b), p(c));
+            // A face that wraps past 2 pi keeps its own neighbourhood.
+            let fix = |q: [f64; 2]| {
+                let mut q = q;
+                let period = excess * std::f64::consts::TAU;
+                while q[1] - pa[1] > 0.5 * period {
+                    q[1] -= period;
+                }
+                while pa[1] - q[1] > 0.5 * period {
+                    q[1] += period;
+                }
+                q
+            };
+            let (pb, pc) = (fix(pb), fix(pc));
+            let lengths = [
+                geometry.distance(pa, pb),
+                geometry.distance(pa, pc),
+                geometry.distance(pb, pc),
+            ];
+            FaceRef::new(lengths, [pb[0] - pa[0], pc[0] - pa[0]], 0.0, 0.3, t)
+        })
+        .collect();
+    let total: f64 = refs.iter().map(|f| f.area()).sum();
+    model.refs = refs
+        .into_iter()
+        .map(|mut f| {
+            f.weight = f.area() / total;
+            f
+        })
+        .collect();
+    model.total_area_mm2 = total;
+    let q0 = model.flat_state();
+    let max_z = |sol: &shell::Solution| {
+        sol.mesh
+            .positions
+            .iter()
+            .fold(0.0f64, |a, p| a.max(p[2].abs()))
+    };
+    let off = SolveOptions {
+        max_saddle_escapes: 0,
+        ..Default::default()
+    };
+    let flat = shell::solve_model(&model, q0.clone(), &off, None).unwrap();
+    assert!(flat.converged, "{:?}", flat.stop);
+    assert_eq!(flat.stable, None, "not tested");
+    assert!(max_z(&flat) < 1e-9, "the symmetric solve stays planar");
+    let sol = shell::solve_model(&model, q0, &SolveOptions::default(), None).unwrap();
+    assert!(sol.converged, "{:?}", sol.stop);
+    assert!(sol.saddle_escapes >= 1, "the planar state is a saddle");
+    assert_eq!(sol.stable, Some(true));
+    assert!(
+        max_z(&sol) > 0.1 * w,
+        "buckled out of plane: {}",
+        max_z(&sol)
+    );
+    assert!(
+        sol.energy.total < 0.9 * flat.energy.total,
+        "{} vs {}",
+        sol.energy.total,
+        flat.energy.total
+    );
+    check_history(&sol);
+    eprintln!(
+        "saddle test: planar U = {:e} ({} its); buckled U = {:e}, max |z| = {:.3} mm, {} escapes, {} its",
+        flat.energy.total,
+        flat.iterations,
+        sol.energy.total,
+        max_z(&sol),
+        sol.saddle_escapes,
+        sol.iterations
+    );
 }
 
 #[test]

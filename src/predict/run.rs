@@ -158,7 +158,12 @@ pub fn inputs(spec: &Spec, profiles: &ProfileSet) -> Result<(Inputs, Vec<String>
 
 /// Facets are a nucleation problem (the paper seeded n0 = 3..7 lobes and kept the lowest
 /// energy). In the toroidal regime one flat solve is enough; in the intermediate band or
-/// the faceted regime, add lobed seeds around the predicted number of sides.
+/// the faceted regime, add faceted seeds (polygons of straight rolled tubes) with one side
+/// fewer, the predicted number of sides (eq. theta) and one more. Measured on thin rings
+/// (t/w = 0.005, kappa w = pi, `{ polygon = n }` against `{ lobes = n }`): at R/w = 3 the
+/// polygon seeds converge in 32-53 Newton iterations against 130-224, at R/w = 5 in 39-255
+/// against 295 and one that hit the 400 limit, and at R/w = 10 the 7- and 8-sided seeds
+/// converge in 180 and 238 while no lobed seed did in 400.
 pub fn nucleation_candidates(an: &Analytic, span: Span) -> Vec<Initial> {
     let mut c = vec![Initial::Flat];
     // Above the intermediate band: no facets expected.
@@ -166,14 +171,13 @@ pub fn nucleation_candidates(an: &Analytic, span: Span) -> Vec<Initial> {
         return c;
     }
     let n = an.sides.round().max(1.0) as i64;
-    let (lo, hi) = match span {
-        Span::Closed => ((n - 2).max(2), n + 2),
-        Span::Arc { .. } => ((n - 1).max(1), n + 1),
+    let lo = match span {
+        Span::Closed => (n - 1).max(3),
+        Span::Arc { .. } => (n - 1).max(1),
     };
-    for lobes in lo..=hi {
-        c.push(Initial::Lobes {
-            lobes: lobes as u32,
-            amplitude_mm: None,
+    for sides in lo..=(n + 1).max(lo) {
+        c.push(Initial::Polygon {
+            sides: sides as u32,
         });
     }
     c
@@ -207,7 +211,8 @@ pub fn cache_key(i: &Inputs) -> String {
         .f64("tol", o.tolerance)
         .field("maxit", &o.max_iterations.to_string())
         .field("convexify", &format!("{:?}", o.convexify))
-        .f64("exact_below", o.exact_below);
+        .f64("exact_below", o.exact_below)
+        .field("saddle_escapes", &o.max_saddle_escapes.to_string());
     h.field("candidates", &format!("{:?}", i.candidates));
     h.hex()
 }
@@ -225,6 +230,8 @@ pub struct EnergyRecord {
 pub struct Attempt {
     pub initial: String,
     pub converged: bool,
+    pub stop: String,
+    pub iterations: usize,
     pub energy_total: f64,
     pub facets: Option<usize>,
 }
@@ -248,6 +255,11 @@ pub struct Record {
     pub stop: String,
     pub iterations: usize,
     pub gradient_norm: f64,
+    /// The converged state is a strict local minimum (positive definite true Hessian);
+    /// null when not converged.
+    pub stable: Option<bool>,
+    /// Steps taken out of saddle points (symmetric states that buckle) on the way.
+    pub saddle_escapes: usize,
     pub triangles: usize,
     pub wall_s: f64,
     pub energy: EnergyRecord,
@@ -286,10 +298,11 @@ fn initial_name(i: &Initial) -> String {
         Initial::Toroidal => "toroidal".into(),
         Initial::Overcurved => "overcurved".into(),
         Initial::Lobes { lobes, .. } => format!("lobes={lobes}"),
+        Initial::Polygon { sides } => format!("polygon={sides}"),
     }
 }
 
-/// Classify a solution's shape; corners closer than a quarter of the facet angle theta_c
+/// Classify a solution's shape; corners closer than half the facet angle theta_c
 /// (eq. theta) are one corner.
 pub fn classify_solution(
     sol: &Solution,
@@ -335,7 +348,7 @@ pub fn classify_solution(
         th_bins,
         sol.energy.stretching,
         sol.energy.bending,
-        0.25 * crate::theory::facet_angle_rad(mid_radius_mm, width_mm),
+        0.5 * crate::theory::facet_angle_rad(mid_radius_mm, width_mm),
     )
 }
 
@@ -360,11 +373,21 @@ pub fn predict(
     for (c, r) in results {
         match r {
             Ok(sol) => {
+                // Facets as the classifier counts them, as for the chosen solution.
+                let facets = classify_solution(
+                    &sol,
+                    i.problem.span,
+                    i.problem.mid_radius_mm,
+                    i.problem.width_mm,
+                )
+                .facets;
                 attempts.push(Attempt {
                     initial: initial_name(&c),
                     converged: sol.converged,
+                    stop: sol.stop.as_str().to_string(),
+                    iterations: sol.iterations,
                     energy_total: sol.energy.total,
-                    facets: sol.facets,
+                    facets,
                 });
                 let better = match &best {
                     None => true,
@@ -408,6 +431,8 @@ pub fn predict(
         stop: sol.stop.as_str().to_string(),
         iterations: sol.iterations,
         gradient_norm: sol.gradient_norm,
+        stable: sol.stable,
+        saddle_escapes: sol.saddle_escapes,
         triangles: sol.triangles,
         wall_s: start.elapsed().as_secs_f64(),
         energy: EnergyRecord {

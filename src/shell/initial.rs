@@ -51,6 +51,13 @@ pub fn state(
                 ]
             }
             (Geometry::Straight, Initial::Overcurved) => continue,
+            (Geometry::Arc { mid_radius_mm: r }, Initial::Polygon { sides }) => {
+                polygon_point(r, kappa_mid, span_rad, closed, sides, u, s)
+            }
+            (Geometry::Straight, Initial::Polygon { .. }) => {
+                let (sx, sz) = roll(kappa_mid, u);
+                [sx, s, sz]
+            }
             (
                 g,
                 Initial::Lobes {
@@ -71,6 +78,36 @@ pub fn state(
         q[3 * v..3 * v + 3].copy_from_slice(&p);
     }
     q
+}
+
+/// A point of the faceted ansatz: the span is cut into `sides` equal sectors, each a straight
+/// tube whose axis is a side of the polygon with the ribbon's midline length (apothem
+/// `a = R (d/2) / tan(d/2)` for a sector of angle d) and whose cross-section is rolled to
+/// curvature kappa (offset `sx` in the plane, `sz` out of it). The midline keeps its length
+/// (arclength `R (theta - phi)` along the side); a point at offset `sx` is placed at
+/// `(a + sx) (n + R (theta - phi) / a t)`, so the tubes meet exactly on each corner's mitre
+/// (its bisector) and the state is continuous. Sectors wider than 120 degrees are split (a
+/// side must subtend well under 180 degrees).
+fn polygon_point(
+    r: f64,
+    kappa: f64,
+    span_rad: f64,
+    closed: bool,
+    sides: u32,
+    u: f64,
+    theta: f64,
+) -> [f64; 3] {
+    let n = (sides as f64).max((span_rad / (std::f64::consts::TAU / 3.0)).ceil());
+    let d = span_rad / n;
+    let start = if closed { 0.0 } else { -0.5 * span_rad };
+    let k = ((theta - start) / d).floor().clamp(0.0, n - 1.0);
+    let phi = start + (k + 0.5) * d;
+    let apothem = r * (0.5 * d) / (0.5 * d).tan();
+    let (sx, sz) = roll(kappa, u);
+    let along = r * (theta - phi) / apothem;
+    let (c, s) = (phi.cos(), phi.sin());
+    let scale = apothem + sx;
+    [scale * (c - along * s), scale * (s + along * c), sz]
 }
 
 /// Six coordinates that pin the rigid motions: all of vertex A, the two coordinates of B

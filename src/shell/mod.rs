@@ -129,6 +129,8 @@ pub struct SolveOptions {
     pub convexify: Convexify,
     /// Switch to the true Hessian below this relative gradient.
     pub exact_below: f64,
+    /// Saddle points left along negative curvature before giving up (0: no Hessian test).
+    pub max_saddle_escapes: usize,
 }
 
 impl Default for SolveOptions {
@@ -148,6 +150,7 @@ impl From<&SolverSettings> for SolveOptions {
             initial: s.initial,
             convexify: d.convexify,
             exact_below: d.exact_below,
+            max_saddle_escapes: d.max_saddle_escapes,
         }
     }
 }
@@ -192,6 +195,11 @@ pub struct Solution {
     pub facets: Option<usize>,
     /// U after each accepted Newton step, from the initial state on.
     pub energy_history: Vec<f64>,
+    /// Steps taken out of saddle points along negative curvature.
+    pub saddle_escapes: usize,
+    /// Whether the converged state is a strict local minimum (the true Hessian is positive
+    /// definite there); None when not converged or not tested.
+    pub stable: Option<bool>,
     pub mesh: ActuatedMesh,
 }
 
@@ -287,6 +295,7 @@ pub fn solve_model(
         max_iterations: options.max_iterations,
         convexify: options.convexify,
         exact_below: options.exact_below,
+        max_saddle_escapes: options.max_saddle_escapes,
     };
     let res = newton::minimize(model, q0, &fixed, &settings, progress)?;
     let q = &res.state;
@@ -317,6 +326,8 @@ pub fn solve_model(
         cross_section_curvature_per_mm: measure::cross_section_curvature(model, &ab),
         facets: measure::facets(model, &bending_density),
         energy_history: res.energy_history,
+        saddle_escapes: res.saddle_escapes,
+        stable: res.stable,
         mesh: ActuatedMesh {
             positions: (0..nv)
                 .map(|v| [q[3 * v], q[3 * v + 1], q[3 * v + 2]])

@@ -113,6 +113,10 @@ pub enum Initial {
         /// Out-of-plane amplitude; `None` lets the solver pick a fraction of the width.
         amplitude_mm: Option<f64>,
     },
+    /// The faceted ansatz: a polygon of `sides` straight tubes, each rolled to the reference
+    /// curvature across its width and mitred into the next ("Shape transitions": the
+    /// stretching-dominated shape is piecewise tubular).
+    Polygon { sides: u32 },
 }
 
 /// Which curvature the prediction uses.

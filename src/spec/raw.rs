@@ -82,12 +82,21 @@ pub struct SolverToml {
     pub young_mpa: Option<f64>,
 }
 
-/// `initial = "flat" | "toroidal" | "overcurved"` or `initial = { lobes = 5, amplitude_mm = 0.5 }`.
+/// `initial = "flat" | "toroidal" | "overcurved"`, `initial = { lobes = 5, amplitude_mm = 0.5 }`
+/// or `initial = { polygon = 7 }`.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(untagged)]
 pub enum InitialToml {
     Name(String),
     Lobes(LobesToml),
+    Polygon(PolygonToml),
+}
+
+/// `initial = { polygon = 7 }`: the faceted ansatz with that many sides.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PolygonToml {
+    pub polygon: i64,
 }
 
 /// The lobed initial state's parameters.

@@ -410,13 +410,11 @@ fn validate_solver(s: &raw::SolverToml) -> Result<SolverSettings> {
             "flat" => Initial::Flat,
             "toroidal" => Initial::Toroidal,
             "overcurved" => Initial::Overcurved,
-            o => {
-                return Err(Error::invalid(
-                    "solver.initial",
-                    format!("{o:?}"),
-                    "expected \"flat\", \"toroidal\", \"overcurved\" or { lobes = n }",
-                ))
-            }
+            o => return Err(Error::invalid(
+                "solver.initial",
+                format!("{o:?}"),
+                "expected \"flat\", \"toroidal\", \"overcurved\", { lobes = n } or { polygon = n }",
+            )),
         },
         Some(InitialToml::Lobes(l)) => {
             if !(1..=64).contains(&l.lobes) {
@@ -433,6 +431,18 @@ fn validate_solver(s: &raw::SolverToml) -> Result<SolverSettings> {
             Initial::Lobes {
                 lobes: l.lobes as u32,
                 amplitude_mm: a,
+            }
+        }
+        Some(InitialToml::Polygon(p)) => {
+            if !(1..=256).contains(&p.polygon) {
+                return Err(Error::invalid(
+                    "solver.initial.polygon",
+                    p.polygon,
+                    "expected a number of sides in [1, 256]",
+                ));
+            }
+            Initial::Polygon {
+                sides: p.polygon as u32,
             }
         }
     };
