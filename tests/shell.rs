@@ -395,7 +395,7 @@ fn overcurvature_kappa_w_half_pi() {
 /// peer to 0.2%, so the cause is not found yet; the check is kept at the issue's tolerance
 /// and ignored until it is (run with `--ignored`).
 #[test]
-#[ignore = "lambda(kappa w = pi) = 1.2615, 1.1% above the peer's 1.2476: open question"]
+#[ignore = "lambda(kappa w = pi) = 1.2615, 1.1% above the peer 1.2476 (t = 0.3 matches both peer values: a different bending weight?)"]
 fn overcurvature_kappa_w_pi() {
     let sol = shell::solve(&issue_problem(PI), &SolveOptions::default()).unwrap();
     assert!(sol.converged);

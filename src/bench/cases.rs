@@ -3,8 +3,10 @@
 //! The two half-rings are the solver issue's (R = 100, w = 10, theta0 = 180 deg, t = 0.5,
 //! nu = 0.5, kappa w = pi/2 and pi); their measured quantity is the overcurvature lambda
 //! (eq. lambda). The faceted ring (R = 50, w = 10, closed, t = 0.05, kappa w = pi) has no
-//! lambda, so its measured quantity is the energy U (eq. energy); it is seeded with three
-//! lobes, as facet nucleation needs (the paper seeded lobed states). The latex ribbon is the
+//! lambda, so its measured quantity is the energy U (eq. energy); it is seeded with the
+//! faceted ansatz of six sides, as facet nucleation needs (at 1500 triangles the 6-sided seed
+//! converges in 39 iterations to the lowest energy of the 4-, 5- and 6-sided seeds, where a
+//! 3-lobe seed left the ladder without a monotone energy). The latex ribbon is the
 //! example spec `examples/latex-half-ring.toml` with the radial curvature kappa(r) of its
 //! stretched strips.
 
@@ -91,7 +93,7 @@ pub fn faceted_ring() -> Case {
     let w = 10.0;
     Case {
         id: "faceted-ring",
-        title: "closed ring R=50 w=10 t=0.05 nu=0.5, kappa w = pi (3-lobe seed)".into(),
+        title: "closed ring R=50 w=10 t=0.05 nu=0.5, kappa w = pi (6-sided polygon seed)".into(),
         problem: Problem {
             mid_radius_mm: 50.0,
             width_mm: w,
@@ -100,10 +102,7 @@ pub fn faceted_ring() -> Case {
             poisson: 0.5,
             kappa: Kappa::Constant(PI / w),
         },
-        initial: Initial::Lobes {
-            lobes: 3,
-            amplitude_mm: None,
-        },
+        initial: Initial::Polygon { sides: 6 },
         quantity: Quantity::Energy,
         slow: true,
     }

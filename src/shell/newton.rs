@@ -290,7 +290,10 @@ pub fn minimize(
     let mut energy = total(&q);
     if !energy.is_finite() {
         return Err(Error::Solver(
-            "the initial state has a non-finite energy".into(),
+            "the initial state has a non-finite energy (a degenerate triangle: a rolled start \
+             such as solver.initial = \"toroidal\" can fold a mesh cell onto itself when kappa \
+             times the cell width nears 2 pi; refine solver.target_triangles or start \"flat\")"
+                .into(),
         ));
     }
     let mut history = vec![energy];
