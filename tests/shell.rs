@@ -303,6 +303,58 @@ fn energy_prefactors_match_the_paper() {
     );
 }
 
+/// Consistency of the mid-edge bending for curvature in any direction of the mesh: a flat
+/// reference strip (bbar = 0) wrapped isometrically onto a cylinder of curvature c whose axis
+/// makes an angle phi with the mesh lines, the directors relaxed (positions held), has
+/// U_B -> t^2/3 c^2 and U_S -> 0 under refinement. Measured: U_B is low by 13.9 / 7.1 / 3.6%
+/// at 8 / 16 / 32 cells across (first order; the same at phi = 0, 0.3, pi/4, pi/2): the
+/// free directors of the boundary edges relax the faces along the free edges (they carry
+/// 0.45-0.75 of the exact density) and, less, the rows next to them.
+#[test]
+fn bending_is_consistent_for_curvature_oblique_to_the_mesh() {
+    let (width, c, t) = (4.0, 0.2, 0.3);
+    let errors: Vec<f64> = [8usize, 16, 32]
+        .iter()
+        .map(|&across| {
+            let model = strip(across, 2 * across, width, 0.0);
+            let phi = 0.6f64;
+            let (cp, sp) = (phi.cos(), phi.sin());
+            let mut q = vec![0.0; model.dof_count()];
+            for (v, co) in model.mesh.coords.iter().enumerate() {
+                let (u, s) = (co[0], co[1]);
+                let p = u * cp + s * sp;
+                let a = -u * sp + s * cp;
+                let (x, z) = ((c * p).sin() / c, (1.0 - (c * p).cos()) / c);
+                q[3 * v..3 * v + 3].copy_from_slice(&[x * cp - a * sp, x * sp + a * cp, z]);
+            }
+            let fixed: Vec<usize> = (0..3 * model.vertex_count()).collect();
+            let res = shell::newton::minimize(
+                &model,
+                q,
+                &fixed,
+                &shell::newton::NewtonSettings {
+                    tolerance: 1e-7,
+                    ..Default::default()
+                },
+                None,
+            )
+            .unwrap();
+            let (us, ub) = model.energy(&res.state);
+            let expect = t * t / 3.0 * c * c;
+            // Edges are chords of the cylinder: strains O((c h)^2), energy O((c h)^4).
+            assert!(us < 1e-2 * expect, "stretching {us:e} against {expect:e}");
+            (ub / expect - 1.0).abs()
+        })
+        .collect();
+    assert!(errors[2] < 0.05, "U_B off by {:?}", errors);
+    for e in errors.windows(2) {
+        assert!(
+            e[1] < 0.6 * e[0],
+            "U_B does not converge at first order: {errors:?}"
+        );
+    }
+}
+
 #[test]
 fn straight_strip_relaxes_from_flat_to_the_cylinder() {
     let (across, width, kappa) = (8, 8.0, PI / 8.0);
