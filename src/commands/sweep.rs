@@ -103,6 +103,7 @@ fn slope_lines(rows: &[Row]) -> Vec<String> {
     let mut lines = vec![
         f(lo, "for kappa w < 1 (paper: 3)"),
         f(hi, "for kappa w >= 1 (paper: 1)"),
+        f(fit::slope(&b), "over every boundary point"),
         format!(
             "fitted prefactors: c1 = {} (X_b = (kappa w / c1)^3), c2 = {} (X_b = kappa w / c2), band = {}",
             opt(c1),
@@ -165,6 +166,9 @@ pub fn run(path: &Path, out: &Path, shard: Option<&str>, ctx: &Context) -> Resul
 
 /// Merge shard CSVs.
 pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<Outcome> {
+    if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    }
     let n = runner::merge(inputs, out)?;
     let rows = row::read_rows(&std::fs::read_to_string(out).map_err(|e| Error::io(out, e))?);
     let svg_path = out.with_extension("svg");

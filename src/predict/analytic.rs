@@ -5,14 +5,16 @@ use crate::theory::transitions::{self, Calibration, Regime};
 use crate::theory::{facet_angle_rad, overcurvature};
 use serde::{Deserialize, Serialize};
 
-/// Prefactors of the transition laws (eq. trans1, eq. trans2) fitted to the solver sweep
-/// `examples/sweeps/phase.toml` (half-rings, R/w = 10, 3500 triangles); the sweep, its
-/// boundary points and the fit are in `docs/calibration.md`. The grid steps by 10^0.5 in
-/// R t kappa^2, so the boundary is known to about that factor.
+/// Prefactors of the transition laws (eq. trans1, eq. trans2) fitted to the solver sweeps
+/// `examples/sweeps/phase.toml` and `phase-offset.toml` (half-rings, R/w = 10, 3500
+/// triangles, merged); the sweeps, their boundary points and the fit are in
+/// `docs/calibration.md`. The merged grid steps by 10^0.25 in R t kappa^2, so the boundary is
+/// known to about a factor 1.8; the boundary follows slope 3 up to kappa w = 2, and c2 puts
+/// the slope-1 branch just beyond it.
 pub const CALIBRATION: Calibration = Calibration {
     c1: 3.21,
-    c2: 11.2,
-    band: 2.15,
+    c2: 8.43,
+    band: 2.37,
 };
 
 /// The analytic model's view of a ribbon.

@@ -74,9 +74,12 @@ pub fn slopes(rows: &[Row], split: f64) -> (Option<SlopeFit>, Option<SlopeFit>) 
     (slope(&lo), slope(&hi))
 }
 
-/// Prefactors of the transition laws fitted to boundary points (geometric means):
-/// `c1 = (Y^3 / X_b)^(1/3)` over kappa w < `split` (eq. trans1), `c2 = Y / X_b` over
-/// kappa w >= `split` (eq. trans2).
+/// Prefactors of the transition laws fitted to boundary points: `c1 = (Y^3 / X_b)^(1/3)`,
+/// the geometric mean over kappa w < `split` (eq. trans1), and `c2 = Y / X_b`, the smallest
+/// over kappa w >= `split` (eq. trans2). The regime model's boundary is
+/// `min((Y / c1)^3, Y / c2)`, so the smallest c2 is the one whose slope-1 branch undercuts no
+/// measured point: where the sweep still follows slope 3 above kappa w = 1 (the solver's
+/// half-rings do, up to kappa w = 2), a mean would move the boundary below the measurements.
 pub fn prefactors(points: &[BoundaryPoint], split: f64) -> (Option<f64>, Option<f64>) {
     let gmean = |v: Vec<f64>| {
         if v.is_empty() {
@@ -92,13 +95,11 @@ pub fn prefactors(points: &[BoundaryPoint], split: f64) -> (Option<f64>, Option<
             .map(|p| (p.kappa_w.powi(3) / p.rtk2).cbrt())
             .collect(),
     );
-    let c2 = gmean(
-        points
-            .iter()
-            .filter(|p| p.kappa_w >= split)
-            .map(|p| p.kappa_w / p.rtk2)
-            .collect(),
-    );
+    let c2 = points
+        .iter()
+        .filter(|p| p.kappa_w >= split)
+        .map(|p| p.kappa_w / p.rtk2)
+        .reduce(f64::min);
     (c1, c2)
 }
 

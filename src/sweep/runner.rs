@@ -76,13 +76,17 @@ pub fn run(
     })
 }
 
-/// Join shard CSVs into one (rows by index; a point present twice keeps its first row).
+/// Join shard CSVs (or sweeps over interleaved grids) into one; a point present twice keeps
+/// its first row.
 pub fn merge(inputs: &[PathBuf], output: &Path) -> Result<usize> {
     let mut rows: Vec<Row> = Vec::new();
     for p in inputs {
         let t = std::fs::read_to_string(p).map_err(|e| Error::io(p, e))?;
         for r in row::read_rows(&t) {
-            if !rows.iter().any(|o| o.index == r.index) {
+            // A point is its index within one sweep and its place on the phase plane, so the
+            // shards of one sweep join and so do sweeps over interleaved grids.
+            let same = |o: &Row| o.index == r.index && o.kappa_w == r.kappa_w && o.rtk2 == r.rtk2;
+            if !rows.iter().any(same) {
                 rows.push(r);
             }
         }
