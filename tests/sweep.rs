@@ -129,6 +129,41 @@ fn shards_merged_equal_the_unsharded_run_and_reruns_skip() {
     assert_eq!(std::fs::read_to_string(&merged).unwrap(), text);
 }
 
+/// Two sweeps over interleaved grids share indices but not points: merged, every row stays,
+/// and the boundary is resolved twice as finely; a rerun of the same sweep adds nothing.
+#[test]
+fn interleaved_sweeps_merge_into_a_finer_grid() {
+    let coarse = Sweep::parse(SWEEP, "mini").unwrap();
+    let offset = Sweep::parse(
+        &SWEEP.replace(
+            "from = 1e-4, to = 10.0",
+            "from = 1.778279e-4, to = 17.78279",
+        ),
+        "mini-offset",
+    )
+    .unwrap();
+    let dir = tmp("sweep-interleaved");
+    let a = runner::run(&coarse, &dir.join("a"), None, &fake)
+        .unwrap()
+        .csv;
+    let b = runner::run(&offset, &dir.join("b"), None, &fake)
+        .unwrap()
+        .csv;
+    let merged = dir.join("merged.csv");
+    let n = coarse.points.len() + offset.points.len();
+    assert_eq!(runner::merge(&[a.clone(), b, a], &merged).unwrap(), n);
+    let rows = read_rows(&std::fs::read_to_string(&merged).unwrap());
+    // kappa w = 0.4: X_b = 0.064 lies between 10^-1.25 and 10^-1 on the merged grid.
+    let p = fit::boundary(&rows)
+        .into_iter()
+        .find(|p| p.kappa_w == 0.4)
+        .unwrap();
+    assert!(
+        (p.rtk2 / (0.05623413f64 * 0.1).sqrt() - 1.0).abs() < 1e-6,
+        "{p:?}"
+    );
+}
+
 #[test]
 fn bad_shards_are_refused() {
     for s in ["3/3", "1", "a/b", "0/0", "-1/2"] {
