@@ -49,6 +49,14 @@ pub fn run_with(
             r.stop, r.gradient_norm, r.iterations
         ));
     }
+    if r.stable == Some(false) {
+        outcome.warnings.push(
+            "the converged state is a saddle point (its true Hessian is indefinite) that the \
+             solver could not leave: the shape may buckle further; try another solver.initial \
+             (\"toroidal\", { polygon = n }) or a finer mesh"
+                .into(),
+        );
+    }
     if json {
         let text = serde_json::to_string_pretty(r).map_err(|e| Error::Solver(e.to_string()))?;
         outcome.summary.push(text);
