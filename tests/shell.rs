@@ -758,6 +758,100 @@ fn predict_cli_writes_json_ply_and_obj() {
     assert_eq!(first, std::fs::read(dir.join("arc.ply")).unwrap());
 }
 
+/// The faceted seed (`initial = { polygon = n }`): n straight rolled tubes meeting on their
+/// mitres. Along a side the midline keeps its reference length (only the corner chords cut
+/// it), the sides are straight, the cross-sections lie on circles of radius 1/kappa, and no
+/// edge is torn open or collapsed at the corners: the mitre shears a cross-section along the
+/// side by at most gamma = tan(pi / n) (at the corners), so no edge may change its length by
+/// more than that fraction.
+#[test]
+fn polygon_seed_is_a_continuous_polygon_of_rolled_tubes() {
+    use ribbonfab::shell::initial;
+    use ribbonfab::spec::Initial;
+    let (r, w, kappa, sides) = (50.0, 10.0, PI / 10.0, 6u32);
+    let p = Problem {
+        mid_radius_mm: r,
+        width_mm: w,
+        span: Span::Closed,
+        thickness_mm: 0.05,
+        poisson: 0.5,
+        kappa: Kappa::Constant(kappa),
+    };
+    let model = shell::build_model(
+        &p,
+        &SolveOptions {
+            target_triangles: 3000,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let q = initial::state(
+        &model,
+        Initial::Polygon { sides },
+        kappa,
+        std::f64::consts::TAU,
+        w,
+    );
+    let m = &model.mesh;
+    let pos = |v: usize| [q[3 * v], q[3 * v + 1], q[3 * v + 2]];
+    let dist = |a: [f64; 3], b: [f64; 3]| {
+        ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+    };
+    // Midline length: the polygon's perimeter is 2 pi R, short only by the n corner chords,
+    // each at most ds (1 - cos(pi / n)) for a mesh spacing ds along the midline.
+    let mid = (m.nu - 1) / 2;
+    let length: f64 = (0..m.nt)
+        .map(|j| dist(pos(m.vertex(mid, j)), pos(m.vertex(mid, (j + 1) % m.nt))))
+        .sum();
+    let perimeter = std::f64::consts::TAU * r;
+    let ds = perimeter / m.nt as f64;
+    let cut = sides as f64 * ds * (1.0 - (PI / sides as f64).cos());
+    assert!(
+        length <= perimeter + 1e-9 && length >= perimeter - cut,
+        "midline {length} mm, perimeter {perimeter} mm, corner cut at most {cut} mm"
+    );
+    // Corners: the midline turns by 2 pi / n at n places and nowhere else.
+    let mut turns = 0;
+    for j in 0..m.nt {
+        let (a, b, c) = (
+            pos(m.vertex(mid, j)),
+            pos(m.vertex(mid, (j + 1) % m.nt)),
+            pos(m.vertex(mid, (j + 2) % m.nt)),
+        );
+        let (u, v) = ([b[0] - a[0], b[1] - a[1]], [c[0] - b[0], c[1] - b[1]]);
+        let turn = (u[0] * v[1] - u[1] * v[0]).atan2(u[0] * v[0] + u[1] * v[1]);
+        if turn.abs() > 1e-9 {
+            turns += 1;
+        }
+    }
+    assert!(
+        turns >= sides as usize && turns <= 2 * sides as usize,
+        "{turns} turning points"
+    );
+    // Cross-sections of a side lie on a circle of radius 1/kappa: exactly at the side's
+    // centre; the row nearest it (half a cell off) is sheared along the side by the mitre's
+    // R (theta - phi) / a, here < 0.02, which moves the radius by < 1e-3.
+    let j = (m.nt as f64 / (2.0 * sides as f64)).round() as usize;
+    let pts: Vec<[f64; 3]> = (0..m.nu).map(|i| pos(m.vertex(i, j))).collect();
+    for t in pts.windows(3) {
+        let rc = circumradius(t[0], t[1], t[2]);
+        assert!((rc * kappa - 1.0).abs() < 1e-3, "cross-section radius {rc}");
+    }
+    // No tears: every edge within the mitre's shear of its reference length (1% for chords).
+    let gamma = (PI / sides as f64).tan() + 0.01;
+    let mut worst = 0.0f64;
+    for &[a, b] in &m.edges {
+        let reference = model.geometry.distance(m.coords[a], m.coords[b]);
+        let ratio = dist(pos(a), pos(b)) / reference;
+        assert!((ratio - 1.0).abs() < gamma, "edge {a}-{b}: {ratio}");
+        worst = worst.max((ratio - 1.0).abs());
+    }
+    // The corners really are mitred: the shear reaches about tan(pi / n) there.
+    assert!(worst > 0.1, "the corners are mitred ({worst})");
+    let (s, bnd) = model.energy(&q);
+    assert!(s.is_finite() && bnd.is_finite());
+}
+
 #[test]
 fn initial_states_reach_the_same_toroidal_minimum() {
     // The paper's convergence check: flat, toroidal and pre-overcurved starts agree.
