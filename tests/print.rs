@@ -215,21 +215,7 @@ fn check(name: &str, spec: &Spec) -> Measured {
     }
 
     // Volume per layer: extruded filament vs ribbon area x layer height.
-    let fa = flow::filament_area_mm2(pr.filament_diameter_mm);
-    let volume_ratios: Vec<f64> = g
-        .layers
-        .iter()
-        .enumerate()
-        .map(|(k, lm)| {
-            let e: f64 = g
-                .moves
-                .iter()
-                .filter(|m| m.layer == Some(k) && m.is_extrusion())
-                .map(|m| m.e_mm)
-                .sum();
-            e * fa / (s.area_mm2() * lm.height_mm)
-        })
-        .collect();
+    let volume_ratios = print::inspect::volume_ratios(&g, &s, pr.filament_diameter_mm);
     for (k, r) in volume_ratios.iter().enumerate() {
         assert!(
             (r - 1.0).abs() <= 0.03,

@@ -368,19 +368,19 @@ pub fn predict(
         })
         .collect();
     let mut attempts = Vec::new();
-    let mut best: Option<(Initial, Solution)> = None;
+    let mut best: Option<(Solution, super::classify::Classification)> = None;
     let mut first_err = None;
     for (c, r) in results {
         match r {
             Ok(sol) => {
                 // Facets as the classifier counts them, as for the chosen solution.
-                let facets = classify_solution(
+                let cls = classify_solution(
                     &sol,
                     i.problem.span,
                     i.problem.mid_radius_mm,
                     i.problem.width_mm,
-                )
-                .facets;
+                );
+                let facets = cls.facets;
                 attempts.push(Attempt {
                     initial: initial_name(&c),
                     converged: sol.converged,
@@ -392,13 +392,13 @@ pub fn predict(
                 let better = match &best {
                     None => true,
                     // Prefer converged solutions, then the lower energy (ties: first tried).
-                    Some((_, b)) => {
+                    Some((b, _)) => {
                         (sol.converged && !b.converged)
                             || (sol.converged == b.converged && sol.energy.total < b.energy.total)
                     }
                 };
                 if better {
-                    best = Some((c, sol));
+                    best = Some((sol, cls));
                 }
             }
             Err(e) => {
@@ -408,16 +408,10 @@ pub fn predict(
             }
         }
     }
-    let (_, sol) = match best {
+    let (sol, cls) = match best {
         Some(b) => b,
         None => return Err(first_err.unwrap_or_else(|| Error::Solver("no initial state".into()))),
     };
-    let cls = classify_solution(
-        &sol,
-        i.problem.span,
-        i.problem.mid_radius_mm,
-        i.problem.width_mm,
-    );
     let p = &i.problem;
     let w2 = 0.5 * p.width_mm;
     let used = [
