@@ -2,9 +2,11 @@
 //! theta0 = 180 deg, t = 0.5, nu = 0.5, kappa w = pi/2) at 900, 3500 and 14000 triangles:
 //! wall time, Newton iterations and lambda. Pass triangle counts as arguments to override,
 //! `--kw X` for another kappa w, `--t T` for another thickness, `--nu N` for another Poisson ratio, `--r R` for another
-//! mid-radius, `--closed` for a ring, `--clamp` for eigen-clamped
-//! instead of Gauss-Newton Hessians, `--exact-below X` for the true-Hessian switch,
-//! `--toroidal` / `--overcurved` for the initial state.
+//! mid-radius, `--closed` for a ring, `--opening-deg D` for another arc, `--clamp` / `--mirror`
+//! for eigen-clamped / eigen-mirrored instead of Gauss-Newton Hessians, `--trust` for the
+//! trust region, `--exact-below X` for the true-Hessian switch, `--max-it N` for the iteration
+//! budget, `--once` for one run instead of three, `--toroidal` / `--overcurved` for the
+//! initial state.
 use ribbonfab::shell::{solve, Convexify, Kappa, Problem, SolveOptions};
 use ribbonfab::spec::Span;
 
@@ -17,6 +19,9 @@ fn main() {
     let mut poisson = 0.5;
     let mut mid_radius_mm = 100.0;
     let mut closed = false;
+    let mut opening_deg = 180.0;
+    let mut max_iterations = SolveOptions::default().max_iterations;
+    let mut runs = 3;
     let mut exact_below = SolveOptions::default().exact_below;
     let mut initial = ribbonfab::spec::Initial::Flat;
     let mut it = args.iter();
@@ -29,6 +34,7 @@ fn main() {
                     .expect("--kw needs a number")
             }
             "--clamp" => convexify = Convexify::Clamp,
+            "--mirror" => convexify = Convexify::Mirror,
             "--trust" => convexify = Convexify::TrustRegion,
             "--t" => {
                 thickness_mm = it
@@ -42,6 +48,13 @@ fn main() {
             "--nu" => poisson = it.next().and_then(|v| v.parse().ok()).expect("a number"),
             "--r" => mid_radius_mm = it.next().and_then(|v| v.parse().ok()).expect("a number"),
             "--closed" => closed = true,
+            "--opening-deg" => {
+                opening_deg = it.next().and_then(|v| v.parse().ok()).expect("a number")
+            }
+            "--max-it" => {
+                max_iterations = it.next().and_then(|v| v.parse().ok()).expect("a number")
+            }
+            "--once" => runs = 1,
             "--toroidal" => initial = ribbonfab::spec::Initial::Toroidal,
             "--overcurved" => initial = ribbonfab::spec::Initial::Overcurved,
             "--bench" => {}
@@ -62,7 +75,7 @@ fn main() {
             Span::Closed
         } else {
             Span::Arc {
-                opening_rad: std::f64::consts::PI,
+                opening_rad: f64::to_radians(opening_deg),
             }
         },
         thickness_mm,
@@ -81,10 +94,11 @@ fn main() {
             convexify,
             initial,
             exact_below,
+            max_iterations,
             ..SolveOptions::default()
         };
         // Three runs: the machine is shared, so report the fastest and the median wall time.
-        let runs: Vec<_> = (0..3).map(|_| solve(&problem, &opts)).collect();
+        let runs: Vec<_> = (0..runs).map(|_| solve(&problem, &opts)).collect();
         match &runs[0] {
             Ok(s) => {
                 let mut walls: Vec<f64> = runs
@@ -96,7 +110,7 @@ fn main() {
                     "| {n} | {} | {:.3} / {:.3} | {} | {:.5} | {} | U = {:.4e} (S {:.4e}, B {:.4e}), {:.4}/mm |",
                     s.triangles,
                     walls[0],
-                    walls[1],
+                    walls[walls.len() / 2],
                     s.iterations,
                     s.overcurvature.unwrap_or(f64::NAN),
                     s.stop.as_str(),

@@ -218,6 +218,45 @@ fn stress_strongly_curved() {
     check(with(|c| c.kappa_w = 4.0 * PI));
 }
 
+// kappa w = 1e-3 on a 359-degree arc of R = 10 m: U falls to 6e-20, where the gradient is
+// round-off (positions of size R carry errors of eps R) and no step can lower U; the solver
+// recognises the floor (the gradient at a translated copy differs by as much as the gradient
+// itself) and reports convergence instead of a stalled line search.
+#[test]
+fn stress_unfrustrated_huge_arc_converges_at_the_round_off_floor() {
+    let s = check(with(|c| {
+        c.t_over_w = 1e-3;
+        c.kappa_w = 1e-3;
+        c.r_over_w = 1000.0;
+        c.opening_deg = Some(359.0);
+        c.triangles = 200;
+    }));
+    assert!(
+        s.converged,
+        "{:?} after {} iterations",
+        s.stop, s.iterations
+    );
+    assert!(
+        s.gradient_norm > 1e-8,
+        "the tolerance itself was met: {}",
+        s.gradient_norm
+    );
+    let l = s.overcurvature.unwrap();
+    assert!((l - 1.0).abs() < 1e-3, "lambda {l}");
+}
+
+// The floor test must not pass off an unfinished solve as converged.
+#[test]
+fn stress_iteration_limit_is_not_mistaken_for_the_round_off_floor() {
+    let o = SolveOptions {
+        max_iterations: 3,
+        ..options(&BASE)
+    };
+    let s = shell::solve(&problem(&BASE), &o).unwrap();
+    assert_eq!(s.stop, StopReason::MaxIterations);
+    assert!(!s.converged);
+}
+
 #[test]
 fn stress_tight_radius() {
     check(with(|c| c.r_over_w = 0.6));

@@ -42,6 +42,8 @@ pub enum HessianKind {
     Exact,
     /// The true Hessian with its negative eigenvalues clamped to zero.
     Projected,
+    /// The true Hessian with its negative eigenvalues mirrored (|lambda|).
+    Mirrored,
 }
 
 /// A face's reference data (constant through the solve).
@@ -317,7 +319,10 @@ pub fn evaluate_into(
     kind: HessianKind,
     out: &mut FaceOut,
 ) {
-    let second = matches!(kind, HessianKind::Exact | HessianKind::Projected);
+    let second = matches!(
+        kind,
+        HessianKind::Exact | HessianKind::Projected | HessianKind::Mirrored
+    );
     // Metric and altitudes with derivatives over (e1, e2), lifted to (x0, x1, x2); second
     // derivatives only when the true Hessian is wanted.
     let e1 = sub3(local.x[1], local.x[0]);
@@ -474,8 +479,10 @@ pub fn evaluate_into(
                 hess[k][l] = hess[l][k];
             }
         }
-        if kind == HessianKind::Projected {
-            project_psd(hess);
+        match kind {
+            HessianKind::Projected => project_psd(hess, false),
+            HessianKind::Mirrored => project_psd(hess, true),
+            _ => {}
         }
     }
     out.stretching = stretching;
@@ -483,14 +490,16 @@ pub fn evaluate_into(
     out.grad = grad;
 }
 
-/// Clamp the negative eigenvalues of a symmetric matrix to zero.
-fn project_psd(h: &mut [[f64; NDOF]; NDOF]) {
+/// Clamp the negative eigenvalues of a symmetric matrix to zero, or mirror them (`mirror`).
+fn project_psd(h: &mut [[f64; NDOF]; NDOF], mirror: bool) {
     let m = nalgebra::SMatrix::<f64, NDOF, NDOF>::from_fn(|i, j| h[i][j]);
     let eig = m.symmetric_eigen();
     if eig.eigenvalues.iter().all(|&l| l >= 0.0) {
         return;
     }
-    let lam = eig.eigenvalues.map(|l| l.max(0.0));
+    let lam = eig
+        .eigenvalues
+        .map(|l| if mirror { l.abs() } else { l.max(0.0) });
     let p = eig.eigenvectors
         * nalgebra::SMatrix::<f64, NDOF, NDOF>::from_diagonal(&lam)
         * eig.eigenvectors.transpose();

@@ -201,6 +201,8 @@ pub struct Solution {
     /// definite there); None when not converged or not tested.
     pub stable: Option<bool>,
     pub mesh: ActuatedMesh,
+    /// The full final state (positions, then one director angle per edge): a warm start.
+    pub state: Vec<f64>,
 }
 
 /// The mesh and model of a problem (the solve's first step; exposed for tests and tools).
@@ -337,5 +339,6 @@ pub fn solve_model(
             stretching_density: dens.iter().map(|d| d.0).collect(),
             bending_density,
         },
+        state: res.state,
     })
 }

@@ -93,6 +93,8 @@ pub enum Convexify {
     GaussNewton,
     /// True per-face Hessian with negative eigenvalues clamped (21 x 21 eigendecomposition).
     Clamp,
+    /// True per-face Hessian with negative eigenvalues mirrored to |lambda|.
+    Mirror,
     /// True global Hessian with an adaptive Marquardt shift `mu diag|H|` (a trust region):
     /// the shift grows when the quadratic model mispredicts the energy and shrinks when it
     /// predicts well, so steps follow the true curvature (membrane stiffening under tension,
@@ -118,7 +120,7 @@ impl Default for NewtonSettings {
     fn default() -> Self {
         NewtonSettings {
             tolerance: 1e-8,
-            max_iterations: 200,
+            max_iterations: 1000,
             convexify: Convexify::GaussNewton,
             exact_below: 1e-2,
             max_saddle_escapes: 8,
@@ -129,7 +131,10 @@ impl Default for NewtonSettings {
 /// Why Newton stopped.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum StopReason {
-    /// Relative gradient norm below the tolerance.
+    /// Relative gradient norm below the tolerance, or the gradient at its round-off floor (no
+    /// smaller than its change under a rigid translation of the state, which leaves U
+    /// unchanged): the tolerance cannot be met in double precision, as on nearly
+    /// unfrustrated ribbons whose U is 1e-20.
     Converged,
     /// Iteration budget spent.
     MaxIterations,
@@ -339,10 +344,38 @@ pub fn minimize(
         g.iter().map(|v| v * v).sum::<f64>().sqrt()
     };
 
+    // The gradient's round-off floor. U is invariant under translation, so the gradient at a
+    // translated copy of the state differs from the gradient at the state only by round-off
+    // (positions of size R carry an absolute error eps R, which the strains divide by the
+    // edge length): a gradient within a few times that difference cannot be reduced in f64,
+    // and the state is as converged as double precision resolves.
+    let length_mm = model_length_mm(model);
+    let nv = model.vertex_count();
+    let at_round_off = |q: &[f64], gnorm: f64, ws: &mut Workspace| -> bool {
+        let mut moved = q.to_vec();
+        for p in moved[..3 * nv].chunks_exact_mut(3) {
+            p[0] += 0.37 * length_mm;
+            p[1] -= 0.29 * length_mm;
+            p[2] += 0.23 * length_mm;
+        }
+        let mut g = vec![0.0; n];
+        let mut gt = vec![0.0; n];
+        model.evaluate_into(q, HessianKind::None, ws);
+        scatter(ws, &mut g, None);
+        model.evaluate_into(&moved, HessianKind::None, ws);
+        scatter(ws, &mut gt, None);
+        let noise = g
+            .iter()
+            .zip(&gt)
+            .map(|(a, b)| (a - b) * (a - b))
+            .sum::<f64>()
+            .sqrt();
+        gnorm.is_finite() && gnorm <= 4.0 * noise
+    };
+
     let mut escapes = 0;
     let mut stable = None;
     let mut mu = 1e-4;
-    let length_mm = model_length_mm(model);
     for it in 0..=settings.max_iterations {
         let trust = settings.convexify == Convexify::TrustRegion;
         let exact = rel < settings.exact_below;
@@ -352,6 +385,7 @@ pub fn minimize(
             match settings.convexify {
                 Convexify::GaussNewton => HessianKind::GaussNewton,
                 Convexify::Clamp => HessianKind::Projected,
+                Convexify::Mirror => HessianKind::Mirrored,
                 Convexify::TrustRegion => HessianKind::GaussNewton,
             }
         };
@@ -420,6 +454,9 @@ pub fn minimize(
             continue;
         }
         if it == settings.max_iterations {
+            if at_round_off(&q, gnorm, &mut ws) {
+                stop = StopReason::Converged;
+            }
             break;
         }
         iterations = it + 1;
@@ -525,7 +562,11 @@ pub fn minimize(
                 history.push(e);
             }
             None => {
-                stop = StopReason::LineSearch;
+                stop = if at_round_off(&q, gnorm, &mut ws) {
+                    StopReason::Converged
+                } else {
+                    StopReason::LineSearch
+                };
                 break;
             }
         }

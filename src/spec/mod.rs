@@ -155,7 +155,9 @@ impl Default for SolverSettings {
             target_triangles: 3500,
             mesh_size_mm: None,
             tolerance: 1e-8,
-            max_iterations: 200,
+            // Thin strongly curved ribbons crawl: a flat t/w = 0.005, kappa w = pi half-ring
+            // needs 855 Newton iterations, kappa w = 4 at t/w = 0.006 needs 904.
+            max_iterations: 1000,
             initial: Initial::Flat,
             auto_initial: true,
             tolerance_overcurvature: None,
