@@ -164,6 +164,53 @@ fn interleaved_sweeps_merge_into_a_finer_grid() {
     );
 }
 
+/// A point that did not converge, re-run in another sweep with a larger budget: the merge
+/// keeps the converged row in its place, and an unconverged re-run does not displace a
+/// converged one.
+#[test]
+fn a_converged_rerun_supersedes_an_unconverged_row() {
+    let sweep = Sweep::parse(SWEEP, "mini").unwrap();
+    let dir = tmp("sweep-supersede");
+    let stalled = |p: &SweepPoint| {
+        fake(p).map(|mut r| {
+            if p.kappa_w == 4.0 {
+                r.converged = false;
+                r.stop = "max_iterations".into();
+                r.regime = "intermediate".into();
+            }
+            r
+        })
+    };
+    let a = runner::run(&sweep, &dir.join("a"), None, &stalled)
+        .unwrap()
+        .csv;
+    // The re-run: only kappa w = 4, under other indices and with X rounded differently.
+    let rerun = Sweep::parse(
+        &SWEEP
+            .replace("kappa_w = [0.2, 0.4, 0.8, 2.0, 4.0]", "kappa_w = [4.0]")
+            .replace(
+                "from = 1e-4, to = 10.0",
+                "from = 1.000001e-4, to = 10.00001",
+            ),
+        "mini-rerun",
+    )
+    .unwrap();
+    let b = runner::run(&rerun, &dir.join("b"), None, &fake)
+        .unwrap()
+        .csv;
+    let merged = dir.join("merged.csv");
+    for order in [[a.clone(), b.clone()], [b, a]] {
+        assert_eq!(runner::merge(&order, &merged).unwrap(), sweep.points.len());
+        let rows = read_rows(&std::fs::read_to_string(&merged).unwrap());
+        assert!(
+            rows.iter().all(|r| r.converged),
+            "an unconverged row is left"
+        );
+        // With kappa w = 4 converged its boundary point is back: X_b = 4 on this grid.
+        assert!(fit::boundary(&rows).iter().any(|p| p.kappa_w == 4.0));
+    }
+}
+
 #[test]
 fn bad_shards_are_refused() {
     for s in ["3/3", "1", "a/b", "0/0", "-1/2"] {

@@ -6,14 +6,15 @@ use crate::theory::{facet_angle_rad, overcurvature};
 use serde::{Deserialize, Serialize};
 
 /// Prefactors of the transition laws (eq. trans1, eq. trans2) fitted to the solver sweeps
-/// `examples/sweeps/phase.toml` and `phase-offset.toml` (half-rings, R/w = 10, 3500
-/// triangles, merged); the sweeps, their boundary points and the fit are in
-/// `docs/calibration.md`. The merged grid steps by 10^0.25 in R t kappa^2, so the boundary is
-/// known to about a factor 1.8; the boundary follows slope 3 up to kappa w = 2, and c2 puts
-/// the slope-1 branch just beyond it.
+/// `examples/sweeps/phase.toml`, `phase-offset.toml`, `phase-kw4.toml`, `phase-large-kw.toml`
+/// and `phase-kw6.toml` (half-rings, R/w = 10, 3500 triangles, merged); the sweeps, their
+/// boundary points and the fit are in `docs/calibration.md`. The boundary is known to about
+/// a factor 1.8 in R t kappa^2. It follows slope 3 from kappa w = 0.25 to 6 (c1 from every
+/// point lies within 3.0 to 3.5), so c2 puts the slope-1 branch beyond kappa w = 6.4, where
+/// it undercuts no measured point.
 pub const CALIBRATION: Calibration = Calibration {
     c1: 3.21,
-    c2: 8.43,
+    c2: 0.800,
     band: 2.37,
 };
 

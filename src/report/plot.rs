@@ -82,6 +82,8 @@ pub struct Chart {
     h: f64,
     body: Group,
     legend: Vec<(String, String, bool)>,
+    /// Marker centres in pixels (the legend goes where it covers fewest).
+    marks: Vec<(f64, f64)>,
     title: String,
 }
 
@@ -99,6 +101,7 @@ impl Chart {
             h: height_px - top - bottom,
             body: Group::new(),
             legend: Vec::new(),
+            marks: Vec::new(),
             title: title.to_string(),
         }
     }
@@ -160,6 +163,7 @@ impl Chart {
                 continue;
             }
             let (a, b) = self.px(x, y);
+            self.marks.push((a, b));
             g = g.add(
                 Circle::new()
                     .set("cx", format!("{a:.2}"))
@@ -258,8 +262,36 @@ impl Chart {
         let mut legend = Group::new()
             .set("font-family", "sans-serif")
             .set("font-size", 11);
+        // Upper or lower right corner, whichever covers fewer markers (upper on a tie).
+        let rows = self.legend.len() as f64;
+        let (x0, x1) = (self.left + self.w - 196.0, self.left + self.w - 6.0);
+        let covered = |first: f64| {
+            let (y0, y1) = (first - 13.0, first - 9.0 + 16.0 * rows);
+            self.marks
+                .iter()
+                .filter(|&&(a, b)| a > x0 - 6.0 && a < x1 + 6.0 && b > y0 - 6.0 && b < y1 + 6.0)
+                .count()
+        };
+        let (high, low) = (self.top + 14.0, self.top + self.h - 16.0 * rows + 2.0);
+        let first = if covered(low) < covered(high) {
+            low
+        } else {
+            high
+        };
+        if !self.legend.is_empty() {
+            // A white card, so that markers under the legend do not blur its labels.
+            legend = legend.add(
+                Rectangle::new()
+                    .set("x", self.left + self.w - 196.0)
+                    .set("y", first - 13.0)
+                    .set("width", 190)
+                    .set("height", 16.0 * rows + 4.0)
+                    .set("fill", "white")
+                    .set("fill-opacity", 0.85),
+            );
+        }
         for (i, (label, colour, filled)) in self.legend.iter().enumerate() {
-            let y = self.top + 14.0 + 16.0 * i as f64;
+            let y = first + 16.0 * i as f64;
             let x = self.left + self.w - 190.0;
             legend = legend.add(if *filled {
                 Rectangle::new()

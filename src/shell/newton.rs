@@ -351,7 +351,7 @@ pub fn minimize(
     // and the state is as converged as double precision resolves.
     let length_mm = model_length_mm(model);
     let nv = model.vertex_count();
-    let at_round_off = |q: &[f64], gnorm: f64, ws: &mut Workspace| -> bool {
+    let at_round_off = |q: &[f64], gnorm: f64, g0: f64, ws: &mut Workspace| -> bool {
         let mut moved = q.to_vec();
         for p in moved[..3 * nv].chunks_exact_mut(3) {
             p[0] += 0.37 * length_mm;
@@ -370,7 +370,9 @@ pub fn minimize(
             .map(|(a, b)| (a - b) * (a - b))
             .sum::<f64>()
             .sqrt();
-        gnorm.is_finite() && gnorm <= 4.0 * noise
+        // A floor within 100x of the initial gradient is no floor but a broken state (nearly
+        // degenerate triangles amplify round-off without bound).
+        gnorm.is_finite() && gnorm <= 4.0 * noise && noise <= 1e-2 * g0
     };
 
     let mut escapes = 0;
@@ -454,7 +456,7 @@ pub fn minimize(
             continue;
         }
         if it == settings.max_iterations {
-            if at_round_off(&q, gnorm, &mut ws) {
+            if at_round_off(&q, gnorm, g0_norm.unwrap_or(gnorm), &mut ws) {
                 stop = StopReason::Converged;
             }
             break;
@@ -556,13 +558,23 @@ pub fn minimize(
             t *= 0.5;
         }
         match accepted {
+            // A backtracked step that leaves U unchanged is no progress: the line search has
+            // stalled (at the round-off floor, or not).
+            Some(e) if t < 1.0 && e >= energy => {
+                stop = if at_round_off(&q, gnorm, g0_norm.unwrap_or(gnorm), &mut ws) {
+                    StopReason::Converged
+                } else {
+                    StopReason::LineSearch
+                };
+                break;
+            }
             Some(e) => {
                 q = trial;
                 energy = e;
                 history.push(e);
             }
             None => {
-                stop = if at_round_off(&q, gnorm, &mut ws) {
+                stop = if at_round_off(&q, gnorm, g0_norm.unwrap_or(gnorm), &mut ws) {
                     StopReason::Converged
                 } else {
                     StopReason::LineSearch

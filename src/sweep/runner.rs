@@ -76,8 +76,20 @@ pub fn run(
     })
 }
 
-/// Join shard CSVs (or sweeps over interleaved grids) into one; a point present twice keeps
-/// its first row.
+/// The same ribbon on the phase plane, up to the rounding of X in a sweep file.
+fn same_point(a: &Row, b: &Row) -> bool {
+    let close = |x: f64, y: f64| (x - y).abs() <= 1e-5 * x.abs().max(y.abs());
+    a.closed == b.closed
+        && close(a.kappa_w, b.kappa_w)
+        && close(a.rtk2, b.rtk2)
+        && close(a.mid_radius_mm, b.mid_radius_mm)
+        && close(a.width_mm, b.width_mm)
+        && close(a.poisson, b.poisson)
+        && a.triangles == b.triangles
+}
+
+/// Join shard CSVs (or sweeps over interleaved grids) into one; a row present twice keeps its
+/// first copy, and a converged re-run of a ribbon replaces a row that did not converge.
 pub fn merge(inputs: &[PathBuf], output: &Path) -> Result<usize> {
     let mut rows: Vec<Row> = Vec::new();
     for p in inputs {
@@ -86,8 +98,15 @@ pub fn merge(inputs: &[PathBuf], output: &Path) -> Result<usize> {
             // A point is its index within one sweep and its place on the phase plane, so the
             // shards of one sweep join and so do sweeps over interleaved grids.
             let same = |o: &Row| o.index == r.index && o.kappa_w == r.kappa_w && o.rtk2 == r.rtk2;
-            if !rows.iter().any(same) {
-                rows.push(r);
+            if rows.iter().any(same) {
+                continue;
+            }
+            // A re-run of a point that did not converge (another sweep, a larger iteration
+            // budget) supersedes it; an unconverged re-run of a converged point adds nothing.
+            match rows.iter().position(|o| same_point(o, &r)) {
+                Some(k) if !rows[k].converged && r.converged => rows[k] = r,
+                Some(k) if rows[k].converged && !r.converged => {}
+                _ => rows.push(r),
             }
         }
     }
