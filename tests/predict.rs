@@ -63,6 +63,26 @@ fn ring_r_over_w_10_facets_as_eq_theta_predicts() {
     check_ring(10.0, 3000);
 }
 
+/// Near or in the faceted regime an open arc is also started overcurved (the paper's check),
+/// a ring is not (it cannot overcurve in plane); both get polygons of n - 1 to n + 1 sides.
+#[test]
+fn faceted_arcs_also_start_overcurved_and_rings_do_not() {
+    use ribbonfab::spec::Initial;
+    let arc = Spec::parse(
+        "[ribbon]\nmid_radius_mm = 100\nwidth_mm = 10\nopening_deg = 180\nthickness_mm = 0.05\nkappa_w = 3.141592653589793\npoisson = 0.5\n",
+    )
+    .unwrap();
+    let (i, _) = inputs(&arc, &ProfileSet::bundled()).unwrap();
+    // theta0 / theta_c = 3.57 sides (eq. theta): polygons of 3, 4 and 5.
+    let polygons = [3, 4, 5].map(|sides| Initial::Polygon { sides });
+    let mut expected = vec![Initial::Flat, Initial::Overcurved];
+    expected.extend(polygons);
+    assert_eq!(i.candidates, expected);
+    let (ring, _) = inputs(&ring_spec(10.0, 3000), &ProfileSet::bundled()).unwrap();
+    assert!(!ring.candidates.contains(&Initial::Overcurved));
+    assert_eq!(ring.candidates[0], Initial::Flat);
+}
+
 #[test]
 fn narrow_thick_ribbon_is_toroidal_with_the_formula_lambda() {
     // R t kappa^2 = 1.2 at kappa w = pi/2: deep in the bending-dominated regime, one solve.

@@ -164,11 +164,18 @@ pub fn inputs(spec: &Spec, profiles: &ProfileSet) -> Result<(Inputs, Vec<String>
 /// polygon seeds converge in 32-53 Newton iterations against 130-224, at R/w = 5 in 39-255
 /// against 295 and one that hit the 400 limit, and at R/w = 10 the 7- and 8-sided seeds
 /// converge in 180 and 238 while no lobed seed did in 400.
+///
+/// An open arc also starts pre-overcurved by eq. lambda, as the paper's runs did: at
+/// kappa w = 6, R t kappa^2 = 5.6 (half-ring, R/w = 10) that start ends at U = 1.567e-4, below
+/// the 1.597e-4 that the flat start reaches.
 pub fn nucleation_candidates(an: &Analytic, span: Span) -> Vec<Initial> {
     let mut c = vec![Initial::Flat];
     // Above the intermediate band: no facets expected.
     if boundary_distance(an) >= CALIBRATION.band.ln() {
         return c;
+    }
+    if let Span::Arc { .. } = span {
+        c.push(Initial::Overcurved);
     }
     let n = an.sides.round().max(1.0) as i64;
     let lo = match span {

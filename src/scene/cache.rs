@@ -6,7 +6,8 @@ use crate::error::{Error, Result};
 use std::path::{Path, PathBuf};
 
 /// Bump when the solver's output for the same inputs changes.
-pub const CACHE_VERSION: u32 = 1;
+/// 2: the round-off floor counts as convergence, overcurved seeds for arcs (2026-12-13).
+pub const CACHE_VERSION: u32 = 2;
 
 /// A 128-bit FNV-1a hash (two 64-bit lanes with different offsets), hex encoded. Not
 /// cryptographic: it only has to tell inputs apart.
