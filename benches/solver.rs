@@ -6,7 +6,8 @@
 //! for eigen-clamped / eigen-mirrored instead of Gauss-Newton Hessians, `--trust` for the
 //! trust region, `--exact-below X` for the true-Hessian switch, `--max-it N` for the iteration
 //! budget, `--once` for one run instead of three, `--toroidal` / `--overcurved` for the
-//! initial state.
+//! initial state, `--descent N` for N steps of steepest descent (the paper's method) with
+//! lambda along the way.
 use ribbonfab::shell::{solve, Convexify, Kappa, Problem, SolveOptions};
 use ribbonfab::spec::Span;
 
@@ -22,6 +23,7 @@ fn main() {
     let mut opening_deg = 180.0;
     let mut max_iterations = SolveOptions::default().max_iterations;
     let mut runs = 3;
+    let mut descent = None;
     let mut exact_below = SolveOptions::default().exact_below;
     let mut initial = ribbonfab::spec::Initial::Flat;
     let mut it = args.iter();
@@ -55,6 +57,7 @@ fn main() {
                 max_iterations = it.next().and_then(|v| v.parse().ok()).expect("a number")
             }
             "--once" => runs = 1,
+            "--descent" => descent = it.next().and_then(|v| v.parse().ok()),
             "--toroidal" => initial = ribbonfab::spec::Initial::Toroidal,
             "--overcurved" => initial = ribbonfab::spec::Initial::Overcurved,
             "--bench" => {}
@@ -86,6 +89,9 @@ fn main() {
         "kappa w = {kw:.4}, lambda formula = {:.4}",
         ribbonfab::theory::overcurvature(kw)
     );
+    if let Some(max) = descent {
+        return descend(&problem, sizes[0], max, initial);
+    }
     println!("| target | triangles | wall (s), min / median of 3 | Newton iterations | lambda | stop | energy U, cross-section curvature |");
     println!("|---|---|---|---|---|---|---|");
     for n in sizes {
@@ -123,4 +129,49 @@ fn main() {
             Err(e) => println!("| {n} | error: {e} |"),
         }
     }
+}
+
+/// `--descent N`: steepest descent (the paper's method) for up to N steps on the first mesh
+/// size, printing lambda and |g|/|g0| at every power of two, then Newton's converged lambda.
+fn descend(problem: &Problem, triangles: usize, max: usize, initial: ribbonfab::spec::Initial) {
+    use ribbonfab::shell::{build_model, descent, initial as init, measure, rigid_fixed};
+    let opts = SolveOptions {
+        target_triangles: triangles,
+        initial,
+        ..SolveOptions::default()
+    };
+    let model = build_model(problem, &opts).expect("model");
+    let theta0 = problem.span.angle_rad();
+    let q0 = init::state(
+        &model,
+        initial,
+        problem.kappa.at(problem.mid_radius_mm, 0.0),
+        theta0,
+        problem.width_mm,
+    );
+    let fixed = rigid_fixed(&model, &q0);
+    let lambda = |q: &[f64]| {
+        let positions: Vec<f64> = q[..3 * model.vertex_count()].to_vec();
+        measure::overcurvature(&measure::midline(&model, &positions), theta0).unwrap_or(f64::NAN)
+    };
+    println!("| descent steps | |g|/|g0| | U | lambda |");
+    println!("|---|---|---|---|");
+    let start = std::time::Instant::now();
+    let mut next = 1;
+    descent::descend(&model, q0, &fixed, max, &mut |k, q, rel| {
+        if k == next || k == max {
+            let (s, b) = model.energy(q);
+            println!("| {k} | {rel:.2e} | {:.6e} | {:.5} |", s + b, lambda(q));
+            next *= 2;
+        }
+        true
+    });
+    let newton = solve(problem, &opts).expect("solve");
+    println!(
+        "descent: {:.1} s; Newton: {} iterations, U = {:.6e}, lambda = {:.5}",
+        start.elapsed().as_secs_f64(),
+        newton.iterations,
+        newton.energy.total,
+        newton.overcurvature.unwrap_or(f64::NAN)
+    );
 }

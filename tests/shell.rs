@@ -154,7 +154,11 @@ fn face_gradient_and_hessian_match_finite_differences() {
 #[test]
 fn gauss_newton_and_clamped_hessians_are_psd_and_exact_is_symmetric() {
     let (l, r) = random_face(3, [true; 3], [true, true, false]);
-    for kind in [HessianKind::GaussNewton, HessianKind::Projected] {
+    for kind in [
+        HessianKind::GaussNewton,
+        HessianKind::Projected,
+        HessianKind::Mirrored,
+    ] {
         let h = face_eval(&l, &r, kind).hess;
         let m = nalgebra::SMatrix::<f64, NDOF, NDOF>::from_fn(|i, j| h[i][j]);
         let min = m.symmetric_eigen().eigenvalues.min();
@@ -167,6 +171,67 @@ fn gauss_newton_and_clamped_hessians_are_psd_and_exact_is_symmetric() {
             assert_eq!(h[i][j], h[j][i]);
         }
     }
+    // The mirrored Hessian's spectrum is the true one's in absolute value.
+    let spectrum = |kind| {
+        let h = face_eval(&l, &r, kind).hess;
+        let m = nalgebra::SMatrix::<f64, NDOF, NDOF>::from_fn(|i, j| h[i][j]);
+        let mut e: Vec<f64> = m.symmetric_eigen().eigenvalues.iter().copied().collect();
+        e.sort_by(f64::total_cmp);
+        e
+    };
+    let mut abs: Vec<f64> = spectrum(HessianKind::Exact)
+        .iter()
+        .map(|v| v.abs())
+        .collect();
+    abs.sort_by(f64::total_cmp);
+    let mirrored = spectrum(HessianKind::Mirrored);
+    let scale = abs[NDOF - 1];
+    for (a, m) in abs.iter().zip(&mirrored) {
+        assert!((a - m).abs() <= 1e-9 * scale, "{abs:?} vs {mirrored:?}");
+    }
+}
+
+/// Steepest descent (the paper's method, kept for comparison) never raises the energy and
+/// lowers the gradient, but crawls: on a small half-ring it is far from Newton's minimum
+/// after as many steps as Newton needs iterations times ten.
+#[test]
+fn descent_lowers_the_energy_but_crawls() {
+    let problem = Problem {
+        mid_radius_mm: 100.0,
+        width_mm: 10.0,
+        span: Span::Arc { opening_rad: PI },
+        thickness_mm: 0.5,
+        poisson: 0.5,
+        kappa: Kappa::Constant(0.5 * PI / 10.0),
+    };
+    let opts = SolveOptions {
+        target_triangles: 300,
+        ..SolveOptions::default()
+    };
+    let model = shell::build_model(&problem, &opts).unwrap();
+    let q0 = model.flat_state();
+    let fixed = shell::rigid_fixed(&model, &q0);
+    let total = |q: &[f64]| {
+        let (s, b) = model.energy(q);
+        s + b
+    };
+    let mut energies = vec![total(&q0)];
+    let mut last_rel = 1.0;
+    shell::descent::descend(&model, q0.clone(), &fixed, 200, &mut |_, q, rel| {
+        energies.push(total(q));
+        last_rel = rel;
+        true
+    });
+    assert_eq!(energies.len(), 201, "every step was accepted");
+    assert!(energies.windows(2).all(|w| w[1] <= w[0]), "energy rose");
+    assert!(last_rel < 1.0, "gradient not lowered: {last_rel}");
+    let newton = shell::solve(&problem, &opts).unwrap();
+    assert!(newton.converged && newton.iterations < 20);
+    let gap = energies[200] / newton.energy.total;
+    assert!(
+        gap > 1.1,
+        "200 descent steps reached U within {gap} of Newton's"
+    );
 }
 
 #[test]
@@ -445,9 +510,13 @@ fn overcurvature_kappa_w_half_pi() {
 /// peer code's 1.2476 (and 0.9% below the formula's 4/pi). The physics checks above (FD,
 /// exact zero-energy prism, cylinder relaxation) pass and kappa w = pi/2 agrees with the
 /// peer to 0.2%, so the cause is not found yet; the check is kept at the issue's tolerance
-/// and ignored until it is (run with `--ignored`).
+/// and ignored until it is (run with `--ignored`). Two candidate causes, both measured: a
+/// bending weight ~0.36 times ours (t = 0.3 matches both peer values), or a reference that
+/// stops short of the minimum: from a flat arc lambda rises from 1, and steepest descent (the
+/// paper's method; `cargo bench --bench solver -- 900 --kw 3.14159265 --descent 20000`)
+/// still has lambda = 1.002 after 20 000 steps where Newton reaches 1.2614 in 14.
 #[test]
-#[ignore = "lambda(kappa w = pi) = 1.2615, 1.1% above the peer 1.2476 (t = 0.3 matches both peer values: a different bending weight?)"]
+#[ignore = "lambda(kappa w = pi) = 1.2615, 1.1% above the peer 1.2476 (t = 0.3 matches both peer values: another bending weight, or an unconverged descent?)"]
 fn overcurvature_kappa_w_pi() {
     let sol = shell::solve(&issue_problem(PI), &SolveOptions::default()).unwrap();
     assert!(sol.converged);

@@ -9,6 +9,7 @@
 //! Newton, sparse Cholesky) -> [`measure`] (lambda, cross-section curvature, facets) ->
 //! [`export`] (PLY, OBJ).
 
+pub mod descent;
 pub mod dual;
 pub mod element;
 pub mod export;
@@ -279,6 +280,13 @@ fn model_state(sol: &Solution) -> Vec<f64> {
     sol.mesh.positions.iter().flatten().copied().collect()
 }
 
+/// The six DOFs held to remove rigid motion, at the vertex nearest the middle of the midline.
+pub fn rigid_fixed(model: &Model, q0: &[f64]) -> Vec<usize> {
+    let m = &model.mesh;
+    let (i, j) = ((m.nu - 1) / 2, if m.closed { 0 } else { (m.nt - 1) / 2 });
+    initial::rigid_fix(q0, m.vertex(i, j), m.vertex(i, j + 1), m.vertex(i + 1, j))
+}
+
 /// Minimise the energy of any model from state `q0` (positions then edge angles). The rigid
 /// motion is pinned at the vertex nearest the middle of the midline. `overcurvature` is left
 /// `None` (it needs the opening angle; [`solve`] fills it).
@@ -290,8 +298,7 @@ pub fn solve_model(
 ) -> Result<Solution> {
     let start = std::time::Instant::now();
     let m = &model.mesh;
-    let (i, j) = ((m.nu - 1) / 2, if m.closed { 0 } else { (m.nt - 1) / 2 });
-    let fixed = initial::rigid_fix(&q0, m.vertex(i, j), m.vertex(i, j + 1), m.vertex(i + 1, j));
+    let fixed = rigid_fixed(model, &q0);
     let settings = newton::NewtonSettings {
         tolerance: options.tolerance,
         max_iterations: options.max_iterations,
