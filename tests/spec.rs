@@ -170,3 +170,40 @@ fn truncated_toml_is_a_parse_error_with_a_line() {
     let err = Spec::parse(cut).unwrap_err().to_string();
     assert!(err.contains("line"), "{err}");
 }
+
+/// Every bundled example loads as what its folder says it is: ribbon specs in `examples/`,
+/// scenes in `examples/scenes/`, sweeps in `examples/sweeps/`. A sweep's name is its file
+/// stem, so `ribbonfab sweep examples/sweeps/X.toml -o out/X` writes `out/X/X.csv`, the path
+/// docs/calibration.md merges.
+#[test]
+fn every_bundled_example_loads() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples");
+    let tomls = |dir: &std::path::Path| -> Vec<std::path::PathBuf> {
+        let mut v: Vec<_> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+            .collect();
+        v.sort();
+        v
+    };
+    let specs = tomls(&root);
+    assert!(specs.len() >= 3, "{specs:?}");
+    for p in &specs {
+        Spec::load(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+    }
+    let scenes = tomls(&root.join("scenes"));
+    assert!(scenes.len() >= 3, "one scene per regime: {scenes:?}");
+    for p in &scenes {
+        ribbonfab::scene::Scene::load(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+    }
+    let sweeps = tomls(&root.join("sweeps"));
+    assert!(!sweeps.is_empty());
+    for p in &sweeps {
+        let text = std::fs::read_to_string(p).unwrap();
+        let s = ribbonfab::sweep::grid::Sweep::parse(&text, &p.display().to_string())
+            .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+        assert!(!s.points.is_empty(), "{}: no point", p.display());
+        assert_eq!(s.name, p.file_stem().unwrap().to_str().unwrap());
+    }
+}
