@@ -151,8 +151,7 @@ fn descend(problem: &Problem, triangles: usize, max: usize, initial: ribbonfab::
     );
     let fixed = rigid_fixed(&model, &q0);
     let lambda = |q: &[f64]| {
-        let positions: Vec<f64> = q[..3 * model.vertex_count()].to_vec();
-        measure::overcurvature(&measure::midline(&model, &positions), theta0).unwrap_or(f64::NAN)
+        measure::overcurvature(&measure::midline(&model, q), theta0).unwrap_or(f64::NAN)
     };
     println!("| descent steps | |g|/|g0| | U | lambda |");
     println!("|---|---|---|---|");

@@ -5,9 +5,7 @@
 //! converges last, so a descent stopped at a finite gradient reports lambda short of the
 //! minimum's. `cargo bench --bench solver -- --descent` prints lambda along the way.
 
-use super::element::HessianKind;
-use super::mesh::NONE;
-use super::model::{Model, Workspace};
+use super::model::Model;
 
 /// Steepest descent from `q` with an Armijo line search whose first trial doubles the last
 /// accepted step. `fixed` DOFs do not move. `visit(iteration, state, |g| / |g0|)` is called
@@ -23,15 +21,11 @@ pub fn descend(
     for &d in fixed {
         held[d] = true;
     }
-    let mut ws = Workspace::default();
-    let gradient = |q: &[f64], ws: &mut Workspace| -> Vec<f64> {
-        model.evaluate_into(q, HessianKind::None, ws);
-        let mut g = vec![0.0; q.len()];
-        for (f, o) in ws.faces.iter().enumerate() {
-            for (k, &d) in model.face_dofs[f].iter().enumerate() {
-                if d != NONE && !held[d] {
-                    g[d] += o.grad[k];
-                }
+    let gradient = |q: &[f64]| -> Vec<f64> {
+        let mut g = model.gradient(q);
+        for (gi, &h) in g.iter_mut().zip(&held) {
+            if h {
+                *gi = 0.0;
             }
         }
         g
@@ -44,7 +38,7 @@ pub fn descend(
     let mut step = 1.0;
     let mut g0 = None;
     for it in 0..max_iterations {
-        let g = gradient(&q, &mut ws);
+        let g = gradient(&q);
         let gg: f64 = g.iter().map(|v| v * v).sum();
         let g0 = *g0.get_or_insert(gg.sqrt());
         if gg == 0.0 {

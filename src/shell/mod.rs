@@ -270,14 +270,10 @@ pub fn solve_with_progress(
         Span::Closed => None,
     };
     let mut sol = solve_model(&model, q0, options, progress)?;
-    let mid = measure::midline(&model, &model_state(&sol));
+    let mid = measure::midline(&model, &sol.state);
     sol.overcurvature = theta0.and_then(|t0| measure::overcurvature(&mid, t0));
     sol.wall_s = start.elapsed().as_secs_f64();
     Ok(sol)
-}
-
-fn model_state(sol: &Solution) -> Vec<f64> {
-    sol.mesh.positions.iter().flatten().copied().collect()
 }
 
 /// The six DOFs held to remove rigid motion, at the vertex nearest the middle of the midline.

@@ -344,24 +344,21 @@ pub fn minimize(
         g.iter().map(|v| v * v).sum::<f64>().sqrt()
     };
 
-    // The gradient's round-off floor. U is invariant under translation, so the gradient at a
-    // translated copy of the state differs from the gradient at the state only by round-off
-    // (positions of size R carry an absolute error eps R, which the strains divide by the
-    // edge length): a gradient within a few times that difference cannot be reduced in f64,
-    // and the state is as converged as double precision resolves.
+    // The gradient's round-off floor (`g` is the gradient at `q`, already evaluated). U is
+    // invariant under translation, so the gradient at a translated copy of the state differs
+    // from `g` only by round-off (positions of size R carry an absolute error eps R, which the
+    // strains divide by the edge length): a gradient within a few times that difference
+    // cannot be reduced in f64, and the state is as converged as double precision resolves.
     let length_mm = model_length_mm(model);
     let nv = model.vertex_count();
-    let at_round_off = |q: &[f64], gnorm: f64, g0: f64, ws: &mut Workspace| -> bool {
+    let at_round_off = |q: &[f64], g: &[f64], gnorm: f64, g0: f64, ws: &mut Workspace| -> bool {
         let mut moved = q.to_vec();
         for p in moved[..3 * nv].chunks_exact_mut(3) {
             p[0] += 0.37 * length_mm;
             p[1] -= 0.29 * length_mm;
             p[2] += 0.23 * length_mm;
         }
-        let mut g = vec![0.0; n];
         let mut gt = vec![0.0; n];
-        model.evaluate_into(q, HessianKind::None, ws);
-        scatter(ws, &mut g, None);
         model.evaluate_into(&moved, HessianKind::None, ws);
         scatter(ws, &mut gt, None);
         let noise = g
@@ -456,7 +453,7 @@ pub fn minimize(
             continue;
         }
         if it == settings.max_iterations {
-            if at_round_off(&q, gnorm, g0_norm.unwrap_or(gnorm), &mut ws) {
+            if at_round_off(&q, &g, gnorm, g0_norm.unwrap_or(gnorm), &mut ws) {
                 stop = StopReason::Converged;
             }
             break;
@@ -561,7 +558,7 @@ pub fn minimize(
             // A backtracked step that leaves U unchanged is no progress: the line search has
             // stalled (at the round-off floor, or not).
             Some(e) if t < 1.0 && e >= energy => {
-                stop = if at_round_off(&q, gnorm, g0_norm.unwrap_or(gnorm), &mut ws) {
+                stop = if at_round_off(&q, &g, gnorm, g0_norm.unwrap_or(gnorm), &mut ws) {
                     StopReason::Converged
                 } else {
                     StopReason::LineSearch
@@ -574,7 +571,7 @@ pub fn minimize(
                 history.push(e);
             }
             None => {
-                stop = if at_round_off(&q, gnorm, g0_norm.unwrap_or(gnorm), &mut ws) {
+                stop = if at_round_off(&q, &g, gnorm, g0_norm.unwrap_or(gnorm), &mut ws) {
                     StopReason::Converged
                 } else {
                     StopReason::LineSearch
