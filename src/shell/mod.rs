@@ -276,6 +276,30 @@ pub fn solve_with_progress(
     Ok(sol)
 }
 
+/// `q` translated so that its vertices' centroid is the origin. U is translation-invariant,
+/// and positions carry a round-off of eps times their size: a 5-degree arc of R = 10 m
+/// built about its centre of curvature sits 10^4 mm from the origin though it is 870 mm
+/// long, which puts the gradient's round-off floor above the tolerance.
+fn centred(model: &Model, mut q: Vec<f64>) -> Vec<f64> {
+    let nv = model.vertex_count();
+    if nv == 0 {
+        return q;
+    }
+    let mut c = [0.0; 3];
+    for p in q[..3 * nv].chunks_exact(3) {
+        for k in 0..3 {
+            c[k] += p[k];
+        }
+    }
+    let c = c.map(|v| v / nv as f64);
+    for p in q[..3 * nv].chunks_exact_mut(3) {
+        for k in 0..3 {
+            p[k] -= c[k];
+        }
+    }
+    q
+}
+
 /// The six DOFs held to remove rigid motion, at the vertex nearest the middle of the midline.
 pub fn rigid_fixed(model: &Model, q0: &[f64]) -> Vec<usize> {
     let m = &model.mesh;
@@ -294,6 +318,7 @@ pub fn solve_model(
 ) -> Result<Solution> {
     let start = std::time::Instant::now();
     let m = &model.mesh;
+    let q0 = centred(model, q0);
     let fixed = rigid_fixed(model, &q0);
     let settings = newton::NewtonSettings {
         tolerance: options.tolerance,

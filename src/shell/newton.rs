@@ -554,6 +554,30 @@ pub fn minimize(
             }
             t *= 0.5;
         }
+        // Expansion: a full step that lowers U by about as much as the linear model says
+        // (a quadratic model would give half) has found no curvature along d, as on the soft
+        // near-zero modes of long thick arcs, where the true Hessian is singular to
+        // round-off and shifted steps of a few mm each lower U by 1e-12 for hundreds of
+        // iterations. Doubling the step while U keeps falling costs one energy each.
+        if let Some(mut best) = accepted {
+            if t == 1.0 && energy - best > 0.9 * (-slope) {
+                let mut longer = trial.clone();
+                let mut tk = 1.0;
+                for _ in 0..10 {
+                    tk *= 2.0;
+                    for (i, &gi) in free.iter().enumerate() {
+                        longer[gi] = q[gi] + tk * d[i];
+                    }
+                    let e = total(&longer);
+                    if !(e.is_finite() && e < best) {
+                        break;
+                    }
+                    best = e;
+                    std::mem::swap(&mut trial, &mut longer);
+                }
+                accepted = Some(best);
+            }
+        }
         match accepted {
             // A backtracked step that leaves U unchanged is no progress: the line search has
             // stalled (at the round-off floor, or not).
