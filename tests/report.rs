@@ -29,11 +29,7 @@ fn charts_are_valid_svg() {
     }];
     let (w, h, _) = parse_size(&lambda_chart(&pts));
     assert_eq!((w, h), (640.0, 420.0));
-    let cal = Calibration {
-        c1: 1.0,
-        c2: 1.0,
-        band: 2.0,
-    };
+    let cal = Calibration { k: 0.1, band: 2.0 };
     let svg = phase_chart(&cal, &pts);
     let (w, h, polys) = parse_size(&svg);
     assert_eq!((w, h), (640.0, 480.0));

@@ -236,16 +236,58 @@ fn slope_fit_recovers_the_two_laws() {
     let (lo, hi) = (lo.unwrap(), hi.unwrap());
     assert!((lo.slope - 3.0).abs() < 0.15, "{lo:?}");
     assert!((hi.slope - 1.0).abs() < 0.15, "{hi:?}");
-    // The stand-in's boundary is X_b = kw^3 (c1 = 1) below 1 and kw (c2 = 1) above. The
-    // grid resolves X_b to within one step (a factor 10^0.1 = 1.26): c2 within 26%, c1
-    // (a cube root) within 8%.
-    let (c1, c2) = fit::prefactors(&fit::boundary(&rows), 1.0);
-    assert!((c1.unwrap() - 1.0).abs() < 0.08, "{c1:?}");
-    assert!(
-        (c2.unwrap().ln()).abs() < 0.1f64.mul_add(std::f64::consts::LN_10, 0.0),
-        "{c2:?}"
-    );
     let _ = read_rows("");
+}
+
+#[test]
+fn prefactor_fit_recovers_the_transition_model() {
+    use ribbonfab::theory::transitions::{boundary_x, Calibration};
+    // Rows classified by the transition model itself with k = 0.2: the fit must give k back
+    // to within the grid's resolution (X steps by 10^0.05, so k within 12%), and the
+    // measured slopes must match the model's through the same kappa w.
+    let cal = Calibration { k: 0.2, band: 1.0 };
+    let s = Sweep::parse(
+        &SWEEP
+            .replace(
+                "kappa_w = [0.2, 0.4, 0.8, 2.0, 4.0]",
+                "kappa_w = [0.25, 0.5, 1.0, 2.0, 4.0, 6.0, 8.0, 12.0]",
+            )
+            .replace("count = 11", "count = 141")
+            .replace("to = 10.0", "to = 100.0")
+            .replace("from = 1e-4", "from = 1e-5"),
+        "model",
+    )
+    .unwrap();
+    let rows: Vec<Row> = s
+        .points
+        .iter()
+        .map(|p| {
+            let mut r = fake(p).unwrap();
+            let xb = boundary_x(&cal, p.kappa_w);
+            r.regime = if p.rtk2 < xb { "faceted" } else { "toroidal" }.into();
+            r
+        })
+        .collect();
+    let b = fit::boundary(&rows);
+    assert_eq!(b.len(), 8);
+    let k = fit::prefactor(&b).unwrap();
+    assert!(
+        (k / 0.2).ln().abs() < 0.05 * std::f64::consts::LN_10,
+        "k = {k}"
+    );
+    let small: Vec<_> = b.iter().copied().filter(|p| p.kappa_w < 1.0).collect();
+    let measured = fit::slope(&small).unwrap().slope;
+    assert!((measured - 3.0).abs() < 0.1, "{measured}");
+    let large: Vec<_> = b.iter().copied().filter(|p| p.kappa_w >= 6.0).collect();
+    let (m, model) = (
+        fit::slope(&large).unwrap().slope,
+        fit::model_slope(&large).unwrap().slope,
+    );
+    assert!(
+        model < 2.0,
+        "the model's slope past the closed torus: {model}"
+    );
+    assert!((m - model).abs() < 0.3, "measured {m} vs model {model}");
 }
 
 #[test]

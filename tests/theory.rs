@@ -62,21 +62,96 @@ fn timoshenko_equal_layers() {
 }
 
 #[test]
-fn regime_bands_follow_the_calibrated_laws() {
-    use ribbonfab::theory::transitions::{boundary_x, regime, Calibration, Regime};
-    let cal = Calibration {
-        c1: 3.0,
-        c2: 10.0,
-        band: 3.0,
+fn toroidal_stretching_is_the_hoop_strain_of_eq_lambda() {
+    use ribbonfab::theory::overcurvature::hoop_strain;
+    use ribbonfab::theory::transitions::toroidal_stretching;
+    // Independently: the mean of eps(u)^2 (text after eq. curvatures) at lambda from
+    // eq. lambda, by the midpoint rule, times (R / w)^2.
+    let (r, w) = (100.0, 10.0);
+    for kw in [0.5, 2.0, 4.0, 6.0, 2.0 * PI, 8.0] {
+        let kappa = kw / w;
+        let lambda = overcurvature(kw);
+        let n = 20_000;
+        let mean: f64 = (0..n)
+            .map(|i| {
+                let u = -0.5 * w + (i as f64 + 0.5) * w / n as f64;
+                hoop_strain(u, kappa, lambda, r).powi(2)
+            })
+            .sum::<f64>()
+            / n as f64;
+        let f = mean * (r / w).powi(2);
+        let got = toroidal_stretching(kw);
+        assert!((got - f).abs() < 1e-6 * f, "kw {kw}: {got} vs {f}");
+    }
+    // The closed form (cancels for small kw, so checked where it does not).
+    for kw in [1.0f64, 3.0, 5.0, 7.0, 10.0, 12.0] {
+        let a = 0.5 * kw;
+        let n = 2.0 * a.sin() - kw * a.cos();
+        let closed = 1.0 / 12.0 - 2.0 * n * n / (kw.powi(3) * (kw - kw.sin()));
+        let got = toroidal_stretching(kw);
+        assert!(
+            (got - closed).abs() < 1e-10 * closed,
+            "kw {kw}: {got} vs {closed}"
+        );
+    }
+    // The small-kappa w limit Y^4 / 100800 (eq. toroid: U_S ~ w^6 kappa^4 / R^2), with the
+    // next order relative Y^2; no cancellation down to kw = 1e-4.
+    for kw in [1e-4, 1e-3, 1e-2] {
+        let got = toroidal_stretching(kw) / kw.powi(4);
+        assert!((got * 100_800.0 - 1.0).abs() < kw * kw, "kw {kw}: {got}");
+    }
+    // Saturates at the straight tube's 1/12 (eq. toroid2) once the torus has closed.
+    assert!(toroidal_stretching(2.0 * PI) < 0.4 / 12.0);
+    let mean: f64 = (0..200)
+        .map(|i| toroidal_stretching(20.0 + 0.1 * i as f64))
+        .sum::<f64>()
+        / 200.0;
+    assert!((mean * 12.0 - 1.0).abs() < 0.05, "{}", mean * 12.0);
+}
+
+#[test]
+fn one_boundary_holds_both_transition_laws() {
+    use ribbonfab::theory::transitions::{
+        boundary_slope, boundary_x, regime, transition_width_large_mm, transition_width_small_mm,
+        Calibration, Regime,
     };
-    // Below the crossover Y* = sqrt(c1^3/c2) = 1.64 the slope-3 law holds, above it slope 1.
-    assert!((boundary_x(&cal, 0.3) - 0.001).abs() < 1e-15);
-    assert!((boundary_x(&cal, 4.0) - 0.4).abs() < 1e-15);
-    let d_ln =
+    let cal = Calibration { k: 0.1, band: 3.0 };
+    // kappa w -> 0: eq. trans1, X_b = (Y / c1)^3, slope 3.
+    for y in [1e-3, 1e-2] {
+        let law = (y / cal.c1()).powi(3);
+        assert!((boundary_x(&cal, y) / law - 1.0).abs() < y, "Y {y}");
+    }
+    assert!((boundary_slope(0.01) - 3.0).abs() < 1e-4);
+    // Still about 3 up to the closed torus (3.0 to 3.5), then about 1 (eq. trans2).
+    for y in [1.0, 2.0, 4.0, 6.0] {
+        let s = boundary_slope(y);
+        assert!((3.0..3.5).contains(&s), "slope {s} at Y {y}");
+    }
+    let far =
         |y1: f64, y2: f64| (boundary_x(&cal, y2) / boundary_x(&cal, y1)).ln() / (y2 / y1).ln();
-    assert!((d_ln(0.1, 0.2) - 3.0).abs() < 1e-12);
-    assert!((d_ln(3.0, 6.0) - 1.0).abs() < 1e-12);
-    assert_eq!(regime(&cal, 0.0009, 0.3), Regime::Faceted);
-    assert_eq!(regime(&cal, 0.002, 0.3), Regime::Intermediate);
-    assert_eq!(regime(&cal, 0.0031, 0.3), Regime::Toroidal);
+    assert!((far(10.0, 40.0) - 1.0).abs() < 0.1, "{}", far(10.0, 40.0));
+    // ... with X_b -> Y / c2 on average.
+    let ratio: f64 = (0..200)
+        .map(|i| {
+            let y = 20.0 + 0.1 * i as f64;
+            boundary_x(&cal, y) / (y / cal.c2())
+        })
+        .sum::<f64>()
+        / 200.0;
+    assert!((ratio - 1.0).abs() < 0.03, "{ratio}");
+    // The widths are the two laws solved for w: at X = X_b the ribbon's w is w1 (small
+    // kappa w) and, in the limit, w.
+    let (t, r) = (0.01, 100.0);
+    let kappa = 0.001;
+    let w1 = transition_width_small_mm(&cal, t, r, kappa);
+    assert!(
+        ((kappa * w1).powi(3) / cal.c1().powi(3) / (r * t * kappa * kappa) - 1.0).abs() < 1e-12
+    );
+    let w2 = transition_width_large_mm(&cal, t, r, kappa);
+    assert!((kappa * w2 / cal.c2() / (r * t * kappa * kappa) - 1.0).abs() < 1e-12);
+    // Regime bands: faceted below X_b, intermediate up to band * X_b.
+    let xb = boundary_x(&cal, 0.3);
+    assert_eq!(regime(&cal, 0.99 * xb, 0.3), Regime::Faceted);
+    assert_eq!(regime(&cal, 2.0 * xb, 0.3), Regime::Intermediate);
+    assert_eq!(regime(&cal, 3.01 * xb, 0.3), Regime::Toroidal);
 }

@@ -8,6 +8,7 @@ use crate::report::charts::{phase_chart, Point};
 use crate::shell::{Kappa, Problem, SolveOptions};
 use crate::spec::Route;
 use crate::sweep::{fit, row, runner, Row, Shard, Sweep, SweepPoint};
+use crate::theory::transitions::{boundary_x, Calibration};
 use std::path::{Path, PathBuf};
 
 /// Solve one sweep point as a prediction does: the flat start, plus lobed seeds where the
@@ -88,32 +89,52 @@ pub fn phase_svg(rows: &[Row]) -> String {
     phase_chart(&CALIBRATION, &pts)
 }
 
+/// The transition slopes of a sweep's boundary, measured and as the transition model
+/// predicts through the same kappa w, over the paper's two ranges (below kappa w = 1, where
+/// eq. trans1 says 3; above, where eq. trans2 says 1), with the closed torus kappa w = 2 pi
+/// splitting the second (the model's slope stays near 3 below it); then the fitted constants
+/// and each boundary point beside the fitted model.
 fn slope_lines(rows: &[Row]) -> Vec<String> {
-    let (lo, hi) = fit::slopes(rows, 1.0);
-    let f = |s: Option<fit::SlopeFit>, law: &str| match s {
-        Some(s) => format!(
-            "transition slope {law}: {:.2} from {} boundary points",
-            s.slope, s.points
-        ),
-        None => format!("transition slope {law}: not enough boundary points"),
-    };
     let b = fit::boundary(rows);
-    let (c1, c2) = fit::prefactors(&b, 1.0);
+    let tau = std::f64::consts::TAU;
+    let range = |lo: f64, hi: f64| -> Vec<fit::BoundaryPoint> {
+        b.iter()
+            .copied()
+            .filter(|p| p.kappa_w >= lo && p.kappa_w < hi)
+            .collect()
+    };
+    let line = |pts: &[fit::BoundaryPoint], what: &str| match fit::slope(pts) {
+        Some(s) => format!(
+            "transition slope {what}: {:.2} from {} boundary points (model: {:.2})",
+            s.slope,
+            s.points,
+            fit::model_slope(pts).map_or(f64::NAN, |m| m.slope)
+        ),
+        None => format!("transition slope {what}: not enough boundary points"),
+    };
+    let k = fit::prefactor(&b);
     let opt = |v: Option<f64>| v.map_or("-".to_string(), |x| format!("{x:.3}"));
+    let cal = k.map(|k| Calibration { k, band: 1.0 });
     let mut lines = vec![
-        f(lo, "for kappa w < 1 (paper: 3)"),
-        f(hi, "for kappa w >= 1 (paper: 1)"),
-        f(fit::slope(&b), "over every boundary point"),
+        line(&range(0.0, 1.0), "for kappa w < 1 (paper: 3)"),
+        line(&range(1.0, f64::INFINITY), "for kappa w >= 1 (paper: 1)"),
+        line(&range(1.0, tau), "for 1 <= kappa w < 2 pi"),
+        line(&range(tau, f64::INFINITY), "for kappa w >= 2 pi"),
+        line(&b, "over every boundary point"),
         format!(
-            "fitted prefactors: c1 = {} (X_b = (kappa w / c1)^3), c2 = {} (X_b = kappa w / c2), band = {}",
-            opt(c1),
-            opt(c2),
+            "fitted model: k = {} (X_b = kappa w sqrt(f(kappa w)) / k; c1 = {}, c2 = {}), band = {}",
+            opt(k),
+            opt(cal.map(|c| c.c1())),
+            opt(cal.map(|c| c.c2())),
             opt(fit::band(rows))
         ),
     ];
     for p in &b {
+        let model = cal.map_or(String::new(), |c| {
+            format!(" (model {:.4e})", boundary_x(&c, p.kappa_w))
+        });
         lines.push(format!(
-            "  boundary: kappa w = {:.4}, R t kappa^2 = {:.4e}",
+            "  boundary: kappa w = {:.4}, R t kappa^2 = {:.4e}{model}",
             p.kappa_w, p.rtk2
         ));
     }

@@ -5,16 +5,14 @@ use crate::theory::transitions::{self, Calibration, Regime};
 use crate::theory::{facet_angle_rad, overcurvature};
 use serde::{Deserialize, Serialize};
 
-/// Prefactors of the transition laws (eq. trans1, eq. trans2) fitted to the solver sweeps
-/// `examples/sweeps/phase.toml`, `phase-offset.toml`, `phase-kw4.toml`, `phase-large-kw.toml`
-/// and `phase-kw6.toml` (half-rings, R/w = 10, 3500 triangles, merged); the sweeps, their
-/// boundary points and the fit are in `docs/calibration.md`. The boundary is known to about
-/// a factor 1.8 in R t kappa^2. It follows slope 3 from kappa w = 0.25 to 6 (c1 from every
-/// point lies within 3.0 to 3.5), so c2 puts the slope-1 branch beyond kappa w = 6.4, where
-/// it undercuts no measured point.
+/// The transition model's constants fitted to the solver sweeps (half-rings, R/w = 10,
+/// 3500 triangles, merged; the sweeps, their boundary points and the fit are in
+/// `docs/calibration.md`): `X_b = kappa w sqrt(f(kappa w)) / k`, faceted below X_b,
+/// intermediate up to `band * X_b`. k is the geometric mean of `Y sqrt(f(Y)) / X_b` over the
+/// seven boundary points from kappa w = 0.25 to 6; it implies eq. trans1's c1 = 3.32 and
+/// eq. trans2's c2 = 0.399 (`Calibration::c1`, `c2`).
 pub const CALIBRATION: Calibration = Calibration {
-    c1: 3.21,
-    c2: 0.800,
+    k: 0.1152,
     band: 2.37,
 };
 
@@ -32,9 +30,9 @@ pub struct Analytic {
     pub theta_c_deg: f64,
     /// theta0/theta_c (arc) or 2 pi/theta_c (ring), unrounded.
     pub sides: f64,
-    /// eq. (trans1): w1 = c1 (t R / kappa)^(1/3).
+    /// eq. (trans1): w1 = c1 (t R / kappa)^(1/3), c1 from the calibration (`Calibration::c1`).
     pub transition_width_small_mm: f64,
-    /// eq. (trans2): w = c2 t R kappa.
+    /// eq. (trans2): w = c2 t R kappa, c2 from the calibration (`Calibration::c2`).
     pub transition_width_large_mm: f64,
     pub regime: Regime,
 }

@@ -101,10 +101,7 @@ pub fn phase_chart(cal: &Calibration, points: &[Point]) -> String {
     let ys: Vec<f64> = (0..=200)
         .map(|i| ymin * (ymax / ymin).powf(i as f64 / 200.0))
         .collect();
-    let lo: Vec<(f64, f64)> = ys
-        .iter()
-        .map(|&y| (boundary_x(cal, y) / cal.band, y))
-        .collect();
+    let lo: Vec<(f64, f64)> = ys.iter().map(|&y| (boundary_x(cal, y), y)).collect();
     let hi: Vec<(f64, f64)> = ys
         .iter()
         .map(|&y| (boundary_x(cal, y) * cal.band, y))

@@ -6,6 +6,7 @@
 //! predicts 3 for kappa w < 1 (eq. trans1) and 1 for kappa w ~ 1 (eq. trans2).
 
 use super::row::Row;
+use crate::theory::transitions::{boundary_x, toroidal_stretching, Calibration};
 
 /// A boundary point on the phase plane.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -74,33 +75,33 @@ pub fn slopes(rows: &[Row], split: f64) -> (Option<SlopeFit>, Option<SlopeFit>) 
     (slope(&lo), slope(&hi))
 }
 
-/// Prefactors of the transition laws fitted to boundary points: `c1 = (Y^3 / X_b)^(1/3)`,
-/// the geometric mean over kappa w < `split` (eq. trans1), and `c2 = Y / X_b`, the smallest
-/// over kappa w >= `split` (eq. trans2). The regime model's boundary is
-/// `min((Y / c1)^3, Y / c2)`, so the smallest c2 is the one whose slope-1 branch undercuts no
-/// measured point: where the sweep still follows slope 3 above kappa w = 1 (the solver's
-/// half-rings do, up to kappa w = 2), a mean would move the boundary below the measurements.
-pub fn prefactors(points: &[BoundaryPoint], split: f64) -> (Option<f64>, Option<f64>) {
-    let gmean = |v: Vec<f64>| {
-        if v.is_empty() {
-            None
-        } else {
-            Some((v.iter().map(|x| x.ln()).sum::<f64>() / v.len() as f64).exp())
-        }
-    };
-    let c1 = gmean(
-        points
-            .iter()
-            .filter(|p| p.kappa_w < split)
-            .map(|p| (p.kappa_w.powi(3) / p.rtk2).cbrt())
-            .collect(),
-    );
-    let c2 = points
+/// The transition model's prefactor fitted to boundary points: `k = Y sqrt(f(Y)) / X_b`
+/// (see [`crate::theory::transitions`]), the geometric mean over every point. One constant
+/// fixes both of the paper's laws (eq. trans1 and eq. trans2), so points on either side of
+/// kappa w = 1 inform it.
+pub fn prefactor(points: &[BoundaryPoint]) -> Option<f64> {
+    if points.is_empty() {
+        return None;
+    }
+    let logs: f64 = points
         .iter()
-        .filter(|p| p.kappa_w >= split)
-        .map(|p| p.kappa_w / p.rtk2)
-        .reduce(f64::min);
-    (c1, c2)
+        .map(|p| (p.kappa_w * toroidal_stretching(p.kappa_w).sqrt() / p.rtk2).ln())
+        .sum();
+    Some((logs / points.len() as f64).exp())
+}
+
+/// The slope the transition model predicts through the same kappa w as `points` (the
+/// least-squares slope of its X_b there), to set beside the measured [`slope`].
+pub fn model_slope(points: &[BoundaryPoint]) -> Option<SlopeFit> {
+    let cal = Calibration { k: 1.0, band: 1.0 };
+    let model: Vec<BoundaryPoint> = points
+        .iter()
+        .map(|p| BoundaryPoint {
+            kappa_w: p.kappa_w,
+            rtk2: boundary_x(&cal, p.kappa_w),
+        })
+        .collect();
+    slope(&model)
 }
 
 /// The intermediate band's width factor: for each kappa w, `X_t / X_b` between the faceted

@@ -5,8 +5,8 @@
 ///
 /// It follows from minimising the hoop stretching energy of the toroidal ansatz over
 /// lambda; valid for R >> w. lambda -> 1 as kappa w -> 0 (series `1 + (kw)^2/40`, used
-/// below 1e-2 where the closed form cancels catastrophically), reaches 2 near kappa w = 2.3 pi
-/// and decreases after.
+/// below 1e-2 where the closed form cancels catastrophically), peaks at 2 at kappa w = 2 pi
+/// (the closed torus) and falls after: below 1 (undercurving) beyond kappa w = 8.07.
 pub fn overcurvature(kappa_w: f64) -> f64 {
     let x = kappa_w.abs();
     if x < 1e-2 {
