@@ -135,3 +135,32 @@ fn cut_route_solves_with_the_latex_profile() {
     // Latex's Poisson ratio from the material profile.
     assert_eq!(i.problem.poisson, 0.5);
 }
+
+/// The analytic model tells the user which thickness moves the ribbon to another regime: the
+/// thresholds are where X = R t kappa^2 crosses X_b and band X_b, so re-evaluating the model
+/// just either side of them gives the regimes they name.
+#[test]
+fn analytic_thickness_thresholds_change_the_regime() {
+    use ribbonfab::predict::analytic::analytic;
+    use ribbonfab::spec::Span;
+    let (r, w, kappa) = (60.0, 10.0, 0.2);
+    let span = Span::Arc {
+        opening_rad: std::f64::consts::PI,
+    };
+    let a = analytic(r, w, 0.3, kappa, span);
+    assert!(a.faceted_below_thickness_mm < a.toroidal_above_thickness_mm);
+    let at = |t: f64| analytic(r, w, t, kappa, span).regime;
+    assert_eq!(at(0.99 * a.faceted_below_thickness_mm), Regime::Faceted);
+    assert_eq!(
+        at(1.01 * a.faceted_below_thickness_mm),
+        Regime::Intermediate
+    );
+    assert_eq!(
+        at(0.99 * a.toroidal_above_thickness_mm),
+        Regime::Intermediate
+    );
+    assert_eq!(at(1.01 * a.toroidal_above_thickness_mm), Regime::Toroidal);
+    // The thresholds do not depend on the thickness asked about.
+    let b = analytic(r, w, 0.05, kappa, span);
+    assert_eq!(b.faceted_below_thickness_mm, a.faceted_below_thickness_mm);
+}

@@ -88,6 +88,10 @@ fn summary(spec: &Spec, p: &Prediction) -> Vec<String> {
             r.regime, a.regime, a.rtk2, a.kappa_w
         ),
         format!(
+            "to change regime (analytic model, same R, w, kappa): faceted below t = {:.4} mm, toroidal above t = {:.4} mm (t = {:.4} mm here)",
+            a.faceted_below_thickness_mm, a.toroidal_above_thickness_mm, r.thickness_mm
+        ),
+        format!(
             "energy density U = {:.6e} (stretching {:.6e}, bending {:.6e})",
             r.energy.total, r.energy.stretching, r.energy.bending
         ),

@@ -35,6 +35,13 @@ pub struct Analytic {
     /// eq. (trans2): w = c2 t R kappa, c2 from the calibration (`Calibration::c2`).
     pub transition_width_large_mm: f64,
     pub regime: Regime,
+    /// The faceted boundary X_b at this kappa w (`transitions::boundary_x`).
+    pub faceted_below_rtk2: f64,
+    /// What to change to move regime, at fixed R, w and kappa: the ribbon is faceted for
+    /// t below `X_b / (R kappa^2)` ...
+    pub faceted_below_thickness_mm: f64,
+    /// ... and toroidal for t above `band X_b / (R kappa^2)` (X = R t kappa^2 is linear in t).
+    pub toroidal_above_thickness_mm: f64,
 }
 
 /// Evaluate the analytic model.
@@ -49,6 +56,8 @@ pub fn analytic(
     let rtk2 = mid_radius_mm * thickness_mm * kappa_per_mm * kappa_per_mm;
     let tc = facet_angle_rad(mid_radius_mm, width_mm);
     let cal = CALIBRATION;
+    let xb = transitions::boundary_x(&cal, kw);
+    let r_kappa2 = mid_radius_mm * kappa_per_mm * kappa_per_mm;
     Analytic {
         kappa_w: kw,
         rtk2,
@@ -69,6 +78,9 @@ pub fn analytic(
             kappa_per_mm,
         ),
         regime: transitions::regime(&cal, rtk2, kw),
+        faceted_below_rtk2: xb,
+        faceted_below_thickness_mm: xb / r_kappa2,
+        toroidal_above_thickness_mm: cal.band * xb / r_kappa2,
     }
 }
 

@@ -7,7 +7,9 @@ use std::path::{Path, PathBuf};
 
 /// Bump when the solver's output for the same inputs changes.
 /// 2: the round-off floor counts as convergence, overcurved seeds for arcs (2026-12-13).
-pub const CACHE_VERSION: u32 = 2;
+/// 3: centred starts, step expansion, the one-law transition model (nucleation candidates,
+///    analytic regime and thickness thresholds) (2026-12-13, later).
+pub const CACHE_VERSION: u32 = 3;
 
 /// A 128-bit FNV-1a hash (two 64-bit lanes with different offsets), hex encoded. Not
 /// cryptographic: it only has to tell inputs apart.

@@ -325,6 +325,13 @@ fn report(
                     format!("{} / {}", r.regime, a.regime),
                 ),
                 (
+                    "analytic: faceted below t / toroidal above t (mm)".into(),
+                    format!(
+                        "{:.4} / {:.4}",
+                        a.faceted_below_thickness_mm, a.toroidal_above_thickness_mm
+                    ),
+                ),
+                (
                     "overcurvature lambda: solver / eq. (lambda)".into(),
                     format!("{} / {:.4}", fmt_opt(r.overcurvature), a.lambda),
                 ),
