@@ -245,6 +245,38 @@ fn stress_unfrustrated_huge_arc_converges_at_the_round_off_floor() {
     assert!((l - 1.0).abs() < 1e-3, "lambda {l}");
 }
 
+// A thin tight ring (R/w = 0.6, t/w = 1e-3, kappa w = pi, nu = 0.5) reaches, after 1250
+// iterations, a state where the true Hessian factors and the Newton decrement -g.d = 9e-23
+// lies under U's round-off (3e-21 at U = 1.25e-6): no step can pass Armijo though
+// |g| / |g0| = 1.2e-6. The solver reports that energy floor as convergence.
+#[test]
+fn stress_energy_round_off_floor_converges() {
+    let c = with(|c| {
+        c.t_over_w = 1e-3;
+        c.r_over_w = 0.6;
+        c.kappa_w = PI;
+        c.opening_deg = None;
+        c.triangles = 200;
+    });
+    let o = SolveOptions {
+        max_iterations: 3000,
+        ..options(&c)
+    };
+    let s = shell::solve(&problem(&c), &o).unwrap();
+    let v = violations(&s);
+    assert!(v.is_empty(), "{v:?}");
+    assert!(
+        s.converged,
+        "{:?} after {} iterations",
+        s.stop, s.iterations
+    );
+    assert!(
+        s.gradient_norm > 1e-8,
+        "the tolerance itself was met: {}",
+        s.gradient_norm
+    );
+}
+
 // The floor test must not pass off an unfinished solve as converged.
 #[test]
 fn stress_iteration_limit_is_not_mistaken_for_the_round_off_floor() {

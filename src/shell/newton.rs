@@ -578,11 +578,19 @@ pub fn minimize(
                 accepted = Some(best);
             }
         }
+        // The energy's round-off floor: with the true Hessian positive definite (no shift),
+        // the most the quadratic model says U can still fall, half the Newton decrement
+        // -g.d, lies below what U resolves in f64. Measured on a thin ring (R/w = 0.6,
+        // t/w = 1e-3, kappa w = pi): -g.d = 9e-23 at U = 1.25e-6 with a 2e-8 mm step, where
+        // U's round-off is 3e-21, so no step can pass Armijo though |g| / |g0| is 1e-6.
+        let decrement_floor = exact && shift == 0.0 && -slope <= 1e-14 * energy.abs();
         match accepted {
             // A backtracked step that leaves U unchanged is no progress: the line search has
             // stalled (at the round-off floor, or not).
             Some(e) if t < 1.0 && e >= energy => {
-                stop = if at_round_off(&q, &g, gnorm, g0_norm.unwrap_or(gnorm), &mut ws) {
+                stop = if decrement_floor
+                    || at_round_off(&q, &g, gnorm, g0_norm.unwrap_or(gnorm), &mut ws)
+                {
                     StopReason::Converged
                 } else {
                     StopReason::LineSearch
@@ -595,7 +603,9 @@ pub fn minimize(
                 history.push(e);
             }
             None => {
-                stop = if at_round_off(&q, &g, gnorm, g0_norm.unwrap_or(gnorm), &mut ws) {
+                stop = if decrement_floor
+                    || at_round_off(&q, &g, gnorm, g0_norm.unwrap_or(gnorm), &mut ws)
+                {
                     StopReason::Converged
                 } else {
                     StopReason::LineSearch
