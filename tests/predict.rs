@@ -164,3 +164,29 @@ fn analytic_thickness_thresholds_change_the_regime() {
     let b = analytic(r, w, 0.05, kappa, span);
     assert_eq!(b.faceted_below_thickness_mm, a.faceted_below_thickness_mm);
 }
+
+/// A solve cut short by the iteration budget still reports and writes its last state, and
+/// the warning names the setting to change.
+#[test]
+fn unconverged_prediction_names_the_fix_and_still_writes_the_mesh() {
+    use ribbonfab::commands::{predict, Context};
+    let d = crate::common::tempdir("predict-budget");
+    let spec = d.join("budget.toml");
+    std::fs::write(
+        &spec,
+        "name = \"budget\"\n[ribbon]\nmid_radius_mm = 100.0\nwidth_mm = 10.0\nopening_deg = 180.0\nthickness_mm = 0.5\nkappa_w = 1.5\npoisson = 0.5\n[solver]\ntarget_triangles = 300\nmax_iterations = 2\n",
+    )
+    .unwrap();
+    let out = d.join("out");
+    let ctx = Context {
+        profiles_dir: None,
+        quiet: true,
+    };
+    let o = predict::run(&spec, Some(&out), &ctx).unwrap();
+    let w = o.warnings.join("\n");
+    assert!(w.contains("max_iterations"), "{w}");
+    assert!(w.contains("raise solver.max_iterations (now 2)"), "{w}");
+    let ply = std::fs::read_to_string(out.join("budget.ply")).unwrap();
+    assert!(ply.starts_with("ply"), "{}", &ply[..20]);
+    assert!(out.join("budget.obj").exists());
+}

@@ -44,8 +44,19 @@ pub fn run_with(
     }
     let r = &p.record;
     if !r.converged {
+        let hint = match r.stop.as_str() {
+            "max_iterations" => format!(
+                "; raise solver.max_iterations (now {}), or try another solver.initial",
+                spec.solver.max_iterations
+            ),
+            "line_search" => "; no step along the Newton direction lowered the energy: try \
+                              another solver.initial or a finer mesh (solver.target_triangles)"
+                .to_string(),
+            _ => String::new(),
+        };
         outcome.warnings.push(format!(
-            "the solve stopped before converging ({}): |g|/|g0| = {:.2e} after {} iterations",
+            "the solve stopped before converging ({}): |g|/|g0| = {:.2e} after {} iterations; \
+             the last accepted state is what is reported and written{hint}",
             r.stop, r.gradient_norm, r.iterations
         ));
     }
