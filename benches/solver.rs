@@ -94,6 +94,7 @@ fn main() {
     }
     println!("| target | triangles | wall (s), min / median of 3 | Newton iterations | lambda | stop | energy U, cross-section curvature |");
     println!("|---|---|---|---|---|---|---|");
+    let mut profile = Vec::new();
     for n in sizes {
         let opts = SolveOptions {
             target_triangles: n,
@@ -112,6 +113,35 @@ fn main() {
                     .map(|r| r.as_ref().map_or(f64::NAN, |s| s.wall_s))
                     .collect();
                 walls.sort_by(f64::total_cmp);
+                // The phase split of the fastest run.
+                if let Some(f) = runs
+                    .iter()
+                    .flatten()
+                    .min_by(|a, b| a.wall_s.total_cmp(&b.wall_s))
+                {
+                    let t = &f.timings;
+                    let parts = [
+                        t.setup_s,
+                        t.assembly_s,
+                        t.factorisation_s,
+                        t.solve_s,
+                        t.line_search_s,
+                        t.checks_s,
+                    ];
+                    let rest = f.wall_s - parts.iter().sum::<f64>();
+                    let cell = |v: f64| format!("{v:.3} ({:.0}%)", 100.0 * v / f.wall_s);
+                    profile.push(format!(
+                        "| {} | {:.3} | {} | {} |",
+                        f.triangles,
+                        f.wall_s,
+                        parts
+                            .iter()
+                            .map(|&v| cell(v))
+                            .collect::<Vec<_>>()
+                            .join(" | "),
+                        cell(rest)
+                    ));
+                }
                 println!(
                     "| {n} | {} | {:.3} / {:.3} | {} | {:.5} | {} | U = {:.4e} (S {:.4e}, B {:.4e}), {:.4}/mm |",
                     s.triangles,
@@ -127,6 +157,16 @@ fn main() {
                 )
             }
             Err(e) => println!("| {n} | error: {e} |"),
+        }
+    }
+    if !profile.is_empty() {
+        println!();
+        println!("Where the time goes (fastest run; s and % of its wall time):");
+        println!();
+        println!("| triangles | wall | symbolic setup | assembly | factorisation | triangular solves | line search | checks | mesh, model, measure |");
+        println!("|---|---|---|---|---|---|---|---|---|");
+        for row in profile {
+            println!("{row}");
         }
     }
 }

@@ -992,3 +992,34 @@ fn latex_kappa_profile_sets_the_cross_section_curvature() {
     let l = sol.overcurvature.unwrap();
     assert!(l > 1.0 && l < 1.1, "lambda = {l}");
 }
+
+/// The solve's time split (issue 6, "where the time goes") covers its phases without double
+/// counting: every part is non-negative, assembly and factorisation ran, and the parts add
+/// up to no more than the wall time.
+#[test]
+fn timings_split_the_wall_time() {
+    let opts = SolveOptions {
+        target_triangles: 400,
+        ..Default::default()
+    };
+    let sol = shell::solve(&issue_problem(PI / 2.0), &opts).unwrap();
+    let t = sol.timings;
+    let parts = [
+        t.setup_s,
+        t.assembly_s,
+        t.factorisation_s,
+        t.solve_s,
+        t.line_search_s,
+        t.checks_s,
+    ];
+    assert!(parts.iter().all(|&v| v >= 0.0 && v.is_finite()), "{t:?}");
+    assert!(
+        t.assembly_s > 0.0 && t.factorisation_s > 0.0 && t.line_search_s > 0.0,
+        "{t:?}"
+    );
+    assert!(
+        parts.iter().sum::<f64>() <= sol.wall_s,
+        "{t:?} vs {}",
+        sol.wall_s
+    );
+}

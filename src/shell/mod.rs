@@ -20,7 +20,7 @@ pub mod mesh;
 pub mod model;
 pub mod newton;
 
-pub use newton::{Convexify, Progress, StopReason};
+pub use newton::{Convexify, Progress, StopReason, Timings};
 
 use crate::error::{Error, Result};
 use crate::spec::{Initial, SolverSettings, Span, Spec};
@@ -204,6 +204,8 @@ pub struct Solution {
     pub mesh: ActuatedMesh,
     /// The full final state (positions, then one director angle per edge): a warm start.
     pub state: Vec<f64>,
+    /// Where the Newton solve's time went.
+    pub timings: Timings,
 }
 
 /// The mesh and model of a problem (the solve's first step; exposed for tests and tools).
@@ -367,6 +369,7 @@ pub fn solve_model(
             stretching_density: dens.iter().map(|d| d.0).collect(),
             bending_density,
         },
+        timings: res.timings,
         state: res.state,
     })
 }

@@ -26,6 +26,8 @@ use faer::sparse::linalg::cholesky::{
 use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
 use faer::{Conj, Mat, Par, Side};
+use std::cell::Cell;
+use std::time::Instant;
 
 /// Sparse Cholesky with the symbolic analysis (AMD ordering, supernodes) done once and the
 /// numeric factorisation refilled per iteration. Supernodal is forced: faer's automatic
@@ -161,6 +163,61 @@ pub struct Progress {
     pub gradient_norm: f64,
 }
 
+/// Where a solve's time went, in seconds (wall clock; assembly runs in parallel).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Timings {
+    /// Sparsity pattern and symbolic Cholesky (ordering, supernodes), once per solve.
+    pub setup_s: f64,
+    /// Element energies, gradients and Hessians, and their scatter into the sparse system.
+    pub assembly_s: f64,
+    /// Numeric Cholesky factorisations, shifted retries included (and, for the trust
+    /// region, its whole step).
+    pub factorisation_s: f64,
+    /// Triangular solves for the Newton direction.
+    pub solve_s: f64,
+    /// Energy evaluations of the backtracking line search and the step expansion.
+    pub line_search_s: f64,
+    /// The stability test at convergence, saddle escapes and round-off probes.
+    pub checks_s: f64,
+}
+
+/// Adds the time until it is dropped to a running total.
+struct Clock<'a>(&'a Cell<f64>, Instant);
+
+impl Drop for Clock<'_> {
+    fn drop(&mut self) {
+        self.0.set(self.0.get() + self.1.elapsed().as_secs_f64());
+    }
+}
+
+fn clock(total: &Cell<f64>) -> Clock<'_> {
+    Clock(total, Instant::now())
+}
+
+/// Running totals behind [`Timings`].
+#[derive(Default)]
+struct Clocks {
+    setup: Cell<f64>,
+    assembly: Cell<f64>,
+    factorisation: Cell<f64>,
+    solve: Cell<f64>,
+    line_search: Cell<f64>,
+    checks: Cell<f64>,
+}
+
+impl Clocks {
+    fn timings(&self) -> Timings {
+        Timings {
+            setup_s: self.setup.get(),
+            assembly_s: self.assembly.get(),
+            factorisation_s: self.factorisation.get(),
+            solve_s: self.solve.get(),
+            line_search_s: self.line_search.get(),
+            checks_s: self.checks.get(),
+        }
+    }
+}
+
 /// What Newton returns.
 #[derive(Debug, Clone, PartialEq)]
 pub struct NewtonResult {
@@ -178,6 +235,7 @@ pub struct NewtonResult {
     /// Whether the true Hessian at the final state factored as positive definite (a strict
     /// local minimum); None when the solve did not converge.
     pub stable: Option<bool>,
+    pub timings: Timings,
 }
 
 /// The sparsity pattern of the free-DOF Hessian (upper triangle, CSC) and, per face, the
@@ -283,9 +341,14 @@ pub fn minimize(
         }
     }
     let n = free.len();
-    let pattern = Pattern::new(model, &free_of, n);
-    let symbolic = pattern.symbolic();
-    let mut chol = Cholesky::new(symbolic.as_ref())?;
+    let clocks = Clocks::default();
+    let (pattern, symbolic, mut chol) = {
+        let _c = clock(&clocks.setup);
+        let pattern = Pattern::new(model, &free_of, n);
+        let symbolic = pattern.symbolic();
+        let chol = Cholesky::new(symbolic.as_ref())?;
+        (pattern, symbolic, chol)
+    };
 
     let total = |q: &[f64]| {
         let (s, b) = model.energy(q);
@@ -352,6 +415,7 @@ pub fn minimize(
     let length_mm = model_length_mm(model);
     let nv = model.vertex_count();
     let at_round_off = |q: &[f64], g: &[f64], gnorm: f64, g0: f64, ws: &mut Workspace| -> bool {
+        let _c = clock(&clocks.checks);
         let mut moved = q.to_vec();
         for p in moved[..3 * nv].chunks_exact_mut(3) {
             p[0] += 0.37 * length_mm;
@@ -394,8 +458,11 @@ pub fn minimize(
         let mut converged = false;
         let mut assembled = None;
         if exact {
-            model.evaluate_into(&q, HessianKind::None, &mut ws);
-            gnorm = scatter(&ws, &mut g, None);
+            {
+                let _c = clock(&clocks.assembly);
+                model.evaluate_into(&q, HessianKind::None, &mut ws);
+                gnorm = scatter(&ws, &mut g, None);
+            }
             let g0 = g0_norm.unwrap_or(gnorm);
             if g0 == 0.0 || gnorm / g0 < settings.tolerance {
                 rel = if g0 > 0.0 { gnorm / g0 } else { 0.0 };
@@ -404,9 +471,12 @@ pub fn minimize(
             }
         }
         if !converged {
-            model.evaluate_into(&q, kind, &mut ws);
-            values.iter_mut().for_each(|v| *v = 0.0);
-            gnorm = scatter(&ws, &mut g, Some(&mut values));
+            {
+                let _c = clock(&clocks.assembly);
+                model.evaluate_into(&q, kind, &mut ws);
+                values.iter_mut().for_each(|v| *v = 0.0);
+                gnorm = scatter(&ws, &mut g, Some(&mut values));
+            }
             assembled = Some(kind);
             if !gnorm.is_finite() {
                 return Err(Error::Solver(format!(
@@ -419,6 +489,7 @@ pub fn minimize(
             converged = rel < settings.tolerance || gnorm == 0.0;
         }
         if converged {
+            let _c = clock(&clocks.checks);
             stop = StopReason::Converged;
             if settings.max_saddle_escapes == 0 {
                 break;
@@ -461,6 +532,7 @@ pub fn minimize(
         iterations = it + 1;
 
         if trust {
+            let _c = clock(&clocks.factorisation);
             match trust_step(
                 &TrustSystem {
                     pattern: &pattern,
@@ -509,7 +581,11 @@ pub fn minimize(
                 &values
             };
             let mat = SparseColMatRef::new(symbolic.as_ref(), vals);
-            match chol.factor(mat) {
+            let factored = {
+                let _c = clock(&clocks.factorisation);
+                chol.factor(mat)
+            };
+            match factored {
                 true => break,
                 false => {
                     shift = if shift == 0.0 {
@@ -524,7 +600,10 @@ pub fn minimize(
             }
         }
         let mut rhs = Mat::<f64>::from_fn(n, 1, |i, _| -g[i]);
-        chol.solve(&mut rhs);
+        {
+            let _c = clock(&clocks.solve);
+            chol.solve(&mut rhs);
+        }
         let mut d: Vec<f64> = (0..n).map(|i| rhs[(i, 0)]).collect();
         let mut slope: f64 = d.iter().zip(&g).map(|(a, b)| a * b).sum();
         if slope.is_nan() || slope >= 0.0 || d.iter().any(|v| !v.is_finite()) {
@@ -533,6 +612,7 @@ pub fn minimize(
         }
 
         // Armijo backtracking.
+        let line_search = clock(&clocks.line_search);
         let mut t = 1.0;
         let mut accepted = None;
         let mut trial = q.clone();
@@ -578,6 +658,7 @@ pub fn minimize(
                 accepted = Some(best);
             }
         }
+        drop(line_search);
         // The energy's round-off floor: with the true Hessian positive definite (no shift),
         // the most the quadratic model says U can still fall, half the Newton decrement
         // -g.d, lies below what U resolves in f64. Measured on a thin ring (R/w = 0.6,
@@ -623,6 +704,7 @@ pub fn minimize(
         energy_history: history,
         saddle_escapes: escapes,
         stable,
+        timings: clocks.timings(),
     })
 }
 
