@@ -6,13 +6,14 @@ use crate::theory::{facet_angle_rad, overcurvature};
 use serde::{Deserialize, Serialize};
 
 /// The transition model's constants fitted to the solver sweeps (half-rings, R/w = 10,
-/// 3500 triangles, merged; the sweeps, their boundary points and the fit are in
-/// `docs/calibration.md`): `X_b = kappa w sqrt(f(kappa w)) / k`, faceted below X_b,
-/// intermediate up to `band * X_b`. k is the geometric mean of `Y sqrt(f(Y)) / X_b` over the
-/// seven boundary points from kappa w = 0.25 to 6; it implies eq. trans1's c1 = 3.32 and
-/// eq. trans2's c2 = 0.399 (`Calibration::c1`, `c2`).
+/// 3500 triangles, 7000 at kappa w = 12; eight sweeps merged, 99 rows: the sweeps, their
+/// boundary points and the fit are in `docs/calibration.md`): `X_b = kappa w
+/// sqrt(f(kappa w)) / k`, faceted below X_b, intermediate up to `band * X_b`. k is the
+/// geometric mean of `Y sqrt(f(Y)) / X_b` over the ten boundary points from kappa w = 0.25
+/// to 12, which the model matches to within a factor 1.32; it implies eq. trans1's
+/// c1 = 3.40 and eq. trans2's c2 = 0.427 (`Calibration::c1`, `c2`).
 pub const CALIBRATION: Calibration = Calibration {
-    k: 0.1152,
+    k: 0.123,
     band: 2.37,
 };
 
