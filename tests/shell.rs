@@ -511,12 +511,13 @@ fn overcurvature_kappa_w_half_pi() {
 /// exact zero-energy prism, cylinder relaxation) pass and kappa w = pi/2 agrees with the
 /// peer to 0.2%, so the cause is not found yet; the check is kept at the issue's tolerance
 /// and ignored until it is (run with `--ignored`). Two candidate causes, both measured: a
-/// bending weight ~0.36 times ours (t = 0.3 matches both peer values), or a reference that
+/// bending weight a third of ours (t / sqrt 3 = 0.2887 gives 1.06415 and 1.24700, both peer
+/// values to 0.12%), or a reference that
 /// stops short of the minimum: from a flat arc lambda rises from 1, and steepest descent (the
 /// paper's method; `cargo bench --bench solver -- 900 --kw 3.14159265 --descent 20000`)
 /// still has lambda = 1.002 after 20 000 steps where Newton reaches 1.2614 in 14.
 #[test]
-#[ignore = "lambda(kappa w = pi) = 1.2615, 1.1% above the peer 1.2476 (t = 0.3 matches both peer values: another bending weight, or an unconverged descent?)"]
+#[ignore = "lambda(kappa w = pi) = 1.2615, 1.1% above the peer 1.2476 (t / sqrt 3 matches both peer values: a third of the bending weight, or an unconverged descent?)"]
 fn overcurvature_kappa_w_pi() {
     let sol = shell::solve(&issue_problem(PI), &SolveOptions::default()).unwrap();
     assert!(sol.converged);
