@@ -82,7 +82,8 @@ impl std::fmt::Display for Regime {
 /// `<(lambda s - x)^2>` is the Gram determinant `<x^2><s^2> - <x s>^2` over `<s^2>`. Written
 /// with `p = (s - x) / Y^2` the determinant is `Y^4 (<x^2><p^2> - <x p>^2)`, which has no
 /// cancellation as `Y -> 0` (p is evaluated from its series where `Y x` is small).
-/// The means are composite Simpson sums over 2048 intervals (error ~1e-13 up to Y = 40).
+/// The means are composite Simpson sums over 2048 intervals; they match the closed form to
+/// 1e-10 (relative) from kappa w = 1 to 12 (`tests/theory.rs`).
 pub fn toroidal_stretching(kappa_w: f64) -> f64 {
     let y = kappa_w.abs();
     if y == 0.0 {
