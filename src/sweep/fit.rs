@@ -2,8 +2,11 @@
 //!
 //! For each kappa w of the grid the rows are ordered by X = R t kappa^2; the boundary X_b is
 //! the geometric mean of the largest X still faceted and the smallest X above it that is
-//! not. Rows whose solve did not converge are left out. A least-squares line through (ln kappa w, ln X_b) gives the slope: the paper
-//! predicts 3 for kappa w < 1 (eq. trans1) and 1 for kappa w ~ 1 (eq. trans2).
+//! not. Rows whose solve did not converge are left out. A least-squares line through
+//! (ln kappa w, ln X_b) gives the slope: the paper predicts 3 for kappa w < 1 (eq. trans1)
+//! and 1 for kappa w ~ 1 (eq. trans2). [`model_slope`] gives the transition model's slope
+//! through the same kappa w to set beside it, and [`prefactor`] fits the model's constant k
+//! (`crate::theory::transitions`).
 
 use super::row::Row;
 use crate::theory::transitions::{boundary_x, toroidal_stretching, Calibration};
