@@ -119,16 +119,8 @@ fn main() {
                     .flatten()
                     .min_by(|a, b| a.wall_s.total_cmp(&b.wall_s))
                 {
-                    let t = &f.timings;
-                    let parts = [
-                        t.setup_s,
-                        t.assembly_s,
-                        t.factorisation_s,
-                        t.solve_s,
-                        t.line_search_s,
-                        t.checks_s,
-                    ];
-                    let rest = f.wall_s - parts.iter().sum::<f64>();
+                    let parts = f.timings.parts();
+                    let rest = f.wall_s - parts.iter().map(|p| p.1).sum::<f64>();
                     let cell = |v: f64| format!("{v:.3} ({:.0}%)", 100.0 * v / f.wall_s);
                     profile.push(format!(
                         "| {} | {:.3} | {} | {} |",
@@ -136,7 +128,7 @@ fn main() {
                         f.wall_s,
                         parts
                             .iter()
-                            .map(|&v| cell(v))
+                            .map(|&(_, v)| cell(v))
                             .collect::<Vec<_>>()
                             .join(" | "),
                         cell(rest)
@@ -163,8 +155,16 @@ fn main() {
         println!();
         println!("Where the time goes (fastest run; s and % of its wall time):");
         println!();
-        println!("| triangles | wall | symbolic setup | assembly | factorisation | triangular solves | line search | checks | mesh, model, measure |");
-        println!("|---|---|---|---|---|---|---|---|---|");
+        let names: Vec<&str> = ribbonfab::shell::Timings::default()
+            .parts()
+            .iter()
+            .map(|p| p.0)
+            .collect();
+        println!(
+            "| triangles | wall | {} | mesh, model, measure |",
+            names.join(" | ")
+        );
+        println!("|---|---|{}---|", "---|".repeat(names.len()));
         for row in profile {
             println!("{row}");
         }

@@ -1005,21 +1005,17 @@ fn timings_split_the_wall_time() {
     };
     let sol = shell::solve(&issue_problem(PI / 2.0), &opts).unwrap();
     let t = sol.timings;
-    let parts = [
-        t.setup_s,
-        t.assembly_s,
-        t.factorisation_s,
-        t.solve_s,
-        t.line_search_s,
-        t.checks_s,
-    ];
-    assert!(parts.iter().all(|&v| v >= 0.0 && v.is_finite()), "{t:?}");
+    let parts = t.parts();
+    assert!(
+        parts.iter().all(|&(_, v)| v >= 0.0 && v.is_finite()),
+        "{t:?}"
+    );
     assert!(
         t.assembly_s > 0.0 && t.factorisation_s > 0.0 && t.line_search_s > 0.0,
         "{t:?}"
     );
     assert!(
-        parts.iter().sum::<f64>() <= sol.wall_s,
+        parts.iter().map(|p| p.1).sum::<f64>() <= sol.wall_s,
         "{t:?} vs {}",
         sol.wall_s
     );

@@ -231,16 +231,7 @@ fn stress_unfrustrated_huge_arc_converges_at_the_round_off_floor() {
         c.opening_deg = Some(359.0);
         c.triangles = 200;
     }));
-    assert!(
-        s.converged,
-        "{:?} after {} iterations",
-        s.stop, s.iterations
-    );
-    assert!(
-        s.gradient_norm > 1e-8,
-        "the tolerance itself was met: {}",
-        s.gradient_norm
-    );
+    assert_converged_at_a_floor(&s);
     let l = s.overcurvature.unwrap();
     assert!((l - 1.0).abs() < 1e-3, "lambda {l}");
 }
@@ -265,6 +256,11 @@ fn stress_energy_round_off_floor_converges() {
     let s = shell::solve(&problem(&c), &o).unwrap();
     let v = violations(&s);
     assert!(v.is_empty(), "{v:?}");
+    assert_converged_at_a_floor(&s);
+}
+
+/// Converged, but not by the gradient tolerance (1e-8): by a round-off floor.
+fn assert_converged_at_a_floor(s: &Solution) {
     assert!(
         s.converged,
         "{:?} after {} iterations",

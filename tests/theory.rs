@@ -155,3 +155,30 @@ fn one_boundary_holds_both_transition_laws() {
     assert_eq!(regime(&cal, 2.0 * xb, 0.3), Regime::Intermediate);
     assert_eq!(regime(&cal, 3.01 * xb, 0.3), Regime::Toroidal);
 }
+
+/// The local-slope table of docs/calibration.md ("The model"), as printed there to two
+/// decimals.
+#[test]
+fn boundary_slope_table_of_the_calibration_doc() {
+    use ribbonfab::theory::transitions::boundary_slope;
+    let table = [
+        (0.25, 3.00),
+        (1.0, 3.02),
+        (2.0, 3.09),
+        (4.0, 3.35),
+        (6.0, 3.41),
+        (2.0 * PI, 3.33),
+        (7.0, 2.88),
+        (8.0, 1.88),
+        (9.0, 0.99),
+        (10.0, 0.58),
+        (12.0, 0.99),
+    ];
+    for (kw, slope) in table {
+        let s = boundary_slope(kw);
+        assert!(
+            (s - slope).abs() < 0.01,
+            "kappa w = {kw}: {s:.4} vs {slope}"
+        );
+    }
+}

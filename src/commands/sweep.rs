@@ -97,12 +97,7 @@ pub fn phase_svg(rows: &[Row]) -> String {
 fn slope_lines(rows: &[Row]) -> Vec<String> {
     let b = fit::boundary(rows);
     let tau = std::f64::consts::TAU;
-    let range = |lo: f64, hi: f64| -> Vec<fit::BoundaryPoint> {
-        b.iter()
-            .copied()
-            .filter(|p| p.kappa_w >= lo && p.kappa_w < hi)
-            .collect()
-    };
+    let range = |lo: f64, hi: f64| fit::within(&b, lo, hi);
     let line = |pts: &[fit::BoundaryPoint], what: &str| match fit::slope(pts) {
         Some(s) => format!(
             "transition slope {what}: {:.2} from {} boundary points (model: {:.2})",

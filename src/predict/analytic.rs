@@ -78,7 +78,7 @@ pub fn analytic(
             mid_radius_mm,
             kappa_per_mm,
         ),
-        regime: transitions::regime(&cal, rtk2, kw),
+        regime: transitions::regime_beside(&cal, rtk2, xb),
         faceted_below_rtk2: xb,
         faceted_below_thickness_mm: xb / r_kappa2,
         toroidal_above_thickness_mm: cal.band * xb / r_kappa2,
@@ -88,5 +88,5 @@ pub fn analytic(
 /// How far the ribbon sits above the faceted boundary: `ln(X / X_b)` (0 on the boundary,
 /// `ln band` at the toroidal edge of the intermediate band). The nucleation strategy uses it.
 pub fn boundary_distance(a: &Analytic) -> f64 {
-    (a.rtk2 / transitions::boundary_x(&CALIBRATION, a.kappa_w)).ln()
+    (a.rtk2 / a.faceted_below_rtk2).ln()
 }

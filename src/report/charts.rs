@@ -102,10 +102,7 @@ pub fn phase_chart(cal: &Calibration, points: &[Point]) -> String {
         .map(|i| ymin * (ymax / ymin).powf(i as f64 / 200.0))
         .collect();
     let lo: Vec<(f64, f64)> = ys.iter().map(|&y| (boundary_x(cal, y), y)).collect();
-    let hi: Vec<(f64, f64)> = ys
-        .iter()
-        .map(|&y| (boundary_x(cal, y) * cal.band, y))
-        .collect();
+    let hi: Vec<(f64, f64)> = lo.iter().map(|&(x, y)| (x * cal.band, y)).collect();
     // Faceted: left of the low edge; toroidal: right of the high edge.
     let mut faceted = vec![(xmin, ymin)];
     faceted.extend(lo.iter().map(|&(x, y)| (x.max(xmin), y)));

@@ -181,6 +181,20 @@ pub struct Timings {
     pub checks_s: f64,
 }
 
+impl Timings {
+    /// The phases with their names, in the order the solve meets them.
+    pub fn parts(&self) -> [(&'static str, f64); 6] {
+        [
+            ("symbolic setup", self.setup_s),
+            ("assembly", self.assembly_s),
+            ("factorisation", self.factorisation_s),
+            ("triangular solves", self.solve_s),
+            ("line search", self.line_search_s),
+            ("checks", self.checks_s),
+        ]
+    }
+}
+
 /// Adds the time until it is dropped to a running total.
 struct Clock<'a>(&'a Cell<f64>, Instant);
 

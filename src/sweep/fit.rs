@@ -9,7 +9,7 @@
 //! (`crate::theory::transitions`).
 
 use super::row::Row;
-use crate::theory::transitions::{boundary_x, toroidal_stretching, Calibration};
+use crate::theory::transitions::unit_boundary_x;
 
 /// A boundary point on the phase plane.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -70,12 +70,22 @@ pub fn slope(points: &[BoundaryPoint]) -> Option<SlopeFit> {
     })
 }
 
+/// The boundary points with `lo <= kappa w < hi`.
+pub fn within(points: &[BoundaryPoint], lo: f64, hi: f64) -> Vec<BoundaryPoint> {
+    points
+        .iter()
+        .copied()
+        .filter(|p| p.kappa_w >= lo && p.kappa_w < hi)
+        .collect()
+}
+
 /// Slopes below and above kappa w = `split` (the paper's two laws).
 pub fn slopes(rows: &[Row], split: f64) -> (Option<SlopeFit>, Option<SlopeFit>) {
     let b = boundary(rows);
-    let lo: Vec<BoundaryPoint> = b.iter().copied().filter(|p| p.kappa_w < split).collect();
-    let hi: Vec<BoundaryPoint> = b.iter().copied().filter(|p| p.kappa_w >= split).collect();
-    (slope(&lo), slope(&hi))
+    (
+        slope(&within(&b, 0.0, split)),
+        slope(&within(&b, split, f64::INFINITY)),
+    )
 }
 
 /// The transition model's prefactor fitted to boundary points: `k = Y sqrt(f(Y)) / X_b`
@@ -88,7 +98,7 @@ pub fn prefactor(points: &[BoundaryPoint]) -> Option<f64> {
     }
     let logs: f64 = points
         .iter()
-        .map(|p| (p.kappa_w * toroidal_stretching(p.kappa_w).sqrt() / p.rtk2).ln())
+        .map(|p| (unit_boundary_x(p.kappa_w) / p.rtk2).ln())
         .sum();
     Some((logs / points.len() as f64).exp())
 }
@@ -96,12 +106,12 @@ pub fn prefactor(points: &[BoundaryPoint]) -> Option<f64> {
 /// The slope the transition model predicts through the same kappa w as `points` (the
 /// least-squares slope of its X_b there), to set beside the measured [`slope`].
 pub fn model_slope(points: &[BoundaryPoint]) -> Option<SlopeFit> {
-    let cal = Calibration { k: 1.0, band: 1.0 };
+    // k scales every X_b alike, so it drops out of the slope.
     let model: Vec<BoundaryPoint> = points
         .iter()
         .map(|p| BoundaryPoint {
             kappa_w: p.kappa_w,
-            rtk2: boundary_x(&cal, p.kappa_w),
+            rtk2: unit_boundary_x(p.kappa_w),
         })
         .collect();
     slope(&model)

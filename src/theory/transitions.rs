@@ -144,22 +144,32 @@ pub fn transition_width_large_mm(
     cal.c2() * thickness_mm * mid_radius_mm * kappa_per_mm
 }
 
-/// The faceted boundary `X_b(Y) = Y sqrt(f(Y)) / k` on the phase plane (module docs).
-pub fn boundary_x(cal: &Calibration, kappa_w: f64) -> f64 {
-    kappa_w.abs() * toroidal_stretching(kappa_w).sqrt() / cal.k
+/// The boundary's shape without its constant, `Y sqrt(f(Y))`: `X_b = unit_boundary_x / k`.
+/// What the fit divides by X_b to estimate k, and what fixes the boundary's slope.
+pub fn unit_boundary_x(kappa_w: f64) -> f64 {
+    kappa_w.abs() * toroidal_stretching(kappa_w).sqrt()
 }
 
-/// The local slope `d ln X_b / d ln Y` of the boundary at `kappa_w` (centred difference).
+/// The faceted boundary `X_b(Y) = Y sqrt(f(Y)) / k` on the phase plane (module docs).
+pub fn boundary_x(cal: &Calibration, kappa_w: f64) -> f64 {
+    unit_boundary_x(kappa_w) / cal.k
+}
+
+/// The local slope `d ln X_b / d ln Y` of the boundary at `kappa_w` (centred difference);
+/// k drops out.
 pub fn boundary_slope(kappa_w: f64) -> f64 {
     let h: f64 = 1e-3;
-    let cal = Calibration { k: 1.0, band: 1.0 };
     let (lo, hi) = (kappa_w * (-h).exp(), kappa_w * h.exp());
-    (boundary_x(&cal, hi) / boundary_x(&cal, lo)).ln() / (2.0 * h)
+    (unit_boundary_x(hi) / unit_boundary_x(lo)).ln() / (2.0 * h)
 }
 
 /// The regime the analytic model predicts for `X = R t kappa^2`, `Y = kappa w`.
 pub fn regime(cal: &Calibration, rtk2: f64, kappa_w: f64) -> Regime {
-    let xb = boundary_x(cal, kappa_w);
+    regime_beside(cal, rtk2, boundary_x(cal, kappa_w))
+}
+
+/// [`regime`] for a boundary `xb = boundary_x(cal, kappa_w)` already evaluated.
+pub fn regime_beside(cal: &Calibration, rtk2: f64, xb: f64) -> Regime {
     if rtk2 < xb {
         Regime::Faceted
     } else if rtk2 < xb * cal.band {
