@@ -142,14 +142,23 @@ fn cut_route_solves_with_the_latex_profile() {
 #[test]
 fn analytic_thickness_thresholds_change_the_regime() {
     use ribbonfab::predict::analytic::analytic;
+    use ribbonfab::shell::{Kappa, Problem};
     use ribbonfab::spec::Span;
-    let (r, w, kappa) = (60.0, 10.0, 0.2);
-    let span = Span::Arc {
-        opening_rad: std::f64::consts::PI,
+    let at_t = |thickness_mm: f64| {
+        analytic(&Problem {
+            mid_radius_mm: 60.0,
+            width_mm: 10.0,
+            span: Span::Arc {
+                opening_rad: std::f64::consts::PI,
+            },
+            thickness_mm,
+            poisson: 0.5,
+            kappa: Kappa::Constant(0.2),
+        })
     };
-    let a = analytic(r, w, 0.3, kappa, span);
+    let a = at_t(0.3);
     assert!(a.faceted_below_thickness_mm < a.toroidal_above_thickness_mm);
-    let at = |t: f64| analytic(r, w, t, kappa, span).regime;
+    let at = |t: f64| at_t(t).regime;
     assert_eq!(at(0.99 * a.faceted_below_thickness_mm), Regime::Faceted);
     assert_eq!(
         at(1.01 * a.faceted_below_thickness_mm),
@@ -161,7 +170,7 @@ fn analytic_thickness_thresholds_change_the_regime() {
     );
     assert_eq!(at(1.01 * a.toroidal_above_thickness_mm), Regime::Toroidal);
     // The thresholds do not depend on the thickness asked about.
-    let b = analytic(r, w, 0.05, kappa, span);
+    let b = at_t(0.05);
     assert_eq!(b.faceted_below_thickness_mm, a.faceted_below_thickness_mm);
 }
 

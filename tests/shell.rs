@@ -12,6 +12,7 @@ use ribbonfab::shell::mesh::Mesh;
 use ribbonfab::shell::model::{Geometry, Model};
 use ribbonfab::shell::{self, Kappa, Problem, SolveOptions};
 use ribbonfab::spec::Span;
+use ribbonfab::theory::revolution;
 use std::f64::consts::PI;
 
 /// Deterministic pseudo-random numbers in [-1, 1).
@@ -505,43 +506,86 @@ fn overcurvature_kappa_w_half_pi() {
     check_history(&sol);
 }
 
-/// The issue's second case. Our mid-edge discretisation gives lambda = 1.2614 (904
-/// triangles), 1.2615 (3504) and 1.2624 (14016): mesh-converged to ~0.1%, but 1.1% above the
-/// peer code's 1.2476 (and 0.9% below the formula's 4/pi). The physics checks above (FD,
-/// exact zero-energy prism, cylinder relaxation) pass and kappa w = pi/2 agrees with the
-/// peer to 0.2%, so the cause is not found yet; the check is kept at the issue's tolerance
-/// and ignored until it is (run with `--ignored`). Two candidate causes, both measured: a
-/// bending weight a third of ours (t / sqrt 3 = 0.2887 gives 1.06415 and 1.24700, both peer
-/// values to 0.12%), or a reference that
-/// stops short of the minimum: from a flat arc lambda rises from 1, and steepest descent (the
-/// paper's method; `cargo bench --bench solver -- 900 --kw 3.14159265 --descent 20000`)
-/// still has lambda = 1.002 after 20 000 steps where Newton reaches 1.2614 in 14.
-#[test]
-#[ignore = "lambda(kappa w = pi) = 1.2615, 1.1% above the peer 1.2476 (t / sqrt 3 matches both peer values: a third of the bending weight, or an unconverged descent?)"]
-fn overcurvature_kappa_w_pi() {
-    let sol = shell::solve(&issue_problem(PI), &SolveOptions::default()).unwrap();
-    assert!(sol.converged);
-    let l = sol.overcurvature.unwrap();
-    assert!((l / 1.2476 - 1.0).abs() < 0.005, "lambda = {l}");
-    check_history(&sol);
-}
-
-#[test]
-fn overcurvature_kappa_w_pi_is_mesh_converged_and_below_the_formula() {
+/// The shell's lambda against an independent reference that shares none of its
+/// discretisation: the minimum of the same energy over surfaces of revolution
+/// (`theory::revolution`, 1D, Richardson-extrapolated), exact for an arc long enough that
+/// its ends do not matter. Returns the reference and the shell's lambda at ~3500 and ~14000
+/// triangles.
+fn against_the_surface_of_revolution(kappa_w: f64) -> (f64, f64, f64) {
+    let p = issue_problem(kappa_w);
+    let torus = revolution::toroidal_state(
+        &revolution::Ribbon {
+            mid_radius_mm: p.mid_radius_mm,
+            width_mm: p.width_mm,
+            thickness_mm: p.thickness_mm,
+            poisson: p.poisson,
+        },
+        &|_| kappa_w / 10.0,
+    );
+    assert!(torus.converged);
     let l = |n: usize| {
         let opts = SolveOptions {
             target_triangles: n,
             ..Default::default()
         };
-        let sol = shell::solve(&issue_problem(PI), &opts).unwrap();
+        let sol = shell::solve(&p, &opts).unwrap();
         assert!(sol.converged);
         check_history(&sol);
         sol.overcurvature.unwrap()
     };
-    let (coarse, fine) = (l(900), l(3500));
-    assert!((coarse / fine - 1.0).abs() < 1e-3, "{coarse} vs {fine}");
-    // Finite R/w and bending lower lambda below the R >> w stretching optimum 4/pi.
-    assert!(fine > 1.2 && fine < 4.0 / PI, "lambda = {fine}");
+    (torus.overcurvature, l(3500), l(14000))
+}
+
+/// kappa w = pi/2: the surface of revolution gives 1.06246; the shell is 0.21% above it at
+/// 3504 triangles and 0.06% at 14016, converging from above as the mesh refines.
+#[test]
+fn overcurvature_kappa_w_half_pi_converges_to_the_surface_of_revolution() {
+    let (torus, mid, fine) = against_the_surface_of_revolution(PI / 2.0);
+    assert!((torus / 1.06246 - 1.0).abs() < 1e-5, "torus {torus}");
+    assert!(mid > fine && fine > torus, "{mid} {fine} {torus}");
+    assert!((mid / torus - 1.0).abs() < 3e-3, "{mid} vs {torus}");
+    assert!((fine / torus - 1.0).abs() < 1e-3, "{fine} vs {torus}");
+}
+
+/// The issue's second case, kappa w = pi (peer 1.2476, eq. lambda 4/pi = 1.2732). The
+/// minimum of the issue's energy over surfaces of revolution is lambda = 1.26309; the shell is
+/// 0.13% below it at 3504 triangles and 0.06% at 14016 (1.26239), converging from below. The peer's
+/// 1.2476 is 1.2% below that minimum, and the best torus held at lambda = 1.2476 has 0.85%
+/// more energy than the free one: it is not a minimiser of the energy the issue states. (With
+/// a third of the bending weight, t / sqrt 3 = 0.2887, the shell gives 1.24700 and 1.06415,
+/// both peer values to 0.12%.) eq. (lambda) keeps only the R >> w hoop stretching; finite
+/// R/w and t put the torus 0.8% below it.
+#[test]
+fn overcurvature_kappa_w_pi_converges_to_the_surface_of_revolution() {
+    let (torus, mid, fine) = against_the_surface_of_revolution(PI);
+    assert!((torus / 1.26309 - 1.0).abs() < 1e-5, "torus {torus}");
+    assert!(mid < fine && fine < torus, "{mid} {fine} {torus}");
+    assert!((mid / torus - 1.0).abs() < 3e-3, "{mid} vs {torus}");
+    assert!((fine / torus - 1.0).abs() < 1e-3, "{fine} vs {torus}");
+    // The formula's value lies above, the peer's below, each by more than the shell's error.
+    assert!(torus < 4.0 / PI * (1.0 - 5e-3));
+    assert!(1.2476 < mid * (1.0 - 1e-2));
+    let ribbon = revolution::Ribbon {
+        mid_radius_mm: 100.0,
+        width_mm: 10.0,
+        thickness_mm: 0.5,
+        poisson: 0.5,
+    };
+    let k = PI / 10.0;
+    let u = |r: revolution::Revolution| r.stretching + r.bending;
+    let free = u(revolution::toroidal_state_on(
+        &ribbon,
+        &|_| k,
+        revolution::INTERVALS,
+        None,
+    ));
+    let peer = u(revolution::toroidal_state_on(
+        &ribbon,
+        &|_| k,
+        revolution::INTERVALS,
+        Some(1.2476),
+    ));
+    assert!(peer > free * 1.008, "{peer} vs {free}");
 }
 
 /// A closed ring cut from an annulus with 10% excess angle (an "anticone"): the flat state,

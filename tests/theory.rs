@@ -182,3 +182,116 @@ fn boundary_slope_table_of_the_calibration_doc() {
         );
     }
 }
+
+mod revolution {
+    use ribbonfab::theory::overcurvature::{overcurvature, overcurvature_at_thickness};
+    use ribbonfab::theory::revolution::{
+        derivative_check, toroidal_state, toroidal_state_on, Ribbon,
+    };
+    use std::f64::consts::PI;
+
+    /// The issue's half-ring: R = 100, w = 10, t = 0.5, nu = 0.5.
+    fn issue(mid_radius_mm: f64) -> Ribbon {
+        Ribbon {
+            mid_radius_mm,
+            width_mm: 10.0,
+            thickness_mm: 0.5,
+            poisson: 0.5,
+        }
+    }
+
+    #[test]
+    fn gradient_and_hessian_match_finite_differences() {
+        // Off the start state (psi, s, p_0 and c all moved), a varying kappa(u) and nu = 0.3,
+        // so no term vanishes by symmetry.
+        let ribbon = Ribbon {
+            poisson: 0.3,
+            ..issue(20.0)
+        };
+        let kappa = |u: f64| 0.3 + 0.02 * u;
+        let (g, g_fd, h, h_fd) =
+            derivative_check(&ribbon, &kappa, 12, &|k| 0.01 * ((k * 7 % 11) as f64 - 5.0));
+        let scale = g.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        for (k, (a, f)) in g.iter().zip(&g_fd).enumerate() {
+            assert!(
+                (a - f).abs() < 1e-7 * scale,
+                "g {k}: {a:e} vs {f:e} of {scale:e}"
+            );
+        }
+        let scale = h.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs()));
+        for (k, (a, f)) in h.iter().zip(&h_fd).enumerate() {
+            for (l, (x, y)) in a.iter().zip(f).enumerate() {
+                assert!(
+                    (x - y).abs() < 1e-7 * scale,
+                    "h {k},{l}: {x:e} vs {y:e} of {scale:e}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn thick_limit_is_eq_lambda_over_one_plus_t_kappa_squared_over_12() {
+        // R/w = 1000: the finite-R terms are 1e-3 smaller than the bending correction.
+        for kw in [PI / 2.0, PI, 5.0] {
+            let k = kw / 10.0;
+            let r = toroidal_state(&issue(1e4), &|_| k);
+            assert!(r.converged);
+            let limit = overcurvature_at_thickness(kw, 0.5 * k);
+            assert!(
+                (r.overcurvature / limit - 1.0).abs() < 1e-4,
+                "kappa w = {kw}: {} vs {limit}",
+                r.overcurvature
+            );
+            // ... which is below eq. lambda by the bending correction, 0.05% to 0.5% here.
+            assert!(r.overcurvature < overcurvature(kw) * (1.0 - 4e-4));
+            // The cross-section keeps kappa.
+            assert!((r.cross_section_curvature_per_mm / k - 1.0).abs() < 1e-3);
+        }
+    }
+
+    #[test]
+    fn converges_at_second_order_in_the_interval_size() {
+        let k = PI / 10.0;
+        let l = |n| toroidal_state_on(&issue(100.0), &|_| k, n, None).overcurvature;
+        let (a, b, c) = (l(32), l(64), l(128));
+        let order = ((a - b) / (b - c)).log2();
+        assert!((order - 2.0).abs() < 0.1, "order {order}");
+        // One solve on 128 intervals is 4e-5 off; toroidal_state extrapolates from 64 and 128.
+        let extrapolated = c + (c - b) / 3.0;
+        assert!((c / extrapolated - 1.0).abs() < 4e-5);
+        let x = toroidal_state(&issue(100.0), &|_| k).overcurvature;
+        assert!((x / extrapolated - 1.0).abs() < 1e-12);
+        // At kappa w = 5 one solve is 1e-4 off, the extrapolation under 1e-5 (against 512).
+        let k = 0.5;
+        let l = |n| toroidal_state_on(&issue(100.0), &|_| k, n, None).overcurvature;
+        let fine = l(512);
+        let x = toroidal_state(&issue(100.0), &|_| k).overcurvature;
+        assert!((l(128) / fine - 1.0).abs() > 5e-5);
+        assert!((x / fine - 1.0).abs() < 1e-5, "{x} vs {fine}");
+    }
+
+    #[test]
+    fn a_flat_arc_is_the_zero_energy_state() {
+        let r = toroidal_state(&issue(100.0), &|_| 0.0);
+        assert!(r.converged, "{r:?}");
+        assert!(r.stretching + r.bending < 1e-24);
+        assert!((r.overcurvature - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn holding_lambda_away_from_the_minimum_costs_energy() {
+        let k = PI / 10.0;
+        let best = toroidal_state(&issue(100.0), &|_| k);
+        let total = |r: &ribbonfab::theory::revolution::Revolution| r.stretching + r.bending;
+        for dl in [-0.02, 0.02] {
+            let held = toroidal_state_on(
+                &issue(100.0),
+                &|_| k,
+                ribbonfab::theory::revolution::INTERVALS,
+                Some(best.overcurvature + dl),
+            );
+            assert!(held.converged);
+            assert!(total(&held) > total(&best));
+        }
+    }
+}

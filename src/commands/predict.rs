@@ -115,10 +115,13 @@ fn summary(spec: &Spec, p: &Prediction) -> Vec<String> {
         ),
     ];
     if let Some(l) = r.overcurvature {
-        lines.push(format!(
-            "overcurvature lambda = {l:.4} (eq. lambda: {:.4})",
-            a.lambda
-        ));
+        lines.push(match a.lambda_revolution {
+            Some(lr) => format!(
+                "overcurvature lambda = {l:.4} (best surface of revolution at this t: {lr:.4}; eq. lambda, R >> w: {:.4})",
+                a.lambda
+            ),
+            None => format!("overcurvature lambda = {l:.4} (eq. lambda: {:.4})", a.lambda),
+        });
     }
     lines.push(format!(
         "cross-section curvature = {:.5} /mm",

@@ -22,13 +22,7 @@ pub fn solve_point(p: &SweepPoint, base: &SolveOptions) -> Result<Row> {
         poisson: p.poisson,
         kappa: Kappa::Constant(p.kappa_per_mm),
     };
-    let an = analytic(
-        p.mid_radius_mm,
-        p.width_mm,
-        p.thickness_mm,
-        p.kappa_per_mm,
-        p.span,
-    );
+    let an = analytic(&problem);
     let inputs = Inputs {
         name: format!("point-{}", p.index),
         problem,

@@ -1,6 +1,7 @@
 //! The paper's analytic predictions for one ribbon, side by side with the solver's.
 
-use crate::spec::Span;
+use crate::shell::Problem;
+use crate::theory::revolution::{toroidal_state, Ribbon};
 use crate::theory::transitions::{self, Calibration, Regime};
 use crate::theory::{facet_angle_rad, overcurvature};
 use serde::{Deserialize, Serialize};
@@ -26,6 +27,11 @@ pub struct Analytic {
     pub rtk2: f64,
     /// eq. (lambda).
     pub lambda: f64,
+    /// lambda of the best surface of revolution at this R, w, t, nu and kappa(u)
+    /// ([`crate::theory::revolution`]): eq. (energy) in full, where eq. (lambda) keeps only
+    /// the R >> w hoop stretching. None for a closed ring, which cannot overcurve, and where
+    /// the reduction does not converge (past the closed torus, or thin and tightly curved).
+    pub lambda_revolution: Option<f64>,
     /// eq. (theta).
     pub theta_c_rad: f64,
     pub theta_c_deg: f64,
@@ -45,24 +51,39 @@ pub struct Analytic {
     pub toroidal_above_thickness_mm: f64,
 }
 
-/// Evaluate the analytic model.
-pub fn analytic(
-    mid_radius_mm: f64,
-    width_mm: f64,
-    thickness_mm: f64,
-    kappa_per_mm: f64,
-    span: Span,
-) -> Analytic {
+/// Evaluate the analytic model of `problem` (kappa at the midline for the closed forms).
+pub fn analytic(problem: &Problem) -> Analytic {
+    let Problem {
+        mid_radius_mm,
+        width_mm,
+        thickness_mm,
+        span,
+        ..
+    } = *problem;
+    let kappa_per_mm = problem.kappa.at(mid_radius_mm, 0.0);
     let kw = kappa_per_mm * width_mm;
     let rtk2 = mid_radius_mm * thickness_mm * kappa_per_mm * kappa_per_mm;
     let tc = facet_angle_rad(mid_radius_mm, width_mm);
     let cal = CALIBRATION;
     let xb = transitions::boundary_x(&cal, kw);
     let r_kappa2 = mid_radius_mm * kappa_per_mm * kappa_per_mm;
+    let lambda_revolution = (!span.is_closed())
+        .then(|| {
+            let ribbon = Ribbon {
+                mid_radius_mm,
+                width_mm,
+                thickness_mm,
+                poisson: problem.poisson,
+            };
+            toroidal_state(&ribbon, &|u| problem.kappa.at(mid_radius_mm, u))
+        })
+        .filter(|r| r.converged)
+        .map(|r| r.overcurvature);
     Analytic {
         kappa_w: kw,
         rtk2,
         lambda: overcurvature(kw),
+        lambda_revolution,
         theta_c_rad: tc,
         theta_c_deg: tc.to_degrees(),
         sides: span.angle_rad() / tc,

@@ -135,7 +135,7 @@ pub fn inputs(spec: &Spec, profiles: &ProfileSet) -> Result<(Inputs, Vec<String>
         }
         _ => None,
     };
-    let an = analytic(r.mid_radius_mm, r.width_mm, thickness_mm, kappa_mid, r.span);
+    let an = analytic(&problem);
     let candidates = if spec.solver.auto_initial {
         nucleation_candidates(&an, r.span)
     } else {

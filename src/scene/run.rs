@@ -332,8 +332,13 @@ fn report(
                     ),
                 ),
                 (
-                    "overcurvature lambda: solver / eq. (lambda)".into(),
-                    format!("{} / {:.4}", fmt_opt(r.overcurvature), a.lambda),
+                    "overcurvature lambda: solver / surface of revolution / eq. (lambda)".into(),
+                    format!(
+                        "{} / {} / {:.4}",
+                        fmt_opt(r.overcurvature),
+                        fmt_opt(a.lambda_revolution),
+                        a.lambda
+                    ),
                 ),
                 (
                     "facets: solver / eq. (theta) sides".into(),

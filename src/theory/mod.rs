@@ -4,6 +4,7 @@
 pub mod facets;
 pub mod latex;
 pub mod overcurvature;
+pub mod revolution;
 pub mod timoshenko;
 pub mod transitions;
 

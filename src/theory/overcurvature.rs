@@ -25,3 +25,18 @@ pub fn hoop_strain(u_mm: f64, kappa_per_mm: f64, lambda: f64, mid_radius_mm: f64
     };
     (lambda * s - u_mm) / mid_radius_mm
 }
+
+/// lambda of a thick toroidal ribbon for R >> w: eq. (lambda) divided by
+/// `1 + (t kappa)^2 / 12`.
+///
+/// Not in the paper; it follows from its own argument with eq. (energy)'s bending term kept.
+/// For R >> w the cross-section keeps kappa and both energies are O(1/R^2): the hoop strain
+/// of the text after eq. (curvatures), `eps = (lambda sin(kappa u)/kappa - u)/R`, costs
+/// `(1 - nu^2) 4 eps^2` and the hoop curvature `lambda sin(kappa u)/R` costs
+/// `(1 - nu^2) t^2/3 (lambda sin(kappa u)/R)^2` (the width relaxes both ways by -nu). Both
+/// are quadratic in lambda with the same `<sin^2>`, so the bending term only adds
+/// `(t kappa)^2/12` to the stretching's curvature in lambda.
+/// [`super::revolution`] reaches this limit at R/w = 1000 (tests/theory.rs).
+pub fn overcurvature_at_thickness(kappa_w: f64, thickness_kappa: f64) -> f64 {
+    overcurvature(kappa_w) / (1.0 + thickness_kappa * thickness_kappa / 12.0)
+}
