@@ -86,24 +86,20 @@ fn main() {
         kappa: Kappa::Constant(kw / 10.0),
     };
     let start = std::time::Instant::now();
-    let torus = ribbonfab::theory::revolution::toroidal_state(
-        &ribbonfab::theory::revolution::Ribbon {
-            mid_radius_mm,
-            width_mm: 10.0,
-            thickness_mm,
-            poisson,
-        },
-        &|_| kw / 10.0,
-    );
+    let torus = problem.toroidal_state();
     println!(
-        "kappa w = {kw:.4}, lambda formula = {:.4}; surface of revolution: lambda = {:.5}, U = {:.4e} (S {:.4e}, B {:.4e}), {} steps, {:.3} s",
+        "kappa w = {kw:.4}, lambda formula = {:.4}; surface of revolution: {}",
         ribbonfab::theory::overcurvature(kw),
-        torus.overcurvature,
-        torus.stretching + torus.bending,
-        torus.stretching,
-        torus.bending,
-        torus.iterations,
-        start.elapsed().as_secs_f64()
+        torus.map_or("none (a ring)".into(), |t| format!(
+            "lambda = {:.5}, U = {:.4e} (S {:.4e}, B {:.4e}), {} steps{}, {:.3} s",
+            t.overcurvature,
+            t.stretching + t.bending,
+            t.stretching,
+            t.bending,
+            t.iterations,
+            if t.converged { "" } else { ", not converged" },
+            start.elapsed().as_secs_f64()
+        ))
     );
     if let Some(max) = descent {
         return descend(&problem, sizes[0], max, initial);

@@ -1,6 +1,6 @@
 //! Report pictures are valid SVG/HTML of the promised size and show what they claim.
 
-use ribbonfab::report::charts::{lambda_chart, phase_chart, Point};
+use ribbonfab::report::charts::{lambda_chart, phase_chart, revolution_curve, Point};
 use ribbonfab::report::html::{page, Section};
 use ribbonfab::report::shape::{shape_svg, ShapeView};
 use ribbonfab::theory::transitions::{Calibration, Regime};
@@ -27,7 +27,7 @@ fn charts_are_valid_svg() {
         regime: Some(Regime::Toroidal),
         label: "half-ring".into(),
     }];
-    let (w, h, _) = parse_size(&lambda_chart(&pts));
+    let (w, h, _) = parse_size(&lambda_chart(&pts, &[]));
     assert_eq!((w, h), (640.0, 420.0));
     let cal = Calibration { k: 0.1, band: 2.0 };
     let svg = phase_chart(&cal, &pts);
@@ -83,4 +83,56 @@ fn html_is_self_contained() {
     assert!(!h.contains("<?xml"));
     assert!(!h.contains("http://") || !h.contains("src=\"http"));
     assert!(!h.contains("<script"));
+}
+
+/// The lambda chart's finite-thickness curve is the surface of revolution of the ribbon: at
+/// the issue's half-ring it passes through that model's 1.06246 (kappa w = pi/2) and 1.26309
+/// (pi), below eq. (lambda), and the chart draws it as one more line with its legend.
+#[test]
+fn lambda_chart_draws_the_ribbon_s_own_thickness_curve() {
+    use ribbonfab::theory::revolution::Ribbon;
+    use std::f64::consts::PI;
+    let ribbon = Ribbon {
+        mid_radius_mm: 100.0,
+        width_mm: 10.0,
+        thickness_mm: 0.5,
+        poisson: 0.5,
+    };
+    let curve = revolution_curve(&ribbon, 2.0 * PI, 48);
+    let at = |kw: f64| {
+        curve
+            .iter()
+            .find(|p| (p.0 - kw).abs() < 1e-9)
+            .map(|p| p.1)
+            .unwrap()
+    };
+    assert!((at(PI / 2.0) - 1.06246).abs() < 1e-4);
+    assert!((at(PI) - 1.26309).abs() < 1e-4);
+    // Below eq. (lambda) all the way, and rising to the closed torus.
+    assert!(curve.len() >= 40, "{} of 48 converged", curve.len());
+    for w in curve.windows(2) {
+        assert!(w[1].1 > w[0].1, "{:?}", w);
+    }
+    for &(kw, l) in &curve {
+        assert!(l < ribbonfab::theory::overcurvature(kw), "kappa w = {kw}");
+    }
+    let lines = |svg: &str| {
+        roxmltree::Document::parse(svg)
+            .unwrap()
+            .descendants()
+            .filter(|n| n.tag_name().name() == "polyline")
+            .count()
+    };
+    let (with, without) = (lambda_chart(&[], &curve), lambda_chart(&[], &[]));
+    assert_eq!(lines(&with), lines(&without) + 1);
+    assert!(with.contains("surface of revolution at this t"));
+    // The curves rise to the upper right, so the legend's card moves to the upper left.
+    let doc = roxmltree::Document::parse(&with).unwrap();
+    let card = doc
+        .descendants()
+        .find(|n| n.tag_name().name() == "rect" && n.attribute("fill-opacity").is_some())
+        .unwrap();
+    let x: f64 = card.attribute("x").unwrap().parse().unwrap();
+    let y: f64 = card.attribute("y").unwrap().parse().unwrap();
+    assert!(x < 320.0 && y < 210.0, "legend at ({x}, {y})");
 }

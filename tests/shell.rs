@@ -513,15 +513,7 @@ fn overcurvature_kappa_w_half_pi() {
 /// triangles.
 fn against_the_surface_of_revolution(kappa_w: f64) -> (f64, f64, f64) {
     let p = issue_problem(kappa_w);
-    let torus = revolution::toroidal_state(
-        &revolution::Ribbon {
-            mid_radius_mm: p.mid_radius_mm,
-            width_mm: p.width_mm,
-            thickness_mm: p.thickness_mm,
-            poisson: p.poisson,
-        },
-        &|_| kappa_w / 10.0,
-    );
+    let torus = p.toroidal_state().unwrap();
     assert!(torus.converged);
     let l = |n: usize| {
         let opts = SolveOptions {

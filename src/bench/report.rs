@@ -81,6 +81,28 @@ fn estimate_line(e: &Option<Estimate>) -> String {
     }
 }
 
+/// The independent reference for an open arc: the minimum of the same energy over surfaces
+/// of revolution (`theory::revolution`), beside the ladder's extrapolated values.
+fn revolution_line(r: &CaseResult) -> Option<String> {
+    let t = r.case.problem.toroidal_state()?;
+    if !t.converged {
+        return None;
+    }
+    let u = t.stretching + t.bending;
+    let rel = |e: &Option<Estimate>, v: f64| {
+        e.map_or("-".into(), |e| format!("{:+.2e}", e.finest.value / v - 1.0))
+    };
+    Some(format!(
+        "surface of revolution (`theory::revolution`: the same energy over tori, no mesh; \
+         exact for an arc whose ends do not matter): lambda = {}, U = {}; the extrapolated \
+         shell differs by {} in lambda and {} in U (its free ends relax)",
+        fmt_value(t.overcurvature),
+        fmt_value(u),
+        rel(&r.estimate, t.overcurvature),
+        rel(&r.energy_estimate, u)
+    ))
+}
+
 fn run_row(out: &mut String, res: &CaseResult, r: &Run, pareto: bool, label: &str) {
     let _ = writeln!(
         out,
@@ -142,6 +164,9 @@ pub fn markdown(results: &[CaseResult], machine: &Machine, plot: &str) -> String
         let _ = writeln!(s, "- {}", estimate_line(&r.estimate));
         if r.case.quantity.symbol() != "U" {
             let _ = writeln!(s, "- {}", estimate_line(&r.energy_estimate));
+            if let Some(line) = revolution_line(r) {
+                let _ = writeln!(s, "- {line}");
+            }
         }
         match r.error_model() {
             Some((c, p)) => {

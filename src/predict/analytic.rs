@@ -1,7 +1,6 @@
 //! The paper's analytic predictions for one ribbon, side by side with the solver's.
 
 use crate::shell::Problem;
-use crate::theory::revolution::{toroidal_state, Ribbon};
 use crate::theory::transitions::{self, Calibration, Regime};
 use crate::theory::{facet_angle_rad, overcurvature};
 use serde::{Deserialize, Serialize};
@@ -67,16 +66,8 @@ pub fn analytic(problem: &Problem) -> Analytic {
     let cal = CALIBRATION;
     let xb = transitions::boundary_x(&cal, kw);
     let r_kappa2 = mid_radius_mm * kappa_per_mm * kappa_per_mm;
-    let lambda_revolution = (!span.is_closed())
-        .then(|| {
-            let ribbon = Ribbon {
-                mid_radius_mm,
-                width_mm,
-                thickness_mm,
-                poisson: problem.poisson,
-            };
-            toroidal_state(&ribbon, &|u| problem.kappa.at(mid_radius_mm, u))
-        })
+    let lambda_revolution = problem
+        .toroidal_state()
         .filter(|r| r.converged)
         .map(|r| r.overcurvature);
     Analytic {

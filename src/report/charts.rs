@@ -3,7 +3,9 @@
 
 use super::plot::{Axis, Chart, Scale};
 use crate::theory::overcurvature;
+use crate::theory::revolution::{toroidal_state, Ribbon};
 use crate::theory::transitions::{boundary_x, Calibration, Regime};
+use rayon::prelude::*;
 use std::f64::consts::PI;
 
 /// A solver result placed on a chart.
@@ -25,8 +27,25 @@ pub fn regime_colour(r: Regime) -> &'static str {
     }
 }
 
-/// lambda against kappa w: the analytic curve and the given solver points.
-pub fn lambda_chart(points: &[Point]) -> String {
+/// lambda(kappa w) of the best surface of revolution at a fixed R, w, t and nu (constant
+/// kappa = kappa w / w): eq. (energy) in full where eq. (lambda) keeps only the R >> w hoop
+/// stretching ([`crate::theory::revolution`]). `samples` points up to `max_kappa_w`; those
+/// that do not converge are left out, so the curve stops where no torus is the shape.
+pub fn revolution_curve(ribbon: &Ribbon, max_kappa_w: f64, samples: usize) -> Vec<(f64, f64)> {
+    (1..=samples)
+        .into_par_iter()
+        .filter_map(|i| {
+            let kw = max_kappa_w * i as f64 / samples as f64;
+            let k = kw / ribbon.width_mm;
+            let t = toroidal_state(ribbon, &|_| k);
+            t.converged.then_some((kw, t.overcurvature))
+        })
+        .collect()
+}
+
+/// lambda against kappa w: the analytic curve, optionally the surface-of-revolution curve at
+/// the ribbon's own thickness ([`revolution_curve`]), and the given solver points.
+pub fn lambda_chart(points: &[Point], at_thickness: &[(f64, f64)]) -> String {
     let max_kw = points
         .iter()
         .map(|p| p.kappa_w)
@@ -56,6 +75,14 @@ pub fn lambda_chart(points: &[Point]) -> String {
         })
         .collect();
     c.line(&curve, "black", 1.5, Some("eq. (lambda)"));
+    if !at_thickness.is_empty() {
+        c.line(
+            at_thickness,
+            "#1f77b4",
+            1.5,
+            Some("surface of revolution at this t"),
+        );
+    }
     let solved: Vec<(f64, f64)> = points
         .iter()
         .filter_map(|p| p.lambda.map(|l| (p.kappa_w, l)))

@@ -84,6 +84,8 @@ pub struct Chart {
     legend: Vec<(String, String, bool)>,
     /// Marker centres in pixels (the legend goes where it covers fewest).
     marks: Vec<(f64, f64)>,
+    /// Line vertices in pixels (a marker counts as ten of them when placing the legend).
+    line_marks: Vec<(f64, f64)>,
     title: String,
 }
 
@@ -102,6 +104,7 @@ impl Chart {
             body: Group::new(),
             legend: Vec::new(),
             marks: Vec::new(),
+            line_marks: Vec::new(),
             title: title.to_string(),
         }
     }
@@ -128,6 +131,8 @@ impl Chart {
     /// A polyline in data coordinates.
     pub fn line(&mut self, pts: &[(f64, f64)], colour: &str, width: f64, label: Option<&str>) {
         let body = std::mem::replace(&mut self.body, Group::new());
+        let vertices: Vec<(f64, f64)> = pts.iter().map(|&(x, y)| self.px(x, y)).collect();
+        self.line_marks.extend(vertices);
         self.body = body.add(
             Polyline::new()
                 .set("points", self.points(pts))
@@ -262,37 +267,41 @@ impl Chart {
         let mut legend = Group::new()
             .set("font-family", "sans-serif")
             .set("font-size", 11);
-        // Upper or lower right corner, whichever covers fewer markers (upper on a tie).
+        // The corner that covers the fewest markers and line vertices (a marker weighs ten):
+        // upper right, upper left, lower right, lower left, the first on a tie.
         let rows = self.legend.len() as f64;
-        let (x0, x1) = (self.left + self.w - 196.0, self.left + self.w - 6.0);
-        let covered = |first: f64| {
-            let (y0, y1) = (first - 13.0, first - 9.0 + 16.0 * rows);
-            self.marks
-                .iter()
-                .filter(|&&(a, b)| a > x0 - 6.0 && a < x1 + 6.0 && b > y0 - 6.0 && b < y1 + 6.0)
-                .count()
-        };
+        let card_h = 16.0 * rows + 4.0;
         let (high, low) = (self.top + 14.0, self.top + self.h - 16.0 * rows + 2.0);
-        let first = if covered(low) < covered(high) {
-            low
-        } else {
-            high
+        let (right, left) = (self.left + self.w - 196.0, self.left + 6.0);
+        let covered = |x0: f64, first: f64| {
+            let (y0, x1, y1) = (first - 13.0, x0 + 190.0, first - 13.0 + card_h);
+            let inside = |&&(a, b): &&(f64, f64)| {
+                a > x0 - 6.0 && a < x1 + 6.0 && b > y0 - 6.0 && b < y1 + 6.0
+            };
+            10 * self.marks.iter().filter(inside).count()
+                + self.line_marks.iter().filter(inside).count()
         };
+        let corners = [(right, high), (left, high), (right, low), (left, low)];
+        let (card_x, first) = corners
+            .iter()
+            .copied()
+            .min_by_key(|&(x, y)| covered(x, y))
+            .unwrap_or((right, high));
         if !self.legend.is_empty() {
             // A white card, so that markers under the legend do not blur its labels.
             legend = legend.add(
                 Rectangle::new()
-                    .set("x", self.left + self.w - 196.0)
+                    .set("x", card_x)
                     .set("y", first - 13.0)
                     .set("width", 190)
-                    .set("height", 16.0 * rows + 4.0)
+                    .set("height", card_h)
                     .set("fill", "white")
                     .set("fill-opacity", 0.85),
             );
         }
         for (i, (label, colour, filled)) in self.legend.iter().enumerate() {
             let y = first + 16.0 * i as f64;
-            let x = self.left + self.w - 190.0;
+            let x = card_x + 6.0;
             legend = legend.add(if *filled {
                 Rectangle::new()
                     .set("x", x)

@@ -13,10 +13,11 @@ use crate::commands::Context;
 use crate::error::{Error, Result};
 use crate::predict::run::{self as prun, Prediction};
 use crate::print::{self, PlacedPart};
-use crate::report::charts::{lambda_chart, phase_chart, Point};
+use crate::report::charts::{lambda_chart, phase_chart, revolution_curve, Point};
 use crate::report::html::{page, Section};
 use crate::report::shape::{shape_svg, ShapeView};
 use crate::spec::Spec;
+use crate::theory::revolution::Ribbon;
 use std::path::{Path, PathBuf};
 
 /// What a scene run did.
@@ -282,7 +283,19 @@ fn report(
             },
             &format!("{}: actuated shape ({})", s.name, r.regime),
         );
-        let lam = lambda_chart(std::slice::from_ref(&point));
+        // The ribbon's own finite-thickness curve, up to the closed torus (an arc only).
+        let curve = if s.ribbon.span.is_closed() {
+            Vec::new()
+        } else {
+            let ribbon = Ribbon {
+                mid_radius_mm: s.ribbon.mid_radius_mm,
+                width_mm: s.ribbon.width_mm,
+                thickness_mm: r.thickness_mm,
+                poisson: r.poisson,
+            };
+            revolution_curve(&ribbon, 2.0 * std::f64::consts::PI, 48)
+        };
+        let lam = lambda_chart(std::slice::from_ref(&point), &curve);
         let phase = phase_chart(&cal, std::slice::from_ref(&point));
         let sub = dir.join(&s.name);
         for (n, t) in [

@@ -81,6 +81,25 @@ impl Problem {
         })
     }
 
+    /// The best surface of revolution of this ribbon ([`crate::theory::revolution`]): the
+    /// same energy with no mesh, exact for an arc whose ends do not matter. None for a closed
+    /// ring, which cannot overcurve.
+    pub fn toroidal_state(&self) -> Option<crate::theory::revolution::Revolution> {
+        if self.span.is_closed() {
+            return None;
+        }
+        let ribbon = crate::theory::revolution::Ribbon {
+            mid_radius_mm: self.mid_radius_mm,
+            width_mm: self.width_mm,
+            thickness_mm: self.thickness_mm,
+            poisson: self.poisson,
+        };
+        let r = self.mid_radius_mm;
+        Some(crate::theory::revolution::toroidal_state(&ribbon, &|u| {
+            self.kappa.at(r, u)
+        }))
+    }
+
     fn check(&self) -> Result<()> {
         let bad = |k: &str, v: f64, a: &str| Err(Error::invalid(k, v, a));
         if !(self.width_mm.is_finite() && self.width_mm > 0.0) {
