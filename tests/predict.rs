@@ -92,11 +92,20 @@ fn narrow_thick_ribbon_is_toroidal_with_the_formula_lambda() {
     .unwrap();
     let (i, _) = inputs(&spec, &ProfileSet::bundled()).unwrap();
     assert_eq!(
-        i.candidates.len(),
-        1,
-        "no nucleation deep in the toroidal regime"
+        i.candidates,
+        vec![ribbonfab::spec::Initial::Toroidal],
+        "no nucleation deep in the toroidal regime: one solve from the torus"
     );
     let p = predict(&i, None).unwrap();
+    assert_eq!(p.record.attempts.len(), 1);
+    assert!(p.record.attempts[0].converged);
+    // The same minimum as from flat (the default start), in fewer iterations.
+    let mut flat = i.clone();
+    flat.candidates = vec![ribbonfab::spec::Initial::Flat];
+    let f = predict(&flat, None).unwrap();
+    assert!(p.record.iterations < f.record.iterations);
+    assert!((p.record.energy.total / f.record.energy.total - 1.0).abs() < 1e-9);
+    assert!((p.record.overcurvature.unwrap() / f.record.overcurvature.unwrap() - 1.0).abs() < 1e-7);
     assert_eq!(p.record.regime, Regime::Toroidal);
     assert_eq!(p.record.facets, None);
     let l = p.record.overcurvature.unwrap();
@@ -198,4 +207,25 @@ fn unconverged_prediction_names_the_fix_and_still_writes_the_mesh() {
     let ply = std::fs::read_to_string(out.join("budget.ply")).unwrap();
     assert!(ply.starts_with("ply"), "{}", &ply[..20]);
     assert!(out.join("budget.obj").exists());
+}
+
+/// A toroidal-regime arc starts from the torus; when that start does not converge, the
+/// prediction solves from flat as well and keeps the better of the two.
+#[test]
+fn an_unconverged_torus_start_falls_back_to_flat() {
+    let spec = Spec::parse(
+        "[ribbon]\nmid_radius_mm = 100\nwidth_mm = 10\nopening_deg = 180\nthickness_mm = 0.5\nkappa_w = 1.5707963267948966\npoisson = 0.5\n[solver]\nmax_iterations = 2\n",
+    )
+    .unwrap();
+    let (i, _) = inputs(&spec, &ProfileSet::bundled()).unwrap();
+    assert_eq!(i.candidates, vec![ribbonfab::spec::Initial::Toroidal]);
+    let p = predict(&i, None).unwrap();
+    let tried: Vec<&str> = p
+        .record
+        .attempts
+        .iter()
+        .map(|a| a.initial.as_str())
+        .collect();
+    assert_eq!(tried, ["toroidal", "flat"]);
+    assert!(p.record.attempts.iter().all(|a| !a.converged));
 }

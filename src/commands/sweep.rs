@@ -11,8 +11,8 @@ use crate::sweep::{fit, row, runner, Row, Shard, Sweep, SweepPoint};
 use crate::theory::transitions::{boundary_x, Calibration};
 use std::path::{Path, PathBuf};
 
-/// Solve one sweep point as a prediction does: the flat start, plus lobed seeds where the
-/// analytic model says facets may nucleate ([`crate::predict::run::predict`]), lowest energy kept.
+/// Solve one sweep point as a prediction does: the starts [`nucleation_candidates`] picks from
+/// the analytic model ([`crate::predict::run::predict`]), lowest energy kept.
 pub fn solve_point(p: &SweepPoint, base: &SolveOptions) -> Result<Row> {
     let problem = Problem {
         mid_radius_mm: p.mid_radius_mm,

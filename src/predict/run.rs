@@ -157,7 +157,12 @@ pub fn inputs(spec: &Spec, profiles: &ProfileSet) -> Result<(Inputs, Vec<String>
 }
 
 /// Facets are a nucleation problem (the paper seeded n0 = 3..7 lobes and kept the lowest
-/// energy). In the toroidal regime one flat solve is enough; in the intermediate band or
+/// energy). In the toroidal regime one solve is enough: an open arc starts from the paper's
+/// torus (eq. torus with lambda = 1), a ring flat. On 23 half-rings above the band (R = 30
+/// to 300, kappa w = 0.5 to 5, t = 0.5 and 1, w = 10) the torus start reaches the flat start's
+/// lambda and U in 3-10 Newton iterations against 4-19, 1.9x faster on the solver issue's
+/// kappa w = pi/2 case; if it does not converge, [`predict`] solves from flat as well.
+/// In the intermediate band or
 /// the faceted regime, add faceted seeds (polygons of straight rolled tubes) with one side
 /// fewer, the predicted number of sides (eq. theta) and one more. Measured on thin rings
 /// (t/w = 0.005, kappa w = pi, `{ polygon = n }` against `{ lobes = n }`): at R/w = 3 the
@@ -169,11 +174,14 @@ pub fn inputs(spec: &Spec, profiles: &ProfileSet) -> Result<(Inputs, Vec<String>
 /// kappa w = 6, R t kappa^2 = 5.6 (half-ring, R/w = 10) that start ends at U = 1.567e-4, below
 /// the 1.597e-4 that the flat start reaches.
 pub fn nucleation_candidates(an: &Analytic, span: Span) -> Vec<Initial> {
-    let mut c = vec![Initial::Flat];
     // Above the intermediate band: no facets expected.
     if boundary_distance(an) >= CALIBRATION.band.ln() {
-        return c;
+        return match span {
+            Span::Arc { .. } => vec![Initial::Toroidal],
+            Span::Closed => vec![Initial::Flat],
+        };
     }
+    let mut c = vec![Initial::Flat];
     if let Span::Arc { .. } = span {
         c.push(Initial::Overcurved);
     }
@@ -365,8 +373,48 @@ pub fn predict(
     progress: Option<&(dyn Fn(shell::Progress) + Sync)>,
 ) -> Result<Prediction> {
     let start = std::time::Instant::now();
-    let results: Vec<(Initial, Result<Solution>)> = i
-        .candidates
+    let mut attempts = Vec::new();
+    let mut best: Option<(Solution, super::classify::Classification)> = None;
+    let mut first_err = None;
+    solve_candidates(
+        i,
+        &i.candidates,
+        progress,
+        &mut attempts,
+        &mut best,
+        &mut first_err,
+    );
+    // The torus start of a toroidal-regime arc is a shortcut; flat is the tested default.
+    if i.candidates == [Initial::Toroidal] && !best.as_ref().is_some_and(|b| b.0.converged) {
+        solve_candidates(
+            i,
+            &[Initial::Flat],
+            progress,
+            &mut attempts,
+            &mut best,
+            &mut first_err,
+        );
+    }
+    let (sol, cls) = match best {
+        Some(b) => b,
+        None => return Err(first_err.unwrap_or_else(|| Error::Solver("no initial state".into()))),
+    };
+    finish(i, sol, cls, attempts, start)
+}
+
+type Best = Option<(Solution, super::classify::Classification)>;
+
+/// Solve `candidates` in parallel and fold them into `best`: converged first, then the lower
+/// energy (ties: first tried).
+fn solve_candidates(
+    i: &Inputs,
+    candidates: &[Initial],
+    progress: Option<&(dyn Fn(shell::Progress) + Sync)>,
+    attempts: &mut Vec<Attempt>,
+    best: &mut Best,
+    first_err: &mut Option<Error>,
+) {
+    let results: Vec<(Initial, Result<Solution>)> = candidates
         .par_iter()
         .map(|c| {
             let mut o = i.options.clone();
@@ -374,9 +422,6 @@ pub fn predict(
             (*c, shell::solve_with_progress(&i.problem, &o, progress))
         })
         .collect();
-    let mut attempts = Vec::new();
-    let mut best: Option<(Solution, super::classify::Classification)> = None;
-    let mut first_err = None;
     for (c, r) in results {
         match r {
             Ok(sol) => {
@@ -396,7 +441,7 @@ pub fn predict(
                     energy_total: sol.energy.total,
                     facets,
                 });
-                let better = match &best {
+                let better = match &*best {
                     None => true,
                     // Prefer converged solutions, then the lower energy (ties: first tried).
                     Some((b, _)) => {
@@ -405,20 +450,26 @@ pub fn predict(
                     }
                 };
                 if better {
-                    best = Some((sol, cls));
+                    *best = Some((sol, cls));
                 }
             }
             Err(e) => {
                 if first_err.is_none() {
-                    first_err = Some(e);
+                    *first_err = Some(e);
                 }
             }
         }
     }
-    let (sol, cls) = match best {
-        Some(b) => b,
-        None => return Err(first_err.unwrap_or_else(|| Error::Solver("no initial state".into()))),
-    };
+}
+
+/// The record and mesh of the chosen solution.
+fn finish(
+    i: &Inputs,
+    sol: Solution,
+    cls: super::classify::Classification,
+    attempts: Vec<Attempt>,
+    start: std::time::Instant,
+) -> Result<Prediction> {
     let p = &i.problem;
     let w2 = 0.5 * p.width_mm;
     let used = [

@@ -10,7 +10,8 @@ use std::path::{Path, PathBuf};
 /// 3: centred starts, step expansion, the one-law transition model (nucleation candidates,
 ///    analytic regime and thickness thresholds) (2026-12-13, later).
 /// 4: analytic.lambda_revolution, the finite-thickness toroidal state (2026-12-13, fifth session).
-pub const CACHE_VERSION: u32 = 4;
+/// 5: toroidal-regime arcs start from the torus (2026-12-13, fifth session).
+pub const CACHE_VERSION: u32 = 5;
 
 /// A 128-bit FNV-1a hash (two 64-bit lanes with different offsets), hex encoded. Not
 /// cryptographic: it only has to tell inputs apart.

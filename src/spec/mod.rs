@@ -139,7 +139,8 @@ pub struct SolverSettings {
     pub max_iterations: usize,
     pub initial: Initial,
     /// True when the spec names no `initial`: the prediction then chooses the initial
-    /// states itself (one flat solve, plus lobed seeds near or in the faceted regime).
+    /// states itself (one solve, from the torus for an arc above the intermediate band; near
+    /// or in the faceted regime flat, overcurved and polygon seeds).
     pub auto_initial: bool,
     pub tolerance_overcurvature: Option<f64>,
     /// True when the spec names `target_triangles` or `mesh_size_mm` (then
