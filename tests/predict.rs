@@ -83,14 +83,20 @@ fn faceted_arcs_also_start_overcurved_and_rings_do_not() {
     assert_eq!(ring.candidates[0], Initial::Flat);
 }
 
+/// The solver issue's half-ring (R = 100, w = 10, t = 0.5, kappa w = pi/2, nu = 0.5) with
+/// `solver` appended to its spec, resolved to solve inputs.
+fn issue_half_ring(solver: &str) -> ribbonfab::predict::run::Inputs {
+    let spec = Spec::parse(&format!(
+        "[ribbon]\nmid_radius_mm = 100\nwidth_mm = 10\nopening_deg = 180\nthickness_mm = 0.5\nkappa_w = 1.5707963267948966\npoisson = 0.5\n{solver}"
+    ))
+    .unwrap();
+    inputs(&spec, &ProfileSet::bundled()).unwrap().0
+}
+
 #[test]
 fn narrow_thick_ribbon_is_toroidal_with_the_formula_lambda() {
     // R t kappa^2 = 1.2 at kappa w = pi/2: deep in the bending-dominated regime, one solve.
-    let spec = Spec::parse(
-        "[ribbon]\nmid_radius_mm = 100\nwidth_mm = 10\nopening_deg = 180\nthickness_mm = 0.5\nkappa_w = 1.5707963267948966\npoisson = 0.5\n",
-    )
-    .unwrap();
-    let (i, _) = inputs(&spec, &ProfileSet::bundled()).unwrap();
+    let i = issue_half_ring("");
     assert_eq!(
         i.candidates,
         vec![ribbonfab::spec::Initial::Toroidal],
@@ -100,9 +106,7 @@ fn narrow_thick_ribbon_is_toroidal_with_the_formula_lambda() {
     assert_eq!(p.record.attempts.len(), 1);
     assert!(p.record.attempts[0].converged);
     // The same minimum as from flat (the issue's default start), in fewer iterations.
-    let mut flat = i.clone();
-    flat.candidates = vec![ribbonfab::spec::Initial::Flat];
-    let f = predict(&flat, None).unwrap();
+    let f = predict(&issue_half_ring("[solver]\ninitial = \"flat\"\n"), None).unwrap();
     assert!(p.record.iterations < f.record.iterations);
     assert!((p.record.energy.total / f.record.energy.total - 1.0).abs() < 1e-9);
     assert!((p.record.overcurvature.unwrap() / f.record.overcurvature.unwrap() - 1.0).abs() < 1e-7);
@@ -213,19 +217,26 @@ fn unconverged_prediction_names_the_fix_and_still_writes_the_mesh() {
 /// prediction solves from flat as well and keeps the better of the two.
 #[test]
 fn an_unconverged_torus_start_falls_back_to_flat() {
-    let spec = Spec::parse(
-        "[ribbon]\nmid_radius_mm = 100\nwidth_mm = 10\nopening_deg = 180\nthickness_mm = 0.5\nkappa_w = 1.5707963267948966\npoisson = 0.5\n[solver]\nmax_iterations = 2\n",
-    )
-    .unwrap();
-    let (i, _) = inputs(&spec, &ProfileSet::bundled()).unwrap();
-    assert_eq!(i.candidates, vec![ribbonfab::spec::Initial::Toroidal]);
-    let p = predict(&i, None).unwrap();
-    let tried: Vec<&str> = p
-        .record
-        .attempts
-        .iter()
-        .map(|a| a.initial.as_str())
-        .collect();
-    assert_eq!(tried, ["toroidal", "flat"]);
-    assert!(p.record.attempts.iter().all(|a| !a.converged));
+    let tried = |solver: &str| {
+        let p = predict(&issue_half_ring(solver), None).unwrap();
+        assert!(p.record.attempts.iter().all(|a| !a.converged));
+        p.record
+            .attempts
+            .iter()
+            .map(|a| a.initial.clone())
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(
+        issue_half_ring("").candidates,
+        vec![ribbonfab::spec::Initial::Toroidal]
+    );
+    assert_eq!(
+        tried("[solver]\nmax_iterations = 2\n"),
+        ["toroidal", "flat"]
+    );
+    // A spec that names its start gets that start alone.
+    assert_eq!(
+        tried("[solver]\nmax_iterations = 2\ninitial = \"toroidal\"\n"),
+        ["toroidal"]
+    );
 }

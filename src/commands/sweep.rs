@@ -23,13 +23,15 @@ pub fn solve_point(p: &SweepPoint, base: &SolveOptions) -> Result<Row> {
         kappa: Kappa::Constant(p.kappa_per_mm),
     };
     let an = analytic(&problem);
+    let (candidates, fallback) = nucleation_candidates(&an, p.span);
     let inputs = Inputs {
         name: format!("point-{}", p.index),
         problem,
         options: base.clone(),
         route: Route::Target,
         kappa_target_per_mm: p.kappa_per_mm,
-        candidates: nucleation_candidates(&an, p.span),
+        candidates,
+        fallback,
         analytic: an,
         accuracy: None,
     };

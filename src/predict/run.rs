@@ -25,6 +25,9 @@ pub struct Inputs {
     pub kappa_target_per_mm: f64,
     /// The initial states to try (one unless nucleation is needed).
     pub candidates: Vec<Initial>,
+    /// The start to solve as well when none of `candidates` converges (the flat default
+    /// behind a shortcut start; None when the spec names its start).
+    pub fallback: Option<Initial>,
     pub analytic: Analytic,
     /// The mesh and tolerance chosen for `solver.tolerance_overcurvature` (None when the spec
     /// names the mesh, or asks for no accuracy).
@@ -136,10 +139,10 @@ pub fn inputs(spec: &Spec, profiles: &ProfileSet) -> Result<(Inputs, Vec<String>
         _ => None,
     };
     let an = analytic(&problem);
-    let candidates = if spec.solver.auto_initial {
+    let (candidates, fallback) = if spec.solver.auto_initial {
         nucleation_candidates(&an, r.span)
     } else {
-        vec![spec.solver.initial]
+        (vec![spec.solver.initial], None)
     };
     Ok((
         Inputs {
@@ -149,6 +152,7 @@ pub fn inputs(spec: &Spec, profiles: &ProfileSet) -> Result<(Inputs, Vec<String>
             route,
             kappa_target_per_mm: r.kappa_per_mm,
             candidates,
+            fallback,
             analytic: an,
             accuracy,
         },
@@ -161,7 +165,8 @@ pub fn inputs(spec: &Spec, profiles: &ProfileSet) -> Result<(Inputs, Vec<String>
 /// torus (eq. torus with lambda = 1), a ring flat. On 23 half-rings above the band (R = 30
 /// to 300, kappa w = 0.5 to 5, t = 0.5 and 1, w = 10) the torus start reaches the flat start's
 /// lambda and U in 3-10 Newton iterations against 4-19, 1.9x faster on the solver issue's
-/// kappa w = pi/2 case; if it does not converge, [`predict`] solves from flat as well.
+/// kappa w = pi/2 case; if it does not converge, [`predict`] solves from flat as well (the
+/// returned fallback).
 /// In the intermediate band or
 /// the faceted regime, add faceted seeds (polygons of straight rolled tubes) with one side
 /// fewer, the predicted number of sides (eq. theta) and one more. Measured on thin rings
@@ -173,12 +178,12 @@ pub fn inputs(spec: &Spec, profiles: &ProfileSet) -> Result<(Inputs, Vec<String>
 /// An open arc also starts pre-overcurved by eq. lambda, as the paper's runs did: at
 /// kappa w = 6, R t kappa^2 = 5.6 (half-ring, R/w = 10) that start ends at U = 1.567e-4, below
 /// the 1.597e-4 that the flat start reaches.
-pub fn nucleation_candidates(an: &Analytic, span: Span) -> Vec<Initial> {
+pub fn nucleation_candidates(an: &Analytic, span: Span) -> (Vec<Initial>, Option<Initial>) {
     // Above the intermediate band: no facets expected.
     if boundary_distance(an) >= CALIBRATION.band.ln() {
         return match span {
-            Span::Arc { .. } => vec![Initial::Toroidal],
-            Span::Closed => vec![Initial::Flat],
+            Span::Arc { .. } => (vec![Initial::Toroidal], Some(Initial::Flat)),
+            Span::Closed => (vec![Initial::Flat], None),
         };
     }
     let mut c = vec![Initial::Flat];
@@ -195,7 +200,7 @@ pub fn nucleation_candidates(an: &Analytic, span: Span) -> Vec<Initial> {
             sides: sides as u32,
         });
     }
-    c
+    (c, None)
 }
 
 /// Content hash of everything the solve depends on (and nothing else: print speeds,
@@ -228,7 +233,8 @@ pub fn cache_key(i: &Inputs) -> String {
         .field("convexify", &format!("{:?}", o.convexify))
         .f64("exact_below", o.exact_below)
         .field("saddle_escapes", &o.max_saddle_escapes.to_string());
-    h.field("candidates", &format!("{:?}", i.candidates));
+    h.field("candidates", &format!("{:?}", i.candidates))
+        .field("fallback", &format!("{:?}", i.fallback));
     h.hex()
 }
 
@@ -384,16 +390,11 @@ pub fn predict(
         &mut best,
         &mut first_err,
     );
-    // The torus start of a toroidal-regime arc is a shortcut; flat is the tested default.
-    if i.candidates == [Initial::Toroidal] && !best.as_ref().is_some_and(|b| b.0.converged) {
-        solve_candidates(
-            i,
-            &[Initial::Flat],
-            progress,
-            &mut attempts,
-            &mut best,
-            &mut first_err,
-        );
+    if let Some(f) = i
+        .fallback
+        .filter(|_| !best.as_ref().is_some_and(|b| b.0.converged))
+    {
+        solve_candidates(i, &[f], progress, &mut attempts, &mut best, &mut first_err);
     }
     let (sol, cls) = match best {
         Some(b) => b,

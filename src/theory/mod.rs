@@ -9,5 +9,5 @@ pub mod timoshenko;
 pub mod transitions;
 
 pub use facets::{facet_angle_rad, predicted_sides};
-pub use overcurvature::overcurvature;
+pub use overcurvature::{overcurvature, overcurvature_at_thickness};
 pub use timoshenko::{Bilayer, Layer};

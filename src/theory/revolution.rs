@@ -69,8 +69,9 @@ const MAX_STEPS: usize = 100;
 /// at kappa w = 5 on 128 intervals; the extrapolation leaves under 1e-5 (tests/theory.rs).
 /// When the two solves disagree by more than 1% in lambda (they found different shapes), the
 /// finer one is returned as it is; when the finer one does not converge, it is returned
-/// unconverged. That happens past the closed torus (kappa w > 2 pi) and on thin, tightly
-/// curved ribbons (R/w < 1 or t/w = 1e-3 with kappa w >= pi), where no torus is the shape.
+/// unconverged. In a sweep of R/w = 0.6 to 1000, t/w = 1e-3 to 0.2 and kappa w up to 4 pi
+/// that happened at or past the closed torus (kappa w >= 2 pi) and on the thinnest, most
+/// tightly curved ribbon (R/w = 0.6, t/w = 1e-3, kappa w = pi): where no torus is the shape.
 pub fn toroidal_state(ribbon: &Ribbon, kappa_per_mm: &dyn Fn(f64) -> f64) -> Revolution {
     let fine = toroidal_state_on(ribbon, kappa_per_mm, INTERVALS, None);
     if !fine.converged {
@@ -93,7 +94,7 @@ pub fn toroidal_state(ribbon: &Ribbon, kappa_per_mm: &dyn Fn(f64) -> f64) -> Rev
             coarse.cross_section_curvature_per_mm,
         ),
         iterations,
-        converged: fine.converged && coarse.converged,
+        converged: coarse.converged,
     }
 }
 
@@ -115,6 +116,7 @@ pub fn toroidal_state_on(
     while iterations < MAX_STEPS && !converged {
         iterations += 1;
         let (g, h) = p.derivatives(&x);
+        let gf = g.rows(0, free).into_owned();
         let mut accepted = false;
         // Damp until the step is a descent that lowers U (or U is at round-off).
         for _ in 0..60 {
@@ -126,7 +128,6 @@ pub fn toroidal_state_on(
                 mu = (mu * 10.0).max(1e-8);
                 continue;
             };
-            let gf = g.rows(0, free).into_owned();
             let step = ch.solve(&(-&gf));
             let decrement = -gf.dot(&step);
             // Strains carry round-off of ~1e-16, so U's own floor is ~1e-32.
