@@ -9,7 +9,16 @@ use std::process::ExitCode;
 #[command(
     name = "ribbonfab",
     version,
-    about = "Fabricate and predict MCP-frustrated ribbons"
+    about = "Fabricate and predict MCP-frustrated ribbons",
+    long_about = "Fabricate and predict MCP-frustrated ribbons: MK3S G-code for PLA bilayers, laser \
+files for stretched latex, and a thin-shell solver for the actuated shape.\n\n\
+Every input is a TOML file: a SPEC describes one ribbon (examples/*.toml), a SCENE several \
+ribbons and the outputs wanted (examples/scenes/), a SWEEP a grid of ribbons (examples/sweeps/).",
+    after_help = "Start with:\n  \
+ribbonfab print examples/pla-half-ring.toml -o pla-half-ring.gcode\n  \
+ribbonfab predict examples/pla-half-ring.toml\n\n\
+README.md, \"A five-minute tour\", shows every command; docs/making.md goes from the files to a \
+real ribbon."
 )]
 struct Cli {
     /// Folder holding printers/, materials/ and lasers/ profiles (searched first).
@@ -25,21 +34,55 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Write MK3S G-code for the PLA bilayer of SPEC.
+    #[command(
+        long_about = "Write Prusa MK3S G-code for the PLA bilayer of SPEC: a 0.15 mm passive \
+first layer along one Hilbert curve, then thin radial active layers that shrink in 80 C water. \
+The number of active layers is chosen from kappa unless [print] active_layers is given; the \
+summary says which kappa the layers give.",
+        after_help = "Example:\n  \
+ribbonfab print examples/pla-half-ring.toml -o pla-half-ring.gcode\n\n\
+README.md: \"A five-minute tour\" (print) and \"The spec\" ([ribbon], [print]); \
+docs/making.md: printing and actuating the part."
+    )]
     Print {
+        /// The spec: a TOML file describing one ribbon, with a [print] table.
         spec: PathBuf,
         /// Output G-code file.
         #[arg(short, long, value_name = "FILE")]
         output: PathBuf,
     },
     /// Write laser files (strips.svg/dxf, ribbon.svg/dxf) for the latex route of SPEC.
+    #[command(
+        long_about = "Write the laser files for the stretched-latex route of SPEC into a folder: \
+strips.svg/.dxf (radial slits, cut in the active sheet before stretching) and ribbon.svg/.dxf \
+(the kerf-compensated ribbon, cut from the cured bilayer), both with the same registration \
+marks. The summary gives the pre-stretch delta and the frame and sheet size.",
+        after_help = "Example:\n  \
+ribbonfab cut examples/latex-half-ring.toml -o cut\n\n\
+README.md: \"A five-minute tour\" (cut) and \"The spec\" ([ribbon], [cut]); \
+docs/making.md: stretching, gluing and cutting the latex."
+    )]
     Cut {
+        /// The spec: a TOML file describing one ribbon, with a [cut] table.
         spec: PathBuf,
         /// Output folder.
         #[arg(short, long, value_name = "DIR")]
         output: PathBuf,
     },
     /// Predict the actuated shape of SPEC with the thin-shell solver.
+    #[command(
+        long_about = "Predict the actuated shape of SPEC with the thin-shell solver: the \
+overcurvature lambda, the cross-section curvature, the number of facets and the regime, beside \
+the paper's analytic values. The solve uses the curvature the fabrication route gives \
+([solver] route).",
+        after_help = "Examples:\n  \
+ribbonfab predict examples/pla-half-ring.toml\n  \
+ribbonfab predict examples/pla-half-ring.toml --json -o shape\n\n\
+README.md: \"A five-minute tour\" (predict) and \"The spec\" ([solver]); docs/solver.md: the \
+JSON fields and the solver; docs/making.md: comparing a real ribbon with the prediction."
+    )]
     Predict {
+        /// The spec: a TOML file describing one ribbon ([solver] is optional).
         spec: PathBuf,
         /// Print the result as JSON on stdout.
         #[arg(long)]
@@ -49,14 +92,34 @@ enum Command {
         output: Option<PathBuf>,
     },
     /// Run a scene: several ribbons and the outputs wanted (gcode, cut, predict, report).
+    #[command(
+        long_about = "Run a scene: several ribbons and the outputs wanted (gcode, cut, predict, \
+report). Only what is asked for is computed; PLA ribbons with the same print settings share one \
+bed; predictions are cached in the output folder; report.html holds the pictures and needs no \
+network.",
+        after_help = "Example:\n  \
+ribbonfab plan examples/scenes/toroidal.toml -o out/toroidal\n\n\
+README.md: \"A five-minute tour\" (plan)."
+    )]
     Plan {
+        /// The scene: a TOML file with `outputs` and one [[ribbons]] table per ribbon.
         scene: PathBuf,
         /// Output folder (also holds the prediction cache).
         #[arg(short, long, value_name = "DIR")]
         output: PathBuf,
     },
     /// Solve a grid of ribbons in parallel; one CSV row per point (resumable).
+    #[command(
+        long_about = "Solve a grid of ribbons in parallel, one CSV row per point written as it \
+finishes (a re-run skips finished rows), then draw the phase diagram and fit the transition \
+slopes. --shard splits the grid across machines; `ribbonfab merge` joins the shards.",
+        after_help = "Examples:\n  \
+ribbonfab sweep examples/sweeps/phase-small.toml -o out/small\n  \
+ribbonfab sweep examples/sweeps/phase.toml -o out/phase --shard 0/2\n\n\
+README.md: \"A five-minute tour\" (sweep and merge); docs/calibration.md: the calibration sweeps."
+    )]
     Sweep {
+        /// The sweep: a TOML file with a [base] ribbon and the [grid] of points to solve.
         sweep: PathBuf,
         /// Output folder for the CSV and the phase diagram.
         #[arg(short, long, value_name = "DIR")]
@@ -67,6 +130,15 @@ enum Command {
     },
     /// Benchmark run time against error on the reference ribbons (writes benchmarks.md and
     /// benchmarks.svg).
+    #[command(
+        long_about = "Benchmark the solver's run time against error on four built-in reference \
+ribbons over a mesh ladder, with Richardson-extrapolated lambda and U, and write benchmarks.md \
+and benchmarks.svg. It takes no input file. It keeps both cores busy for a minute or more.",
+        after_help = "Examples:\n  \
+ribbonfab bench --quick -o out/bench\n  \
+ribbonfab bench -o docs\n\n\
+README.md: \"A five-minute tour\" (bench); docs/benchmarks.md and docs/solver.md: the figures."
+    )]
     Bench {
         /// Output folder.
         #[arg(short, long, value_name = "DIR", default_value = "docs")]
@@ -79,8 +151,16 @@ enum Command {
         full: bool,
     },
     /// Join sweep shard CSVs into one and redraw the phase diagram.
+    #[command(
+        long_about = "Join the CSV files of sweep shards (or of sweeps over interleaved grids) \
+into one and redraw the phase diagram beside it. A converged row replaces an unconverged one of \
+the same ribbon.",
+        after_help = "Example:\n  \
+ribbonfab merge out/phase/phase.shard-*.csv -o out/phase/phase.csv\n\n\
+README.md: \"A five-minute tour\" (sweep and merge)."
+    )]
     Merge {
-        /// Shard CSV files.
+        /// Shard CSV files, as `ribbonfab sweep --shard` writes them.
         #[arg(required = true)]
         inputs: Vec<PathBuf>,
         /// Output CSV.
