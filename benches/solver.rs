@@ -2,20 +2,17 @@
 //! theta0 = 180 deg, t = 0.5, nu = 0.5, kappa w = pi/2) at 900, 3500 and 14000 triangles:
 //! wall time, Newton iterations and lambda. Pass triangle counts as arguments to override,
 //! `--kw X` for another kappa w, `--t T` for another thickness, `--nu N` for another Poisson ratio, `--r R` for another
-//! mid-radius, `--closed` for a ring, `--opening-deg D` for another arc, `--clamp` / `--mirror`
-//! for eigen-clamped / eigen-mirrored instead of Gauss-Newton Hessians, `--trust` for the
-//! trust region, `--exact-below X` for the true-Hessian switch, `--max-it N` for the iteration
+//! mid-radius, `--closed` for a ring, `--opening-deg D` for another arc, `--exact-below X`
+//! for the true-Hessian switch, `--max-it N` for the iteration
 //! budget, `--once` for one run instead of three, `--toroidal` / `--overcurved` for the
 //! initial state, `--descent N` for N steps of steepest descent (the paper's method) with
 //! lambda along the way.
-use ribbonfab::shell::{solve, Convexify, Kappa, Problem, SolveOptions};
-use ribbonfab::spec::Span;
+use ribbonfab::shell::{solve, Initial, Kappa, Problem, SolveOptions, Span};
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let mut sizes = Vec::new();
     let mut kw = std::f64::consts::FRAC_PI_2;
-    let mut convexify = Convexify::GaussNewton;
     let mut thickness_mm = 0.5;
     let mut poisson = 0.5;
     let mut mid_radius_mm = 100.0;
@@ -25,7 +22,7 @@ fn main() {
     let mut runs = 3;
     let mut descent = None;
     let mut exact_below = SolveOptions::default().exact_below;
-    let mut initial = ribbonfab::spec::Initial::Flat;
+    let mut initial = Initial::Flat;
     let mut it = args.iter();
     while let Some(a) = it.next() {
         match a.as_str() {
@@ -35,9 +32,6 @@ fn main() {
                     .and_then(|v| v.parse().ok())
                     .expect("--kw needs a number")
             }
-            "--clamp" => convexify = Convexify::Clamp,
-            "--mirror" => convexify = Convexify::Mirror,
-            "--trust" => convexify = Convexify::TrustRegion,
             "--t" => {
                 thickness_mm = it
                     .next()
@@ -58,8 +52,8 @@ fn main() {
             }
             "--once" => runs = 1,
             "--descent" => descent = it.next().and_then(|v| v.parse().ok()),
-            "--toroidal" => initial = ribbonfab::spec::Initial::Toroidal,
-            "--overcurved" => initial = ribbonfab::spec::Initial::Overcurved,
+            "--toroidal" => initial = Initial::Toroidal,
+            "--overcurved" => initial = Initial::Overcurved,
             "--bench" => {}
             s => {
                 if let Ok(n) = s.parse::<usize>() {
@@ -110,7 +104,6 @@ fn main() {
     for n in sizes {
         let opts = SolveOptions {
             target_triangles: n,
-            convexify,
             initial,
             exact_below,
             max_iterations,
@@ -185,7 +178,7 @@ fn main() {
 
 /// `--descent N`: steepest descent (the paper's method) for up to N steps on the first mesh
 /// size, printing lambda and |g|/|g0| at every power of two, then Newton's converged lambda.
-fn descend(problem: &Problem, triangles: usize, max: usize, initial: ribbonfab::spec::Initial) {
+fn descend(problem: &Problem, triangles: usize, max: usize, initial: Initial) {
     use ribbonfab::shell::{build_model, descent, initial as init, measure, rigid_fixed};
     let opts = SolveOptions {
         target_triangles: triangles,

@@ -14,6 +14,7 @@ pub mod commands;
 pub mod cut;
 pub mod error;
 pub mod io;
+pub mod numeric;
 pub mod predict;
 pub mod print;
 pub mod profile;

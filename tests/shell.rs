@@ -152,43 +152,21 @@ fn face_gradient_and_hessian_match_finite_differences() {
     }
 }
 
+/// The Gauss-Newton Hessian Newton uses away from the minimum must be PSD (its Cholesky
+/// then needs no shift), and the true one symmetric (only its upper triangle is assembled).
 #[test]
-fn gauss_newton_and_clamped_hessians_are_psd_and_exact_is_symmetric() {
+fn gauss_newton_hessian_is_psd_and_exact_is_symmetric() {
     let (l, r) = random_face(3, [true; 3], [true, true, false]);
-    for kind in [
-        HessianKind::GaussNewton,
-        HessianKind::Projected,
-        HessianKind::Mirrored,
-    ] {
-        let h = face_eval(&l, &r, kind).hess;
-        let m = nalgebra::SMatrix::<f64, NDOF, NDOF>::from_fn(|i, j| h[i][j]);
-        let min = m.symmetric_eigen().eigenvalues.min();
-        let max = m.symmetric_eigen().eigenvalues.max();
-        assert!(min > -1e-10 * max, "{kind:?}: min eigenvalue {min}");
-    }
+    let h = face_eval(&l, &r, HessianKind::GaussNewton).hess;
+    let m = nalgebra::SMatrix::<f64, NDOF, NDOF>::from_fn(|i, j| h[i][j]);
+    let min = m.symmetric_eigen().eigenvalues.min();
+    let max = m.symmetric_eigen().eigenvalues.max();
+    assert!(min > -1e-10 * max, "min eigenvalue {min}");
     let h = face_eval(&l, &r, HessianKind::Exact).hess;
     for i in 0..NDOF {
         for j in 0..NDOF {
             assert_eq!(h[i][j], h[j][i]);
         }
-    }
-    // The mirrored Hessian's spectrum is the true one's in absolute value.
-    let spectrum = |kind| {
-        let h = face_eval(&l, &r, kind).hess;
-        let m = nalgebra::SMatrix::<f64, NDOF, NDOF>::from_fn(|i, j| h[i][j]);
-        let mut e: Vec<f64> = m.symmetric_eigen().eigenvalues.iter().copied().collect();
-        e.sort_by(f64::total_cmp);
-        e
-    };
-    let mut abs: Vec<f64> = spectrum(HessianKind::Exact)
-        .iter()
-        .map(|v| v.abs())
-        .collect();
-    abs.sort_by(f64::total_cmp);
-    let mirrored = spectrum(HessianKind::Mirrored);
-    let scale = abs[NDOF - 1];
-    for (a, m) in abs.iter().zip(&mirrored) {
-        assert!((a - m).abs() <= 1e-9 * scale, "{abs:?} vs {mirrored:?}");
     }
 }
 
@@ -733,10 +711,12 @@ fn facet_counter_finds_corner_peaks() {
 fn problem_from_spec_names_missing_keys() {
     let text = "[ribbon]\nmid_radius_mm = 60.0\nwidth_mm = 10.0\nopening_deg = 180.0\nkappa_per_mm = 0.1\npoisson = 0.4\n";
     let spec = ribbonfab::Spec::parse(text).unwrap();
-    let err = Problem::from_spec(&spec).unwrap_err().to_string();
+    let err = spec.problem().unwrap_err().to_string();
     assert!(err.contains("ribbon.thickness_mm"), "{err}");
     let text = text.replace("poisson = 0.4\n", "thickness_mm = 0.3\n");
-    let err = Problem::from_spec(&ribbonfab::Spec::parse(&text).unwrap())
+    let err = ribbonfab::Spec::parse(&text)
+        .unwrap()
+        .problem()
         .unwrap_err()
         .to_string();
     assert!(err.contains("ribbon.poisson"), "{err}");

@@ -8,7 +8,7 @@ use super::classify::{classify, FaceSample};
 use crate::error::{Error, Result};
 use crate::profile::ProfileSet;
 use crate::scene::cache::{Hasher, CACHE_VERSION};
-use crate::shell::dual::{cross3 as cross, sub3 as sub};
+use crate::numeric::{cross3 as cross, sub3 as sub};
 use crate::shell::{self, Kappa, Problem, Solution, SolveOptions};
 use crate::spec::{Initial, Route, Span, Spec};
 use crate::theory::transitions::Regime;

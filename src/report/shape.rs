@@ -2,7 +2,7 @@
 //! coloured by bending-energy density, with a colour bar and a scale bar in mm. Painter's
 //! algorithm per view (faces sorted back to front), so any SVG viewer shows it right.
 
-use crate::shell::dual::{cross3 as cross, sub3 as sub};
+use crate::numeric::{cross3 as cross, sub3 as sub};
 use svg::node::element::{Group, Line, Polygon, Rectangle, Text};
 use svg::Document;
 

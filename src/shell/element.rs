@@ -25,7 +25,7 @@
 // Dense index arithmetic over the 21 local DOFs reads best as explicit loops.
 #![allow(clippy::needless_range_loop)]
 
-use super::dual::{cross3, dot3, norm3, sub3, Dual1, Dual2, V3};
+use crate::numeric::{cross3, dot3, norm3, sub3, Dual1, Dual2, Scalar, V3};
 use super::hinge::Hinge;
 
 /// Local DOF count.
@@ -40,10 +40,6 @@ pub enum HessianKind {
     GaussNewton,
     /// The true Hessian (J^T Q J plus the strains' curvature weighted by the stresses).
     Exact,
-    /// The true Hessian with its negative eigenvalues clamped to zero.
-    Projected,
-    /// The true Hessian with its negative eigenvalues mirrored (|lambda|).
-    Mirrored,
 }
 
 /// A face's reference data (constant through the solve).
@@ -265,7 +261,7 @@ impl FaceOut {
 }
 
 /// Metric [a11, a12, a22] and altitudes [h0, h1, h2] of the face from e1, e2.
-fn metric_kernel<T: super::dual::Scalar>(d1: V3<T>, d2: V3<T>) -> ([T; 3], [T; 3]) {
+fn metric_kernel<T: Scalar>(d1: V3<T>, d2: V3<T>) -> ([T; 3], [T; 3]) {
     let nn = norm3(cross3(d1, d2));
     (
         [dot3(d1, d1), dot3(d1, d2), dot3(d2, d2)],
@@ -319,10 +315,7 @@ pub fn evaluate_into(
     kind: HessianKind,
     out: &mut FaceOut,
 ) {
-    let second = matches!(
-        kind,
-        HessianKind::Exact | HessianKind::Projected | HessianKind::Mirrored
-    );
+    let second = kind == HessianKind::Exact;
     // Metric and altitudes with derivatives over (e1, e2), lifted to (x0, x1, x2); second
     // derivatives only when the true Hessian is wanted.
     let e1 = sub3(local.x[1], local.x[0]);
@@ -479,33 +472,8 @@ pub fn evaluate_into(
                 hess[k][l] = hess[l][k];
             }
         }
-        match kind {
-            HessianKind::Projected => project_psd(hess, false),
-            HessianKind::Mirrored => project_psd(hess, true),
-            _ => {}
-        }
     }
     out.stretching = stretching;
     out.bending = bending;
     out.grad = grad;
-}
-
-/// Clamp the negative eigenvalues of a symmetric matrix to zero, or mirror them (`mirror`).
-fn project_psd(h: &mut [[f64; NDOF]; NDOF], mirror: bool) {
-    let m = nalgebra::SMatrix::<f64, NDOF, NDOF>::from_fn(|i, j| h[i][j]);
-    let eig = m.symmetric_eigen();
-    if eig.eigenvalues.iter().all(|&l| l >= 0.0) {
-        return;
-    }
-    let lam = eig
-        .eigenvalues
-        .map(|l| if mirror { l.abs() } else { l.max(0.0) });
-    let p = eig.eigenvectors
-        * nalgebra::SMatrix::<f64, NDOF, NDOF>::from_diagonal(&lam)
-        * eig.eigenvectors.transpose();
-    for i in 0..NDOF {
-        for j in 0..NDOF {
-            h[i][j] = 0.5 * (p[(i, j)] + p[(j, i)]);
-        }
-    }
 }

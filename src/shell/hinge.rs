@@ -10,7 +10,7 @@
 // Explicit index loops mirror the block structure of the derivative maps.
 #![allow(clippy::needless_range_loop)]
 
-use super::dual::{cross3, dot3, norm3, sub3, Dual1, Dual2, Scalar, V3};
+use crate::numeric::{cross3, dot3, norm3, sub3, Dual1, Dual2, Scalar, V3};
 
 /// alpha and its derivatives with respect to (a, b, o_f, o_g), 12 coordinates in that order.
 #[derive(Debug, Clone, Copy, PartialEq)]

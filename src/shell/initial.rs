@@ -3,8 +3,32 @@
 //! periodic out-of-plane perturbation of n0 lobes to nucleate facets).
 
 use super::model::{Geometry, Model};
-use crate::spec::Initial;
 use crate::theory::overcurvature;
+
+/// Initial state of the shell solve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Initial {
+    /// The flat arc (the paper's default).
+    Flat,
+    /// The paper's toroidal ansatz with lambda = 1.
+    Toroidal,
+    /// A flat arc pre-overcurved by lambda(kappa w) (eq. lambda).
+    Overcurved,
+    /// A flat arc with a periodic out-of-plane perturbation of `lobes` lobes (facet nucleation).
+    Lobes {
+        /// Lobes along the ribbon.
+        lobes: u32,
+        /// Out-of-plane amplitude; `None` lets the solver pick a fraction of the width.
+        amplitude_mm: Option<f64>,
+    },
+    /// The faceted ansatz: a polygon of `sides` straight tubes, each rolled to the reference
+    /// curvature across its width and mitred into the next ("Shape transitions": the
+    /// stretching-dominated shape is piecewise tubular).
+    Polygon {
+        /// Straight tubes around the polygon.
+        sides: u32,
+    },
+}
 
 /// `sin(k u) / k` and `(1 - cos(k u)) / k`, continuous at k = 0.
 fn roll(kappa: f64, u: f64) -> (f64, f64) {

@@ -5,12 +5,16 @@
 //!
 //! Pipeline: [`mesh`] (structured triangulation) -> [`model`] (reference tensors from edge
 //! lengths, DOF layout) -> [`element`] (constant-strain membrane + mid-edge bending with one
-//! director angle per edge, [`hinge`] angles, [`dual`] derivatives) -> [`newton`] (projected
-//! Newton, sparse Cholesky) -> [`measure`] (lambda, cross-section curvature, facets) ->
-//! [`export`] (PLY, OBJ).
+//! director angle per edge, [`hinge`] angles, [`crate::numeric`] derivatives) -> [`newton`]
+//! (Newton with a sparse Cholesky) -> [`measure`] (lambda, cross-section curvature, facets)
+//! -> [`export`] (PLY, OBJ).
+//!
+//! The shell has its own types for what it is given ([`Problem`], [`SolveOptions`],
+//! [`Initial`], [`Span`]); the spec converts into them, so the solver never reads a spec.
+
+#![warn(missing_docs)]
 
 pub mod descent;
-pub mod dual;
 pub mod element;
 pub mod export;
 pub mod hinge;
@@ -19,213 +23,19 @@ pub mod measure;
 pub mod mesh;
 pub mod model;
 pub mod newton;
+mod options;
+mod problem;
+mod solution;
 
+pub use initial::Initial;
 pub use newton::{Convexify, Progress, StopReason, Timings};
+pub use options::SolveOptions;
+pub use problem::{Kappa, Problem, Span};
+pub use solution::{ActuatedMesh, Energy, Solution};
 
 use crate::error::{Error, Result};
-use crate::spec::{Initial, SolverSettings, Span, Spec};
-use crate::theory::latex::LatexCurvature;
 use mesh::Mesh;
 use model::{Geometry, Model};
-
-/// The reference curvature across the width.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Kappa {
-    /// Constant kappa (PLA, or the target of a spec).
-    Constant(f64),
-    /// kappa(r = R + u) of a stretched-latex bilayer.
-    Latex(LatexCurvature),
-}
-
-impl Kappa {
-    /// kappa at coordinate u for a ribbon of mid-radius R.
-    pub fn at(&self, mid_radius_mm: f64, u_mm: f64) -> f64 {
-        match self {
-            Kappa::Constant(k) => *k,
-            Kappa::Latex(l) => l.kappa_per_mm(mid_radius_mm + u_mm),
-        }
-    }
-}
-
-/// The physical problem: the paper's curved ribbon (eq. abbb).
-#[derive(Debug, Clone, PartialEq)]
-pub struct Problem {
-    pub mid_radius_mm: f64,
-    pub width_mm: f64,
-    pub span: Span,
-    pub thickness_mm: f64,
-    pub poisson: f64,
-    pub kappa: Kappa,
-}
-
-impl Problem {
-    /// From a validated spec: thickness from `ribbon.thickness_mm`, Poisson ratio from
-    /// `ribbon.poisson`, kappa the spec's target.
-    pub fn from_spec(spec: &Spec) -> Result<Problem> {
-        let r = &spec.ribbon;
-        let thickness_mm = r.thickness_mm.ok_or_else(|| Error::Missing {
-            key: "ribbon.thickness_mm".into(),
-            hint: "the shell solver needs the actuated thickness t (mm)".into(),
-        })?;
-        let poisson = r.poisson.ok_or_else(|| Error::Missing {
-            key: "ribbon.poisson".into(),
-            hint: "the shell solver needs the Poisson ratio nu in [0, 0.5]".into(),
-        })?;
-        Ok(Problem {
-            mid_radius_mm: r.mid_radius_mm,
-            width_mm: r.width_mm,
-            span: r.span,
-            thickness_mm,
-            poisson,
-            kappa: Kappa::Constant(r.kappa_per_mm),
-        })
-    }
-
-    /// The best surface of revolution of this ribbon ([`crate::theory::revolution`]): the
-    /// same energy with no mesh, exact for an arc whose ends do not matter. None for a closed
-    /// ring, which cannot overcurve.
-    pub fn toroidal_state(&self) -> Option<crate::theory::revolution::Revolution> {
-        if self.span.is_closed() {
-            return None;
-        }
-        let ribbon = crate::theory::revolution::Ribbon {
-            mid_radius_mm: self.mid_radius_mm,
-            width_mm: self.width_mm,
-            thickness_mm: self.thickness_mm,
-            poisson: self.poisson,
-        };
-        let r = self.mid_radius_mm;
-        Some(crate::theory::revolution::toroidal_state(&ribbon, &|u| {
-            self.kappa.at(r, u)
-        }))
-    }
-
-    fn check(&self) -> Result<()> {
-        let bad = |k: &str, v: f64, a: &str| Err(Error::invalid(k, v, a));
-        if !(self.width_mm.is_finite() && self.width_mm > 0.0) {
-            return bad("ribbon.width_mm", self.width_mm, "expected w > 0");
-        }
-        if !(self.mid_radius_mm.is_finite() && self.mid_radius_mm > 0.5 * self.width_mm) {
-            return bad(
-                "ribbon.mid_radius_mm",
-                self.mid_radius_mm,
-                &format!("expected R > w/2 = {}", 0.5 * self.width_mm),
-            );
-        }
-        if !(self.thickness_mm.is_finite() && self.thickness_mm > 0.0) {
-            return bad("ribbon.thickness_mm", self.thickness_mm, "expected t > 0");
-        }
-        if !(0.0..=0.5).contains(&self.poisson) {
-            return bad("ribbon.poisson", self.poisson, "expected nu in [0, 0.5]");
-        }
-        if let Span::Arc { opening_rad } = self.span {
-            if !(opening_rad > 0.0 && opening_rad < std::f64::consts::TAU) {
-                return bad(
-                    "ribbon.opening_deg",
-                    opening_rad.to_degrees(),
-                    "expected (0, 360)",
-                );
-            }
-        }
-        for u in [-0.5 * self.width_mm, 0.0, 0.5 * self.width_mm] {
-            let k = self.kappa.at(self.mid_radius_mm, u);
-            if !k.is_finite() {
-                return bad("ribbon.kappa_per_mm", k, "expected a finite curvature");
-            }
-        }
-        Ok(())
-    }
-}
-
-/// Solver options (the spec's `[solver]`).
-#[derive(Debug, Clone, PartialEq)]
-pub struct SolveOptions {
-    pub target_triangles: usize,
-    pub mesh_size_mm: Option<f64>,
-    pub tolerance: f64,
-    pub max_iterations: usize,
-    pub initial: Initial,
-    /// How Newton makes the Hessian PSD away from the minimum.
-    pub convexify: Convexify,
-    /// Switch to the true Hessian below this relative gradient.
-    pub exact_below: f64,
-    /// Saddle points left along negative curvature before giving up (0: no Hessian test).
-    pub max_saddle_escapes: usize,
-}
-
-impl Default for SolveOptions {
-    fn default() -> Self {
-        SolveOptions::from(&SolverSettings::default())
-    }
-}
-
-impl From<&SolverSettings> for SolveOptions {
-    fn from(s: &SolverSettings) -> Self {
-        let d = newton::NewtonSettings::default();
-        SolveOptions {
-            target_triangles: s.target_triangles,
-            mesh_size_mm: s.mesh_size_mm,
-            tolerance: s.tolerance,
-            max_iterations: s.max_iterations,
-            initial: s.initial,
-            convexify: d.convexify,
-            exact_below: d.exact_below,
-            max_saddle_escapes: d.max_saddle_escapes,
-        }
-    }
-}
-
-/// The dimensionless energy density U = 8 (1 - nu^2) / (Y t S) E, split in two.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Energy {
-    pub stretching: f64,
-    pub bending: f64,
-    pub total: f64,
-}
-
-/// The actuated mesh.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ActuatedMesh {
-    pub positions: Vec<[f64; 3]>,
-    pub faces: Vec<[usize; 3]>,
-    /// (u, theta) of each vertex.
-    pub coords: Vec<[f64; 2]>,
-    /// E_S per face (per unit reference area).
-    pub stretching_density: Vec<f64>,
-    /// t^2/3 E_B per face.
-    pub bending_density: Vec<f64>,
-}
-
-/// The result of a solve.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Solution {
-    pub converged: bool,
-    pub stop: StopReason,
-    pub iterations: usize,
-    /// |g| / |g0| (what the tolerance is compared with).
-    pub gradient_norm: f64,
-    /// |g| of U over the free DOFs.
-    pub gradient_norm_absolute: f64,
-    pub triangles: usize,
-    pub wall_s: f64,
-    pub energy: Energy,
-    /// lambda (None for rings).
-    pub overcurvature: Option<f64>,
-    pub cross_section_curvature_per_mm: f64,
-    pub facets: Option<usize>,
-    /// U after each accepted Newton step, from the initial state on.
-    pub energy_history: Vec<f64>,
-    /// Steps taken out of saddle points along negative curvature.
-    pub saddle_escapes: usize,
-    /// Whether the converged state is a strict local minimum (the true Hessian is positive
-    /// definite there); None when not converged or not tested.
-    pub stable: Option<bool>,
-    pub mesh: ActuatedMesh,
-    /// The full final state (positions, then one director angle per edge): a warm start.
-    pub state: Vec<f64>,
-    /// Where the Newton solve's time went.
-    pub timings: Timings,
-}
 
 /// The mesh and model of a problem (the solve's first step; exposed for tests and tools).
 pub fn build_model(problem: &Problem, options: &SolveOptions) -> Result<Model> {
@@ -341,14 +151,7 @@ pub fn solve_model(
     let m = &model.mesh;
     let q0 = centred(model, q0);
     let fixed = rigid_fixed(model, &q0);
-    let settings = newton::NewtonSettings {
-        tolerance: options.tolerance,
-        max_iterations: options.max_iterations,
-        convexify: options.convexify,
-        exact_below: options.exact_below,
-        max_saddle_escapes: options.max_saddle_escapes,
-    };
-    let res = newton::minimize(model, q0, &fixed, &settings, progress)?;
+    let res = newton::minimize(model, q0, &fixed, &options.newton(), progress)?;
     let q = &res.state;
     if q.iter().any(|v| !v.is_finite()) {
         return Err(Error::Solver(

@@ -263,10 +263,7 @@ impl Model {
     /// [`Model::evaluate`] into reused buffers (no per-iteration allocation of the per-edge
     /// hinge derivatives and per-face Hessians).
     pub fn evaluate_into(&self, q: &[f64], kind: HessianKind, ws: &mut Workspace) {
-        let second = matches!(
-            kind,
-            HessianKind::Exact | HessianKind::Projected | HessianKind::Mirrored
-        );
+        let second = kind == HessianKind::Exact;
         ws.hinges.resize(self.hinge_vertices.len(), None);
         ws.hinges
             .par_iter_mut()

@@ -6,34 +6,15 @@
 //! ring), reference metric `diag(1, (R+u)^2)` and reference curvature `diag(kappa, 0)`.
 
 pub mod raw;
+mod solver;
 mod validate;
 
 pub use validate::{validate, Warning};
+// The solver's own types, named by the spec as they are: the spec parses into them.
+pub use crate::shell::{Initial, Span};
 
 use crate::error::{Error, Result};
 use std::path::{Path, PathBuf};
-
-/// Angular extent of the ribbon.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Span {
-    /// An open arc of opening angle theta0 (radians, in (0, 2 pi)).
-    Arc { opening_rad: f64 },
-    /// A closed ring (periodic in theta).
-    Closed,
-}
-
-impl Span {
-    /// The angle covered: theta0 for an arc, 2 pi for a ring.
-    pub fn angle_rad(&self) -> f64 {
-        match *self {
-            Span::Arc { opening_rad } => opening_rad,
-            Span::Closed => std::f64::consts::TAU,
-        }
-    }
-    pub fn is_closed(&self) -> bool {
-        matches!(self, Span::Closed)
-    }
-}
 
 /// The validated target ribbon.
 #[derive(Debug, Clone, PartialEq)]
@@ -96,27 +77,6 @@ pub struct CutSettings {
     pub frame_radius_mm: Option<f64>,
     pub active_thickness_mm: Option<f64>,
     pub passive_thickness_mm: Option<f64>,
-}
-
-/// Initial state of the shell solve.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Initial {
-    /// The flat arc (the paper's default).
-    Flat,
-    /// The paper's toroidal ansatz with lambda = 1.
-    Toroidal,
-    /// A flat arc pre-overcurved by lambda(kappa w) (eq. lambda).
-    Overcurved,
-    /// A flat arc with a periodic out-of-plane perturbation of `lobes` lobes (facet nucleation).
-    Lobes {
-        lobes: u32,
-        /// Out-of-plane amplitude; `None` lets the solver pick a fraction of the width.
-        amplitude_mm: Option<f64>,
-    },
-    /// The faceted ansatz: a polygon of `sides` straight tubes, each rolled to the reference
-    /// curvature across its width and mitred into the next ("Shape transitions": the
-    /// stretching-dominated shape is piecewise tubular).
-    Polygon { sides: u32 },
 }
 
 /// Which curvature the prediction uses.

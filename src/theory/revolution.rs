@@ -28,7 +28,7 @@
 //! Hessian is not positive definite, takes 4 steps per solve on the half-rings
 //! (0.02 s for both solves).
 
-use crate::shell::dual::{Dual2, Scalar};
+use crate::numeric::{Dual2, Scalar};
 use nalgebra::{DMatrix, DVector};
 
 /// The minimising surface of revolution.

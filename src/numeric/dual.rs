@@ -1,9 +1,10 @@
 //! Second-order forward-mode dual numbers over `N` variables: value, gradient and (full,
 //! symmetric) Hessian carried through every operation.
 //!
-//! Used only on small kernels (the hinge angle over 9 relative coordinates, the face metric
-//! and altitudes over 6), where the dense `N x N` Hessian stays cheap; the per-face energy
-//! is then assembled from these pieces by the chain rule in [`super::element`].
+//! Meant for small kernels (the shell's hinge angle over 9 relative coordinates, the face
+//! metric and altitudes over 6, the surface of revolution's strain integrals), where the
+//! dense `N x N` Hessian stays cheap; larger derivatives are assembled from these pieces by
+//! the chain rule.
 
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
@@ -18,8 +19,11 @@ pub trait Scalar:
     + Neg<Output = Self>
     + Mul<f64, Output = Self>
 {
+    /// A constant (zero derivatives).
     fn cst(v: f64) -> Self;
+    /// The value, derivatives dropped.
     fn value(&self) -> f64;
+    /// The square root.
     fn sqrt(self) -> Self;
     /// atan2(self, x).
     fn atan2(self, x: Self) -> Self;
@@ -45,8 +49,11 @@ impl Scalar for f64 {
 /// A value with its gradient and Hessian with respect to `N` variables.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Dual2<const N: usize> {
+    /// The value.
     pub v: f64,
+    /// The gradient.
     pub g: [f64; N],
+    /// The Hessian (symmetric).
     pub h: [[f64; N]; N],
 }
 
@@ -211,33 +218,12 @@ impl<const N: usize> Scalar for Dual2<N> {
     }
 }
 
-/// 3-vectors of scalars.
-pub type V3<T> = [T; 3];
-
-pub fn sub3<T: Scalar>(a: V3<T>, b: V3<T>) -> V3<T> {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-pub fn dot3<T: Scalar>(a: V3<T>, b: V3<T>) -> T {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-pub fn cross3<T: Scalar>(a: V3<T>, b: V3<T>) -> V3<T> {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-pub fn norm3<T: Scalar>(a: V3<T>) -> T {
-    dot3(a, a).sqrt()
-}
-
 /// A value with its gradient with respect to `N` variables (first order only).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Dual1<const N: usize> {
+    /// The value.
     pub v: f64,
+    /// The gradient.
     pub g: [f64; N],
 }
 

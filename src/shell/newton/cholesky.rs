@@ -1,0 +1,176 @@
+//! Sparse Cholesky from faer: symbolic analysis once per solve, numeric factorisation per
+//! iteration, and a growing diagonal shift when the matrix is not positive definite.
+
+use crate::error::{Error, Result};
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::sparse::linalg::cholesky::{
+    factorize_symbolic_cholesky, CholeskySymbolicParams, LltRef, SymbolicCholesky,
+    SymmetricOrdering,
+};
+use faer::sparse::linalg::SupernodalThreshold;
+use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
+use faer::{Conj, Mat, Par, Side};
+
+/// Sparse Cholesky with the symbolic analysis (AMD ordering, supernodes) done once and the
+/// numeric factorisation refilled per iteration. Supernodal is forced: faer's automatic
+/// choice picks the simplicial kernel for these meshes, which is markedly slower here. Runs
+/// sequentially, so the factors are bit-for-bit reproducible.
+pub(crate) struct Cholesky {
+    symbolic: SymbolicCholesky<usize>,
+    values: Vec<f64>,
+    factor_mem: MemBuffer,
+    solve_mem: MemBuffer,
+    /// Scratch for shifted copies of the matrix.
+    shifted: Vec<f64>,
+}
+
+impl Cholesky {
+    /// The symbolic analysis of `pattern` (upper triangle).
+    pub(crate) fn new(pattern: SymbolicSparseColMatRef<'_, usize>) -> Result<Cholesky> {
+        let params = CholeskySymbolicParams {
+            supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
+            ..Default::default()
+        };
+        let symbolic =
+            factorize_symbolic_cholesky(pattern, Side::Upper, SymmetricOrdering::Amd, params)
+                .map_err(|e| Error::Solver(format!("symbolic Cholesky failed: {e:?}")))?;
+        let factor_mem = MemBuffer::new(
+            symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()),
+        );
+        let solve_mem = MemBuffer::new(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq));
+        Ok(Cholesky {
+            values: vec![0.0; symbolic.len_val()],
+            symbolic,
+            factor_mem,
+            solve_mem,
+            shifted: Vec::new(),
+        })
+    }
+
+    /// Factor `a`; false when it is not numerically positive definite.
+    pub(crate) fn factor(&mut self, a: SparseColMatRef<'_, usize, f64>) -> bool {
+        self.symbolic
+            .factorize_numeric_llt(
+                &mut self.values,
+                a,
+                Side::Upper,
+                Default::default(),
+                Par::Seq,
+                MemStack::new(&mut self.factor_mem),
+                Default::default(),
+            )
+            .is_ok()
+    }
+
+    /// Factor `values + sigma I` (`diag_pos`: the diagonal's slots in `values`).
+    pub(crate) fn factor_with_shift(
+        &mut self,
+        pattern: SymbolicSparseColMatRef<'_, usize>,
+        diag_pos: &[usize],
+        values: &[f64],
+        sigma: f64,
+    ) -> bool {
+        let mut shifted = std::mem::take(&mut self.shifted);
+        shifted.clear();
+        shifted.extend_from_slice(values);
+        for &p in diag_pos {
+            shifted[p] += sigma;
+        }
+        let ok = self.factor(SparseColMatRef::new(pattern, &shifted));
+        self.shifted = shifted;
+        ok
+    }
+
+    /// Factor `values`, or when it is not positive definite `values + sigma I` with sigma
+    /// growing tenfold from 1e-10 of `scale` (the mean |diagonal|) up to 1e10 of it. An
+    /// indefinite true Hessian is thus kept, shifted, rather than swapped for Gauss-Newton:
+    /// on thin rings that converges in far fewer iterations. Returns the shift used (0 when
+    /// none was needed); an error when even the largest shift fails.
+    pub(crate) fn factor_shifted(
+        &mut self,
+        pattern: SymbolicSparseColMatRef<'_, usize>,
+        diag_pos: &[usize],
+        values: &[f64],
+        scale: f64,
+    ) -> Result<f64> {
+        if self.factor(SparseColMatRef::new(pattern, values)) {
+            return Ok(0.0);
+        }
+        let floor = scale.max(1e-300);
+        let mut sigma = 1e-10 * floor;
+        while sigma <= 1e10 * floor {
+            if self.factor_with_shift(pattern, diag_pos, values, sigma) {
+                return Ok(sigma);
+            }
+            sigma *= 10.0;
+        }
+        Err(Error::Solver("Hessian factorisation failed".into()))
+    }
+
+    /// Solve `A x = rhs` in place with the last successful factorisation.
+    pub(crate) fn solve(&mut self, rhs: &mut Mat<f64>) {
+        LltRef::new(&self.symbolic, &self.values).solve_in_place_with_conj(
+            Conj::No,
+            rhs.as_mut(),
+            Par::Seq,
+            MemStack::new(&mut self.solve_mem),
+        );
+    }
+
+    /// `A x = b` for a vector, with the last successful factorisation.
+    pub(crate) fn solve_vec(&mut self, b: &[f64]) -> Vec<f64> {
+        let mut rhs = Mat::<f64>::from_fn(b.len(), 1, |i, _| b[i]);
+        self.solve(&mut rhs);
+        (0..b.len()).map(|i| rhs[(i, 0)]).collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use faer::sparse::SymbolicSparseColMat;
+
+    /// The upper triangle of the symmetric 2 x 2 matrix [[a, b], [b, c]].
+    fn two_by_two() -> SymbolicSparseColMat<usize> {
+        SymbolicSparseColMat::new_checked(2, 2, vec![0, 1, 3], None, vec![0, 0, 1])
+    }
+
+    #[test]
+    fn a_positive_definite_matrix_factors_unshifted_and_solves() {
+        let pattern = two_by_two();
+        let mut chol = Cholesky::new(pattern.as_ref()).unwrap();
+        let values = [4.0, 1.0, 3.0];
+        let shift = chol
+            .factor_shifted(pattern.as_ref(), &[0, 2], &values, 3.5)
+            .unwrap();
+        assert_eq!(shift, 0.0);
+        let x = chol.solve_vec(&[1.0, 2.0]);
+        assert!((4.0 * x[0] + x[1] - 1.0).abs() < 1e-12);
+        assert!((x[0] + 3.0 * x[1] - 2.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn an_indefinite_matrix_factors_with_the_smallest_tenfold_shift_that_works() {
+        // Eigenvalues 4 and -2: shifts 1e-10 .. 1 of the scale fail, 10 succeeds.
+        let pattern = two_by_two();
+        let mut chol = Cholesky::new(pattern.as_ref()).unwrap();
+        let values = [1.0, 3.0, 1.0];
+        let shift = chol
+            .factor_shifted(pattern.as_ref(), &[0, 2], &values, 1.0)
+            .unwrap();
+        assert!((shift - 10.0).abs() < 1e-9, "shift {shift}");
+        // The solve is with the shifted matrix [[11, 3], [3, 11]].
+        let x = chol.solve_vec(&[14.0, 14.0]);
+        assert!((x[0] - 1.0).abs() < 1e-12 && (x[1] - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_matrix_no_shift_mends_is_an_error() {
+        let pattern = two_by_two();
+        let mut chol = Cholesky::new(pattern.as_ref()).unwrap();
+        let values = [f64::NAN, 0.0, 1.0];
+        assert!(chol
+            .factor_shifted(pattern.as_ref(), &[0, 2], &values, 1.0)
+            .is_err());
+    }
+}

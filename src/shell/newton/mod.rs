@@ -1,0 +1,344 @@
+//! Newton's method on the discrete energy, with a sparse Cholesky factorisation from faer.
+//!
+//! Each iteration assembles per-face Hessians — Gauss-Newton `J^T Q J` away from the
+//! minimum (PSD by construction, since the energy is a PSD quadratic form Q in the strains)
+//! and the true Hessian near it, where Newton converges quadratically — factors the free
+//! block ([`cholesky`]: symbolic analysis once, a diagonal shift when the true Hessian is
+//! indefinite) and takes an Armijo step ([`linesearch`]). It stops at the tolerance on
+//! |g| / |g0| or at the round-off floor below which the tolerance cannot be met
+//! ([`converge`]).
+//!
+//! A stationary point is not always a minimum: at convergence the true Hessian is tested
+//! and a saddle is left along its direction of negative curvature ([`saddle`];
+//! [`NewtonResult::stable`] reports the test). Six coordinates of three vertices are held
+//! fixed to remove rigid motions.
+
+mod cholesky;
+mod converge;
+mod linesearch;
+mod pattern;
+mod saddle;
+mod system;
+mod timings;
+
+pub use converge::StopReason;
+pub use timings::Timings;
+
+use super::element::HessianKind;
+use super::model::Model;
+use crate::error::{Error, Result};
+use system::System;
+use timings::{clock, Clocks};
+
+/// How the Hessian is made PSD away from the minimum. Gauss-Newton is the one kept: true
+/// per-face Hessians with their negative eigenvalues clamped or mirrored, and a trust
+/// region on the true global Hessian, all took more time to the same minimum.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Convexify {
+    /// Gauss-Newton J^T Q J per face.
+    GaussNewton,
+}
+
+impl Convexify {
+    /// The per-face Hessian this choice assembles away from the minimum.
+    fn hessian(self) -> HessianKind {
+        match self {
+            Convexify::GaussNewton => HessianKind::GaussNewton,
+        }
+    }
+}
+
+/// Newton settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NewtonSettings {
+    /// Stop when |g| / |g0| falls below this.
+    pub tolerance: f64,
+    /// The iteration budget.
+    pub max_iterations: usize,
+    /// How the Hessian is made PSD away from the minimum.
+    pub convexify: Convexify,
+    /// Use the true Hessian once |g| / |g0| is below this.
+    pub exact_below: f64,
+    /// At convergence, test the true Hessian and leave saddle points along their direction of
+    /// negative curvature at most this many times (0: accept any stationary point).
+    pub max_saddle_escapes: usize,
+}
+
+impl Default for NewtonSettings {
+    fn default() -> Self {
+        NewtonSettings {
+            tolerance: 1e-8,
+            max_iterations: 1000,
+            convexify: Convexify::GaussNewton,
+            exact_below: 1e-2,
+            max_saddle_escapes: 8,
+        }
+    }
+}
+
+/// One iteration's state, for progress reporting.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Progress {
+    /// Iterations taken so far.
+    pub iteration: usize,
+    /// U at this iteration's state.
+    pub energy: f64,
+    /// |g| / |g0|.
+    pub gradient_norm: f64,
+}
+
+/// What Newton returns.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NewtonResult {
+    /// The final state (positions, then edge angles).
+    pub state: Vec<f64>,
+    /// Why the iteration stopped.
+    pub stop: StopReason,
+    /// Newton iterations taken, saddle escapes included.
+    pub iterations: usize,
+    /// |g| / |g0| at the end.
+    pub relative_gradient: f64,
+    /// |g| at the end (free DOFs, of U).
+    pub gradient_norm: f64,
+    /// U after each accepted iteration, starting with the initial state.
+    pub energy_history: Vec<f64>,
+    /// Steps taken along a direction of negative curvature to leave a saddle point.
+    pub saddle_escapes: usize,
+    /// Whether the true Hessian at the final state factored as positive definite (a strict
+    /// local minimum); None when the solve did not converge.
+    pub stable: Option<bool>,
+    /// Where the time went.
+    pub timings: Timings,
+}
+
+/// The progress callback of a solve.
+type Report<'a> = Option<&'a (dyn Fn(Progress) + Sync)>;
+
+/// Minimise U over the free DOFs starting from `q0`; `fixed` lists the held DOFs.
+pub fn minimize(
+    model: &Model,
+    q0: Vec<f64>,
+    fixed: &[usize],
+    settings: &NewtonSettings,
+    progress: Report<'_>,
+) -> Result<NewtonResult> {
+    let clocks = Clocks::default();
+    let mut sys = {
+        let _c = clock(&clocks.setup);
+        System::new(model, fixed)?
+    };
+    let total = |q: &[f64]| {
+        let (s, b) = model.energy(q);
+        s + b
+    };
+    let mut run = Run::start(q0, &total, sys.n())?;
+    for it in 0..=settings.max_iterations {
+        let exact = run.rel < settings.exact_below;
+        if run.measure(&mut sys, it, exact, settings, &clocks, progress)? {
+            let _c = clock(&clocks.checks);
+            if run.leave_saddle(&mut sys, it, settings, &total) {
+                continue;
+            }
+            break;
+        }
+        if it == settings.max_iterations {
+            if run.at_gradient_floor(&mut sys, &clocks) {
+                run.stop = StopReason::Converged;
+            }
+            break;
+        }
+        run.iterations = it + 1;
+        let (d, slope, shift) = sys.newton_direction(&run.g, run.gnorm, &clocks)?;
+        let step = {
+            let _c = clock(&clocks.line_search);
+            linesearch::search(&run.q, run.energy, &sys.free, &d, slope, &total)
+        };
+        match step.energy {
+            Some(e) if !step.stalled(run.energy) => run.accept(step.state, e),
+            _ => {
+                let floor = converge::at_energy_floor(exact, shift, slope, run.energy);
+                run.stop = converge::stalled(floor, || run.at_gradient_floor(&mut sys, &clocks));
+                break;
+            }
+        }
+    }
+    Ok(run.finish(clocks.timings()))
+}
+
+/// The iterate and what has been learnt about it.
+struct Run {
+    q: Vec<f64>,
+    energy: f64,
+    history: Vec<f64>,
+    /// The free-DOF gradient at `q`.
+    g: Vec<f64>,
+    gnorm: f64,
+    /// |g| of the first full assembly.
+    g0: Option<f64>,
+    /// |g| / |g0|, infinite until measured (and after a saddle escape, so that Newton
+    /// restarts from Gauss-Newton).
+    rel: f64,
+    iterations: usize,
+    stop: StopReason,
+    escapes: usize,
+    stable: Option<bool>,
+}
+
+impl Run {
+    /// The start at `q0`; an error when its energy is not finite.
+    fn start(q0: Vec<f64>, total: &dyn Fn(&[f64]) -> f64, n: usize) -> Result<Run> {
+        let energy = total(&q0);
+        if !energy.is_finite() {
+            return Err(Error::Solver(
+                "the initial state has a non-finite energy (a degenerate triangle: a rolled \
+                 start such as solver.initial = \"toroidal\" can fold a mesh cell onto itself \
+                 when kappa times the cell width nears 2 pi; refine solver.target_triangles or \
+                 start \"flat\")"
+                    .into(),
+            ));
+        }
+        Ok(Run {
+            q: q0,
+            energy,
+            history: vec![energy],
+            g: vec![0.0; n],
+            gnorm: f64::INFINITY,
+            g0: None,
+            rel: f64::INFINITY,
+            iterations: 0,
+            stop: StopReason::MaxIterations,
+            escapes: 0,
+            stable: None,
+        })
+    }
+
+    /// Evaluate the gradient (and, unless it already meets the tolerance, the Hessian) at
+    /// `q`, report progress, and say whether the tolerance is met. In the true-Hessian
+    /// phase convergence is likely, so the (cheaper) gradient is tested first.
+    fn measure(
+        &mut self,
+        sys: &mut System<'_>,
+        it: usize,
+        exact: bool,
+        settings: &NewtonSettings,
+        clocks: &Clocks,
+        progress: Report<'_>,
+    ) -> Result<bool> {
+        let report = |rel: f64| {
+            if let Some(p) = progress {
+                p(Progress {
+                    iteration: it,
+                    energy: self.energy,
+                    gradient_norm: rel,
+                });
+            }
+        };
+        if exact {
+            self.gnorm = {
+                let _c = clock(&clocks.assembly);
+                sys.gradient(&self.q, &mut self.g)
+            };
+            let g0 = self.g0.unwrap_or(self.gnorm);
+            if converge::within_tolerance(self.gnorm, g0, settings.tolerance) {
+                self.rel = converge::relative(self.gnorm, g0);
+                report(self.rel);
+                return Ok(true);
+            }
+        }
+        let kind = if exact {
+            HessianKind::Exact
+        } else {
+            settings.convexify.hessian()
+        };
+        self.gnorm = {
+            let _c = clock(&clocks.assembly);
+            sys.assemble(&self.q, kind, &mut self.g)
+        };
+        if !self.gnorm.is_finite() {
+            return Err(Error::Solver(format!(
+                "non-finite gradient at iteration {it}"
+            )));
+        }
+        let g0 = *self.g0.get_or_insert(self.gnorm);
+        self.rel = converge::relative(self.gnorm, g0);
+        report(self.rel);
+        Ok(self.rel < settings.tolerance || self.gnorm == 0.0)
+    }
+
+    /// At a stationary point: converged, unless the true Hessian has a negative mode and
+    /// an escape along it lowers U (then true: iterate on from there).
+    fn leave_saddle(
+        &mut self,
+        sys: &mut System<'_>,
+        it: usize,
+        settings: &NewtonSettings,
+        total: &dyn Fn(&[f64]) -> f64,
+    ) -> bool {
+        self.stop = StopReason::Converged;
+        if settings.max_saddle_escapes == 0 {
+            return false;
+        }
+        if sys.hessian != Some(HessianKind::Exact) {
+            sys.assemble(&self.q, HessianKind::Exact, &mut self.g);
+        }
+        let Some((_, mode)) =
+            saddle::negative_mode(&sys.pattern, &sys.symbolic, &mut sys.chol, &sys.values)
+        else {
+            self.stable = Some(true);
+            return false;
+        };
+        self.stable = Some(false);
+        if self.escapes == settings.max_saddle_escapes || it == settings.max_iterations {
+            return false;
+        }
+        let escaped = saddle::escape(
+            &self.q,
+            self.energy,
+            &sys.free,
+            &self.g,
+            &mode,
+            sys.length_mm,
+            total,
+        );
+        let Some((q, e)) = escaped else {
+            return false;
+        };
+        self.stop = StopReason::MaxIterations;
+        self.stable = None;
+        self.escapes += 1;
+        self.iterations = it + 1;
+        self.accept(q, e);
+        self.rel = f64::INFINITY;
+        true
+    }
+
+    /// Whether |g| is at its round-off floor ([`converge::at_gradient_floor`]), probed by
+    /// the gradient at a rigidly translated copy of `q`.
+    fn at_gradient_floor(&self, sys: &mut System<'_>, clocks: &Clocks) -> bool {
+        let _c = clock(&clocks.checks);
+        let moved = converge::translated(&self.q, sys.model.vertex_count(), sys.length_mm);
+        let mut gt = vec![0.0; sys.n()];
+        sys.gradient(&moved, &mut gt);
+        converge::at_gradient_floor(&self.g, &gt, self.gnorm, self.g0.unwrap_or(self.gnorm))
+    }
+
+    fn accept(&mut self, q: Vec<f64>, energy: f64) {
+        self.q = q;
+        self.energy = energy;
+        self.history.push(energy);
+    }
+
+    fn finish(self, timings: Timings) -> NewtonResult {
+        NewtonResult {
+            state: self.q,
+            stop: self.stop,
+            iterations: self.iterations,
+            relative_gradient: self.rel,
+            gradient_norm: self.gnorm,
+            energy_history: self.history,
+            saddle_escapes: self.escapes,
+            stable: self.stable,
+            timings,
+        }
+    }
+}

@@ -1,0 +1,56 @@
+//! The solve's settings: mesh resolution, Newton's stopping rule and the initial state.
+
+use super::initial::Initial;
+use super::newton::{Convexify, NewtonSettings};
+
+/// Solver options (what the spec's `[solver]` converts into, and the Newton switches it
+/// does not expose).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SolveOptions {
+    /// Triangles the mesh aims at (the resolution when `mesh_size_mm` is not given).
+    pub target_triangles: usize,
+    /// Edge length across the width, when given (overrides `target_triangles`).
+    pub mesh_size_mm: Option<f64>,
+    /// Stop when |g| / |g0| falls below this.
+    pub tolerance: f64,
+    /// Newton's iteration budget.
+    pub max_iterations: usize,
+    /// The state Newton starts from.
+    pub initial: Initial,
+    /// How Newton makes the Hessian PSD away from the minimum.
+    pub convexify: Convexify,
+    /// Switch to the true Hessian below this relative gradient.
+    pub exact_below: f64,
+    /// Saddle points left along negative curvature before giving up (0: no Hessian test).
+    pub max_saddle_escapes: usize,
+}
+
+impl Default for SolveOptions {
+    /// The spec's defaults: 3500 triangles from a flat start, Newton's own settings.
+    fn default() -> Self {
+        let d = NewtonSettings::default();
+        SolveOptions {
+            target_triangles: 3500,
+            mesh_size_mm: None,
+            tolerance: d.tolerance,
+            max_iterations: d.max_iterations,
+            initial: Initial::Flat,
+            convexify: d.convexify,
+            exact_below: d.exact_below,
+            max_saddle_escapes: d.max_saddle_escapes,
+        }
+    }
+}
+
+impl SolveOptions {
+    /// Newton's settings for these options.
+    pub(crate) fn newton(&self) -> NewtonSettings {
+        NewtonSettings {
+            tolerance: self.tolerance,
+            max_iterations: self.max_iterations,
+            convexify: self.convexify,
+            exact_below: self.exact_below,
+            max_saddle_escapes: self.max_saddle_escapes,
+        }
+    }
+}

@@ -1,0 +1,57 @@
+//! What a solve returns: the energy split, the actuated mesh and the measurements.
+
+use super::StopReason;
+use super::Timings;
+
+/// The dimensionless energy density U = 8 (1 - nu^2) / (Y t S) E, split in two.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Energy {
+    pub stretching: f64,
+    pub bending: f64,
+    pub total: f64,
+}
+
+/// The actuated mesh.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ActuatedMesh {
+    pub positions: Vec<[f64; 3]>,
+    pub faces: Vec<[usize; 3]>,
+    /// (u, theta) of each vertex.
+    pub coords: Vec<[f64; 2]>,
+    /// E_S per face (per unit reference area).
+    pub stretching_density: Vec<f64>,
+    /// t^2/3 E_B per face.
+    pub bending_density: Vec<f64>,
+}
+
+/// The result of a solve.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Solution {
+    pub converged: bool,
+    pub stop: StopReason,
+    pub iterations: usize,
+    /// |g| / |g0| (what the tolerance is compared with).
+    pub gradient_norm: f64,
+    /// |g| of U over the free DOFs.
+    pub gradient_norm_absolute: f64,
+    pub triangles: usize,
+    pub wall_s: f64,
+    pub energy: Energy,
+    /// lambda (None for rings).
+    pub overcurvature: Option<f64>,
+    pub cross_section_curvature_per_mm: f64,
+    pub facets: Option<usize>,
+    /// U after each accepted Newton step, from the initial state on.
+    pub energy_history: Vec<f64>,
+    /// Steps taken out of saddle points along negative curvature.
+    pub saddle_escapes: usize,
+    /// Whether the converged state is a strict local minimum (the true Hessian is positive
+    /// definite there); None when not converged or not tested.
+    pub stable: Option<bool>,
+    pub mesh: ActuatedMesh,
+    /// The full final state (positions, then one director angle per edge): a warm start.
+    pub state: Vec<f64>,
+    /// Where the Newton solve's time went.
+    pub timings: Timings,
+}
+
