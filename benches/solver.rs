@@ -1,4 +1,4 @@
-//! `cargo bench --bench solver`: the overcurvature case (R = 100, w = 10,
+//! `cargo bench --bench solver`: the half-ring overcurvature case (R = 100, w = 10,
 //! theta0 = 180 deg, t = 0.5, nu = 0.5, kappa w = pi/2) at 900, 3500 and 14000 triangles:
 //! wall time, Newton iterations and lambda. Pass triangle counts as arguments to override,
 //! `--kw X` for another kappa w, `--t T` for another thickness, `--nu N` for another Poisson ratio, `--r R` for another

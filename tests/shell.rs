@@ -1,5 +1,5 @@
 //! The thin-shell solver: element derivatives against finite differences, exact zero-energy
-//! states, relaxation to the compatible cylinder, the issue's overcurvature cases, monotone
+//! states, relaxation to the compatible cylinder, the half-ring overcurvature cases, monotone
 //! energy, determinism and the `predict` CLI output.
 
 // Index loops over local DOFs and grid rows mirror the maths.
@@ -441,7 +441,8 @@ fn circumradius(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> f64 {
     x * y * z / (4.0 * area)
 }
 
-fn issue_problem(kappa_w: f64) -> Problem {
+/// The benchmark half-ring (R = 100, w = 10, t = 0.5, nu = 0.5, theta0 = pi) at `kappa_w`.
+fn half_ring(kappa_w: f64) -> Problem {
     Problem {
         mid_radius_mm: 100.0,
         width_mm: 10.0,
@@ -473,7 +474,7 @@ fn check_history(sol: &shell::Solution) {
 
 #[test]
 fn overcurvature_kappa_w_half_pi() {
-    let sol = shell::solve(&issue_problem(PI / 2.0), &SolveOptions::default()).unwrap();
+    let sol = shell::solve(&half_ring(PI / 2.0), &SolveOptions::default()).unwrap();
     assert_eq!(sol.triangles, 3504);
     assert!(sol.converged);
     let l = sol.overcurvature.unwrap();
@@ -490,7 +491,7 @@ fn overcurvature_kappa_w_half_pi() {
 /// its ends do not matter. Returns the reference and the shell's lambda at ~3500 and ~14000
 /// triangles.
 fn against_the_surface_of_revolution(kappa_w: f64) -> (f64, f64, f64) {
-    let p = issue_problem(kappa_w);
+    let p = half_ring(kappa_w);
     let torus = p.toroidal_state().unwrap();
     assert!(torus.converged);
     let l = |n: usize| {
@@ -517,14 +518,11 @@ fn overcurvature_kappa_w_half_pi_converges_to_the_surface_of_revolution() {
     assert!((fine / torus - 1.0).abs() < 1e-3, "{fine} vs {torus}");
 }
 
-/// The issue's second case, kappa w = pi (peer 1.2476, eq. lambda 4/pi = 1.2732). The
-/// minimum of the issue's energy over surfaces of revolution is lambda = 1.26309; the shell is
-/// 0.13% below it at 3504 triangles and 0.06% at 14016 (1.26239), converging from below. The peer's
-/// 1.2476 is 1.2% below that minimum, and the best torus held at lambda = 1.2476 has 0.85%
-/// more energy than the free one: it is not a minimiser of the energy the issue states. (With
-/// a third of the bending weight, t / sqrt 3 = 0.2887, the shell gives 1.24700 and 1.06415,
-/// both peer values to 0.12%.) eq. (lambda) keeps only the R >> w hoop stretching; finite
-/// R/w and t put the torus 0.8% below it.
+/// The second half-ring case, kappa w = pi: the shell converges from below to the minimum of
+/// eq. (energy) over surfaces of revolution as its mesh refines, and that minimum lies below
+/// eq. (lambda)'s 4/pi, which keeps only the R >> w hoop stretching. A peer's lower lambda
+/// (1.2476) is no minimiser of this energy: the best torus held there has more energy than
+/// the free one (it matches a third of the bending weight, t / sqrt 3, instead).
 #[test]
 fn overcurvature_kappa_w_pi_converges_to_the_surface_of_revolution() {
     let (torus, mid, fine) = against_the_surface_of_revolution(PI);
@@ -663,7 +661,7 @@ fn solves_are_deterministic() {
         target_triangles: 600,
         ..Default::default()
     };
-    let p = issue_problem(1.0);
+    let p = half_ring(1.0);
     let a = shell::solve(&p, &opts).unwrap();
     let b = shell::solve(&p, &opts).unwrap();
     assert_eq!(a.mesh, b.mesh);
@@ -675,7 +673,7 @@ fn solves_are_deterministic() {
 fn facet_counter_finds_corner_peaks() {
     let p = Problem {
         span: Span::Closed,
-        ..issue_problem(1.0)
+        ..half_ring(1.0)
     };
     let model = shell::build_model(
         &p,
@@ -705,6 +703,14 @@ fn facet_counter_finds_corner_peaks() {
         })
         .collect();
     assert_eq!(shell::measure::facets(&model, &peaks), Some(5));
+}
+
+/// The shell's own default options are the spec's defaults: a spec that names nothing under
+/// `[solver]` solves as `SolveOptions::default()` does.
+#[test]
+fn default_solve_options_are_the_spec_defaults() {
+    let from_spec = SolveOptions::from(&ribbonfab::spec::SolverSettings::default());
+    assert_eq!(from_spec, SolveOptions::default());
 }
 
 #[test]
@@ -942,7 +948,7 @@ fn polygon_seed_is_a_continuous_polygon_of_rolled_tubes() {
 fn initial_states_reach_the_same_toroidal_minimum() {
     // The paper's convergence check: flat, toroidal and pre-overcurved starts agree.
     use ribbonfab::spec::Initial;
-    let p = issue_problem(PI / 2.0);
+    let p = half_ring(PI / 2.0);
     let lambda = |initial| {
         let opts = SolveOptions {
             target_triangles: 900,
@@ -1010,7 +1016,7 @@ fn latex_kappa_profile_sets_the_cross_section_curvature() {
     assert!(l > 1.0 && l < 1.1, "lambda = {l}");
 }
 
-/// The solve's time split (issue 6, "where the time goes") covers its phases without double
+/// The solve's time split (where the time goes) covers its phases without double
 /// counting: every part is non-negative, assembly and factorisation ran, and the parts add
 /// up to no more than the wall time.
 #[test]
@@ -1019,7 +1025,7 @@ fn timings_split_the_wall_time() {
         target_triangles: 400,
         ..Default::default()
     };
-    let sol = shell::solve(&issue_problem(PI / 2.0), &opts).unwrap();
+    let sol = shell::solve(&half_ring(PI / 2.0), &opts).unwrap();
     let t = sol.timings;
     let parts = t.parts();
     assert!(

@@ -1,4 +1,4 @@
-//! Numerical stability over the corners of the parameter space (issue 6, item 3): t/w from
+//! Numerical stability over the corners of the parameter space: t/w from
 //! 1e-3 to 0.2, kappa w from 1e-3 to 4 pi, R/w from 0.6 to 1000, nu from 0 to 0.5, open arcs
 //! from 5 to 359 deg and closed rings. Every solve must: not panic, return finite positions,
 //! energies and lambda, never raise the energy between accepted Newton steps, either converge
@@ -432,7 +432,7 @@ fn stress_sweep() {
     assert!(failed.is_empty(), "{} corners failed", failed.len());
 }
 
-/// Bad input everywhere (issue 6, item 4): random valid specs give G-code, laser files and a
+/// Bad input everywhere: random valid specs give G-code, laser files and a
 /// prediction that pass their invariants; random broken spec files give a clean error and
 /// leave no file behind.
 mod props {

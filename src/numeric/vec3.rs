@@ -29,4 +29,3 @@ pub fn cross3<T: Scalar>(a: V3<T>, b: V3<T>) -> V3<T> {
 pub fn norm3<T: Scalar>(a: V3<T>) -> T {
     dot3(a, a).sqrt()
 }
-

@@ -6,9 +6,9 @@
 use super::analytic::{analytic, boundary_distance, Analytic, CALIBRATION};
 use super::classify::{classify, FaceSample};
 use crate::error::{Error, Result};
+use crate::numeric::{cross3 as cross, sub3 as sub};
 use crate::profile::ProfileSet;
 use crate::scene::cache::{Hasher, CACHE_VERSION};
-use crate::numeric::{cross3 as cross, sub3 as sub};
 use crate::shell::{self, Kappa, Problem, Solution, SolveOptions};
 use crate::spec::{Initial, Route, Span, Spec};
 use crate::theory::transitions::Regime;

@@ -25,8 +25,8 @@
 // Dense index arithmetic over the 21 local DOFs reads best as explicit loops.
 #![allow(clippy::needless_range_loop)]
 
-use crate::numeric::{cross3, dot3, norm3, sub3, Dual1, Dual2, Scalar, V3};
 use super::hinge::Hinge;
+use crate::numeric::{cross3, dot3, norm3, sub3, Dual1, Dual2, Scalar, V3};
 
 /// Local DOF count.
 pub const NDOF: usize = 21;
@@ -99,7 +99,7 @@ impl FaceRef {
 
 /// Q with `d^T Q d = nu tr(P D)^2 + (1 - nu) tr(P D P D)`, `P = abar^-1`, D the symmetric
 /// matrix [[d0, d1], [d1, d2]]; built by polarisation of the exact quadratic.
-pub fn quad_form(abar: [f64; 3], poisson: f64) -> [[f64; 3]; 3] {
+pub(crate) fn quad_form(abar: [f64; 3], poisson: f64) -> [[f64; 3]; 3] {
     let det = abar[0] * abar[2] - abar[1] * abar[1];
     let p = [
         [abar[2] / det, -abar[1] / det],
@@ -180,7 +180,7 @@ impl Local {
 
     /// Slot of each hinge coordinate block (a, b, o_f, o_g) of edge i, as its first face
     /// orders them.
-    pub fn hinge_slots(&self, i: usize) -> [usize; 4] {
+    pub(crate) fn hinge_slots(&self, i: usize) -> [usize; 4] {
         let (p, n) = ((i + 1) % 3, (i + 2) % 3);
         if self.first[i] {
             [p, n, i, 3 + i]
@@ -243,13 +243,18 @@ pub fn densities(local: &Local, alpha: [f64; 3], r: &FaceRef) -> (f64, f64, [f64
 /// A face's energy parts, gradient and (optionally) Hessian over its 21 local DOFs.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FaceOut {
+    /// The face's share of the stretching energy.
     pub stretching: f64,
+    /// The face's share of the bending energy.
     pub bending: f64,
+    /// d(stretching + bending) / d(local DOF).
     pub grad: [f64; NDOF],
+    /// The Hessian of the kind asked for (full, symmetric).
     pub hess: [[f64; NDOF]; NDOF],
 }
 
 impl FaceOut {
+    /// All zero: a buffer to evaluate into.
     pub fn zero() -> FaceOut {
         FaceOut {
             stretching: 0.0,
@@ -308,7 +313,7 @@ pub fn evaluate(
 }
 
 /// [`evaluate`] writing into `out` (with `HessianKind::None`, `out.hess` is left as it was).
-pub fn evaluate_into(
+pub(crate) fn evaluate_into(
     local: &Local,
     hinges: [Option<&Hinge>; 3],
     r: &FaceRef,
@@ -316,11 +321,67 @@ pub fn evaluate_into(
     out: &mut FaceOut,
 ) {
     let second = kind == HessianKind::Exact;
-    // Metric and altitudes with derivatives over (e1, e2), lifted to (x0, x1, x2); second
-    // derivatives only when the true Hessian is wanted.
+    let (a, h_v, a_d, h_d) = metric_lifted(local, second);
+    let dirs = directors(local, hinges, &h_v, &h_d, second);
+    let s = dirs.s;
+    let b = [2.0 * (s[0] + s[1]), 2.0 * s[0], 2.0 * (s[0] + s[2])];
+    let (stretching, bending) = strains_energy(a, b, r);
+    let da = [a[0] - r.abar[0], a[1] - r.abar[1], a[2] - r.abar[2]];
+    let db = [b[0] - r.bbar[0], b[1] - r.bbar[1], b[2] - r.bbar[2]];
+    let wa = 2.0 * r.weight;
+    let wb = 2.0 * r.weight * r.bend_factor;
+    let strains = Strains {
+        wa,
+        wb,
+        ga: qmul(&r.quad, da).map(|v| wa * v),
+        gb: qmul(&r.quad, db).map(|v| wb * v),
+        // Strain Jacobians: ja (3 x 9, positions of own vertices), jb (3 x 21).
+        ja: std::array::from_fn(|k| a_d[k].0),
+        jb: bending_jacobian(&dirs.ds),
+    };
+    let mut grad = [0.0; NDOF];
+    for k in 0..NDOF {
+        let (ga, gb, ja, jb) = (&strains.ga, &strains.gb, &strains.ja, &strains.jb);
+        let mut v = gb[0] * jb[0][k] + gb[1] * jb[1][k] + gb[2] * jb[2][k];
+        if k < 9 {
+            v += ga[0] * ja[0][k] + ga[1] * ja[1][k] + ga[2] * ja[2][k];
+        }
+        grad[k] = v;
+    }
+    if kind != HessianKind::None {
+        gauss_newton_into(&mut out.hess, r, &strains);
+        if second {
+            curvature_terms_into(&mut out.hess, &strains, &dirs.dds, &a_d);
+        }
+        let hess = &mut out.hess;
+        for k in 0..NDOF {
+            for l in 0..k {
+                hess[k][l] = hess[l][k];
+            }
+        }
+    }
+    out.stretching = stretching;
+    out.bending = bending;
+    out.grad = grad;
+}
+
+/// The strain side of a face evaluation: weights, stresses `Q (a - abar)` and
+/// `Q (b - bbar)` scaled by them, and the strains' Jacobians.
+struct Strains {
+    wa: f64,
+    wb: f64,
+    ga: [f64; 3],
+    gb: [f64; 3],
+    ja: [[f64; 9]; 3],
+    jb: [[f64; NDOF]; 3],
+}
+
+/// The metric a and altitudes h with their derivatives over (e1, e2), lifted to (x0, x1,
+/// x2); second derivatives only when the true Hessian is wanted (`second`).
+fn metric_lifted(local: &Local, second: bool) -> ([f64; 3], [f64; 3], [Lifted; 3], [Lifted; 3]) {
     let e1 = sub3(local.x[1], local.x[0]);
     let e2 = sub3(local.x[2], local.x[0]);
-    let (a_v, h_v, a_d, h_d): ([f64; 3], [f64; 3], [Lifted; 3], [Lifted; 3]) = if second {
+    if second {
         let d1: V3<Dual2<6>> = std::array::from_fn(|c| Dual2::var(e1[c], c));
         let d2: V3<Dual2<6>> = std::array::from_fn(|c| Dual2::var(e2[c], 3 + c));
         let (a6, h6) = metric_kernel(d1, d2);
@@ -340,51 +401,46 @@ pub fn evaluate_into(
             std::array::from_fn(|k| lift(&a6[k].g, None)),
             std::array::from_fn(|k| lift(&h6[k].g, None)),
         )
-    };
+    }
+}
 
-    // s_i with derivatives over the 21 local DOFs.
-    let mut s = [0.0; 3];
-    let mut ds = [[0.0; NDOF]; 3];
-    let mut dds = if second {
-        vec![[[0.0; NDOF]; NDOF]; 3]
-    } else {
-        Vec::new()
-    };
-    for i in 0..3 {
-        let sigma = local.sigma(i);
-        let mut gphi = [0.0; NDOF];
-        let mut hphi = if second {
-            vec![[0.0; NDOF]; NDOF]
+/// `s_i = tan(phi_i) h_i` of the three edges with derivatives over the 21 local DOFs.
+struct Directors {
+    s: [f64; 3],
+    ds: [[f64; NDOF]; 3],
+    /// Second derivatives, only for the true Hessian (else empty).
+    dds: Vec<[[f64; NDOF]; NDOF]>,
+}
+
+fn directors(
+    local: &Local,
+    hinges: [Option<&Hinge>; 3],
+    h_v: &[f64; 3],
+    h_d: &[Lifted; 3],
+    second: bool,
+) -> Directors {
+    let mut out = Directors {
+        s: [0.0; 3],
+        ds: [[0.0; NDOF]; 3],
+        dds: if second {
+            vec![[[0.0; NDOF]; NDOF]; 3]
         } else {
             Vec::new()
-        };
-        let mut alpha = 0.0;
-        if let (true, Some(hg)) = (local.interior[i], hinges[i]) {
-            alpha = hg.angle;
-            let slots = local.hinge_slots(i);
-            let idx: [usize; 12] = std::array::from_fn(|k| 3 * slots[k / 3] + k % 3);
-            for k in 0..12 {
-                gphi[idx[k]] += 0.5 * hg.grad[k];
-                if second {
-                    for l in 0..12 {
-                        hphi[idx[k]][idx[l]] += 0.5 * hg.hess[k][l];
-                    }
-                }
-            }
-        }
-        gphi[18 + i] += sigma;
-        let phi = 0.5 * alpha + sigma * local.theta[i];
+        },
+    };
+    for i in 0..3 {
+        let (phi, gphi, hphi) = director_angle(local, hinges[i], i, second);
         let t = phi.tan();
         let t1 = 1.0 + t * t;
         let t2 = 2.0 * t * t1;
         let hv = h_v[i];
         let (gh, hh) = &h_d[i];
-        s[i] = t * hv;
+        out.s[i] = t * hv;
         for k in 0..NDOF {
-            ds[i][k] = t1 * hv * gphi[k] + if k < 9 { t * gh[k] } else { 0.0 };
+            out.ds[i][k] = t1 * hv * gphi[k] + if k < 9 { t * gh[k] } else { 0.0 };
         }
         if second {
-            let m = &mut dds[i];
+            let m = &mut out.dds[i];
             for k in 0..NDOF {
                 let ghk = if k < 9 { gh[k] } else { 0.0 };
                 for l in 0..NDOF {
@@ -400,80 +456,95 @@ pub fn evaluate_into(
             }
         }
     }
+    out
+}
 
-    let a = a_v;
-    let b = [2.0 * (s[0] + s[1]), 2.0 * s[0], 2.0 * (s[0] + s[2])];
-    let (stretching, bending) = strains_energy(a, b, r);
-    let da = [a[0] - r.abar[0], a[1] - r.abar[1], a[2] - r.abar[2]];
-    let db = [b[0] - r.bbar[0], b[1] - r.bbar[1], b[2] - r.bbar[2]];
-    let wa = 2.0 * r.weight;
-    let wb = 2.0 * r.weight * r.bend_factor;
-    let qa = qmul(&r.quad, da);
-    let qb = qmul(&r.quad, db);
-    let ga = qa.map(|v| wa * v);
-    let gb = qb.map(|v| wb * v);
+/// Edge i's director angle `phi_i = alpha_i / 2 + sigma_i theta_i` with its gradient and
+/// (when `second`, else empty) Hessian over the 21 local DOFs.
+fn director_angle(
+    local: &Local,
+    hinge: Option<&Hinge>,
+    i: usize,
+    second: bool,
+) -> (f64, [f64; NDOF], Vec<[f64; NDOF]>) {
+    let sigma = local.sigma(i);
+    let mut gphi = [0.0; NDOF];
+    let mut hphi = if second {
+        vec![[0.0; NDOF]; NDOF]
+    } else {
+        Vec::new()
+    };
+    let mut alpha = 0.0;
+    if let (true, Some(hg)) = (local.interior[i], hinge) {
+        alpha = hg.angle;
+        let slots = local.hinge_slots(i);
+        let idx: [usize; 12] = std::array::from_fn(|k| 3 * slots[k / 3] + k % 3);
+        for k in 0..12 {
+            gphi[idx[k]] += 0.5 * hg.grad[k];
+            if second {
+                for l in 0..12 {
+                    hphi[idx[k]][idx[l]] += 0.5 * hg.hess[k][l];
+                }
+            }
+        }
+    }
+    gphi[18 + i] += sigma;
+    (0.5 * alpha + sigma * local.theta[i], gphi, hphi)
+}
 
-    // Strain Jacobians: ja (3 x 9, positions of own vertices), jb (3 x 21).
-    let ja: [[f64; 9]; 3] = std::array::from_fn(|k| a_d[k].0);
+/// The Jacobian of `b = 2 [s0 + s1, s0, s0 + s2]` over the local DOFs.
+fn bending_jacobian(ds: &[[f64; NDOF]; 3]) -> [[f64; NDOF]; 3] {
     let mut jb = [[0.0; NDOF]; 3];
     for k in 0..NDOF {
         jb[0][k] = 2.0 * (ds[0][k] + ds[1][k]);
         jb[1][k] = 2.0 * ds[0][k];
         jb[2][k] = 2.0 * (ds[0][k] + ds[2][k]);
     }
-    let mut grad = [0.0; NDOF];
+    jb
+}
+
+/// The upper triangle of `hess` set to Gauss-Newton `J^T Q J` for both parts.
+fn gauss_newton_into(hess: &mut [[f64; NDOF]; NDOF], r: &FaceRef, st: &Strains) {
+    let (ja, jb, wa, wb) = (&st.ja, &st.jb, st.wa, st.wb);
+    let qja: [[f64; 9]; 3] = std::array::from_fn(|m| {
+        std::array::from_fn(|k| {
+            r.quad[m][0] * ja[0][k] + r.quad[m][1] * ja[1][k] + r.quad[m][2] * ja[2][k]
+        })
+    });
+    let qjb: [[f64; NDOF]; 3] = std::array::from_fn(|m| {
+        std::array::from_fn(|k| {
+            r.quad[m][0] * jb[0][k] + r.quad[m][1] * jb[1][k] + r.quad[m][2] * jb[2][k]
+        })
+    });
     for k in 0..NDOF {
-        let mut v = gb[0] * jb[0][k] + gb[1] * jb[1][k] + gb[2] * jb[2][k];
-        if k < 9 {
-            v += ga[0] * ja[0][k] + ga[1] * ja[1][k] + ga[2] * ja[2][k];
-        }
-        grad[k] = v;
-    }
-    let hess = &mut out.hess;
-    if kind != HessianKind::None {
-        // J^T Q J for both parts.
-        let qja: [[f64; 9]; 3] = std::array::from_fn(|m| {
-            std::array::from_fn(|k| {
-                r.quad[m][0] * ja[0][k] + r.quad[m][1] * ja[1][k] + r.quad[m][2] * ja[2][k]
-            })
-        });
-        let qjb: [[f64; NDOF]; 3] = std::array::from_fn(|m| {
-            std::array::from_fn(|k| {
-                r.quad[m][0] * jb[0][k] + r.quad[m][1] * jb[1][k] + r.quad[m][2] * jb[2][k]
-            })
-        });
-        for k in 0..NDOF {
-            for l in k..NDOF {
-                let mut v =
-                    wb * (jb[0][k] * qjb[0][l] + jb[1][k] * qjb[1][l] + jb[2][k] * qjb[2][l]);
-                if k < 9 && l < 9 {
-                    v += wa * (ja[0][k] * qja[0][l] + ja[1][k] * qja[1][l] + ja[2][k] * qja[2][l]);
-                }
-                hess[k][l] = v;
+        for l in k..NDOF {
+            let mut v = wb * (jb[0][k] * qjb[0][l] + jb[1][k] * qjb[1][l] + jb[2][k] * qjb[2][l]);
+            if k < 9 && l < 9 {
+                v += wa * (ja[0][k] * qja[0][l] + ja[1][k] * qja[1][l] + ja[2][k] * qja[2][l]);
             }
-        }
-        if second {
-            let c0 = 2.0 * (gb[0] + gb[1] + gb[2]);
-            let (c1, c2) = (2.0 * gb[0], 2.0 * gb[2]);
-            for k in 0..NDOF {
-                for l in k..NDOF {
-                    let mut v = c0 * dds[0][k][l] + c1 * dds[1][k][l] + c2 * dds[2][k][l];
-                    if k < 9 && l < 9 {
-                        v += ga[0] * a_d[0].1[k][l]
-                            + ga[1] * a_d[1].1[k][l]
-                            + ga[2] * a_d[2].1[k][l];
-                    }
-                    hess[k][l] += v;
-                }
-            }
-        }
-        for k in 0..NDOF {
-            for l in 0..k {
-                hess[k][l] = hess[l][k];
-            }
+            hess[k][l] = v;
         }
     }
-    out.stretching = stretching;
-    out.bending = bending;
-    out.grad = grad;
+}
+
+/// Adds to the upper triangle of `hess` the strains' curvature weighted by the stresses,
+/// which turns Gauss-Newton into the true Hessian.
+fn curvature_terms_into(
+    hess: &mut [[f64; NDOF]; NDOF],
+    st: &Strains,
+    dds: &[[[f64; NDOF]; NDOF]],
+    a_d: &[Lifted; 3],
+) {
+    let (ga, gb) = (&st.ga, &st.gb);
+    let c0 = 2.0 * (gb[0] + gb[1] + gb[2]);
+    let (c1, c2) = (2.0 * gb[0], 2.0 * gb[2]);
+    for k in 0..NDOF {
+        for l in k..NDOF {
+            let mut v = c0 * dds[0][k][l] + c1 * dds[1][k][l] + c2 * dds[2][k][l];
+            if k < 9 && l < 9 {
+                v += ga[0] * a_d[0].1[k][l] + ga[1] * a_d[1].1[k][l] + ga[2] * a_d[2].1[k][l];
+            }
+            hess[k][l] += v;
+        }
+    }
 }

@@ -15,13 +15,16 @@ use crate::numeric::{cross3, dot3, norm3, sub3, Dual1, Dual2, Scalar, V3};
 /// alpha and its derivatives with respect to (a, b, o_f, o_g), 12 coordinates in that order.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Hinge {
+    /// alpha, the bend angle across the edge.
     pub angle: f64,
+    /// d alpha / d(a, b, o_f, o_g).
     pub grad: [f64; 12],
+    /// The Hessian of alpha in the same order.
     pub hess: [[f64; 12]; 12],
 }
 
 /// alpha from the three edge vectors relative to a: `e = b - a`, `f = o_f - a`, `g = o_g - a`.
-pub fn angle_rel<T: Scalar>(e: V3<T>, f: V3<T>, g: V3<T>) -> T {
+pub(crate) fn angle_rel<T: Scalar>(e: V3<T>, f: V3<T>, g: V3<T>) -> T {
     let nf = cross3(e, f);
     let ng = cross3(g, e);
     let y = dot3(e, cross3(ng, nf)) / norm3(e);
@@ -35,7 +38,7 @@ pub fn angle(a: [f64; 3], b: [f64; 3], of: [f64; 3], og: [f64; 3]) -> f64 {
 }
 
 /// alpha with its gradient only (first-order duals: what Gauss-Newton iterations need).
-pub fn hinge_gradient(a: [f64; 3], b: [f64; 3], of: [f64; 3], og: [f64; 3]) -> Hinge {
+pub(crate) fn hinge_gradient(a: [f64; 3], b: [f64; 3], of: [f64; 3], og: [f64; 3]) -> Hinge {
     let rel = [sub3(b, a), sub3(of, a), sub3(og, a)];
     let v = |k: usize, c: usize| Dual1::<9>::var(rel[k][c], 3 * k + c);
     let e = [v(0, 0), v(0, 1), v(0, 2)];

@@ -136,7 +136,7 @@ fn polygon_point(
 
 /// Six coordinates that pin the rigid motions: all of vertex A, the two coordinates of B
 /// other than the dominant direction of AB, and the coordinate of C most normal to ABC.
-pub fn rigid_fix(q: &[f64], a: usize, b: usize, c: usize) -> Vec<usize> {
+pub(crate) fn rigid_fix(q: &[f64], a: usize, b: usize, c: usize) -> Vec<usize> {
     let p = |v: usize| [q[3 * v], q[3 * v + 1], q[3 * v + 2]];
     let (pa, pb, pc) = (p(a), p(b), p(c));
     let ab = [pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]];

@@ -80,7 +80,7 @@ pub fn midline(model: &Model, q: &[f64]) -> Vec<[f64; 3]> {
 /// The reference-area-weighted mean normal curvature across the width, b(d_u, d_u) /
 /// a(d_u, d_u): the curvature of the cross-section (kappa for the toroidal shape, eq.
 /// curvatures). `ab` holds each face's (a, b) in its (e1, e2) basis.
-pub fn cross_section_curvature(model: &Model, ab: &[([f64; 3], [f64; 3])]) -> f64 {
+pub(crate) fn cross_section_curvature(model: &Model, ab: &[([f64; 3], [f64; 3])]) -> f64 {
     let m = &model.mesh;
     let (mut num, mut den) = (0.0, 0.0);
     for (f, (a, b)) in ab.iter().enumerate() {

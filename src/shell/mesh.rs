@@ -34,7 +34,7 @@ pub struct Mesh {
 }
 
 /// Marks an absent neighbour.
-pub const NONE: usize = usize::MAX;
+pub(crate) const NONE: usize = usize::MAX;
 
 impl Mesh {
     /// A grid mesh over `u in [u0, u1]` (nu vertices) and `s in [s0, s1]` (nt vertices; for a
@@ -73,7 +73,7 @@ impl Mesh {
 
     /// Build the edge connectivity of a face list. Edges are numbered in order of first
     /// appearance, so the numbering is deterministic.
-    pub fn from_faces(
+    pub(crate) fn from_faces(
         nu: usize,
         nt: usize,
         closed: bool,
@@ -137,6 +137,7 @@ impl Mesh {
         }
     }
 
+    /// The number of vertices.
     pub fn vertex_count(&self) -> usize {
         self.coords.len()
     }

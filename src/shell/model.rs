@@ -20,7 +20,10 @@ use rayon::prelude::*;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Geometry {
     /// The paper's curved ribbon: second coordinate theta (rad), point `(R+u)(cos, sin)`.
-    Arc { mid_radius_mm: f64 },
+    Arc {
+        /// R, the midline's radius.
+        mid_radius_mm: f64,
+    },
     /// A straight strip (R -> infinity): second coordinate is arclength s (mm), point (u, s).
     Straight,
 }
@@ -53,7 +56,7 @@ impl Geometry {
 
 /// Buffers reused across evaluations.
 #[derive(Debug, Clone, Default)]
-pub struct Workspace {
+pub(crate) struct Workspace {
     /// Per-face results of the last evaluation.
     pub faces: Vec<FaceOut>,
     hinges: Vec<Option<Hinge>>,
@@ -62,8 +65,11 @@ pub struct Workspace {
 /// A mesh with its reference tensors: everything needed to evaluate the energy.
 #[derive(Debug, Clone)]
 pub struct Model {
+    /// The triangulated (u, second coordinate) domain.
     pub mesh: Mesh,
+    /// How coordinates map to the flat reference plane.
     pub geometry: Geometry,
+    /// Each face's reference tensors and weights.
     pub refs: Vec<FaceRef>,
     /// Total reference area S (mm^2).
     pub total_area_mm2: f64,
@@ -150,6 +156,7 @@ impl Model {
         }
     }
 
+    /// The number of vertices.
     pub fn vertex_count(&self) -> usize {
         self.mesh.vertex_count()
     }
@@ -199,7 +206,7 @@ impl Model {
     }
 
     /// Bend angle of every edge (0 on the boundary).
-    pub fn edge_angles(&self, q: &[f64]) -> Vec<f64> {
+    pub(crate) fn edge_angles(&self, q: &[f64]) -> Vec<f64> {
         self.hinge_vertices
             .par_iter()
             .map(|hv| match hv {
@@ -217,7 +224,7 @@ impl Model {
     }
 
     /// Per-face (stretching, bending) shares of U.
-    pub fn face_energies(&self, q: &[f64]) -> Vec<(f64, f64)> {
+    pub(crate) fn face_energies(&self, q: &[f64]) -> Vec<(f64, f64)> {
         let angles = self.edge_angles(q);
         (0..self.mesh.faces.len())
             .into_par_iter()
@@ -239,7 +246,7 @@ impl Model {
     }
 
     /// Per-face densities (E_S, t^2/3 E_B), and a, b in the face's (e1, e2) basis.
-    pub fn face_densities(&self, q: &[f64]) -> Vec<(f64, f64, [f64; 3], [f64; 3])> {
+    pub(crate) fn face_densities(&self, q: &[f64]) -> Vec<(f64, f64, [f64; 3], [f64; 3])> {
         let angles = self.edge_angles(q);
         (0..self.mesh.faces.len())
             .into_par_iter()
@@ -262,7 +269,7 @@ impl Model {
 
     /// [`Model::evaluate`] into reused buffers (no per-iteration allocation of the per-edge
     /// hinge derivatives and per-face Hessians).
-    pub fn evaluate_into(&self, q: &[f64], kind: HessianKind, ws: &mut Workspace) {
+    pub(crate) fn evaluate_into(&self, q: &[f64], kind: HessianKind, ws: &mut Workspace) {
         let second = kind == HessianKind::Exact;
         ws.hinges.resize(self.hinge_vertices.len(), None);
         ws.hinges

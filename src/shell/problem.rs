@@ -126,4 +126,3 @@ impl Problem {
         Ok(())
     }
 }
-

@@ -15,8 +15,8 @@
 //! and `U = 1/(w R) int (R + u) [E_S + t^2/3 E_B] du`, eq. (energy)'s density per unit
 //! reference area, the same U the shell solver reports. It is the exact energy of an arc
 //! long enough that its ends do not matter, and a reference for the shell solver that shares
-//! none of its discretisation: on the half-ring the shell converges to it as its mesh
-//! refines, to 0.06% at 14016 triangles (tests/shell.rs).
+//! none of its discretisation: on a long half-ring the shell converges to it as its mesh
+//! refines (tests/shell.rs pins how closely).
 //!
 //! Discretisation: psi at N + 1 nodes, s on the N intervals, every term at the interval
 //! midpoints (second order in h = w / N). The axis is carried as c = lambda / R, the
@@ -25,8 +25,8 @@
 //! through lambda = 0 (a cylinder, eq. lambda's value near kappa w = 9) and beyond (lambda < 0
 //! towards kappa w = 4 pi). Newton's method on U with its exact gradient and Hessian
 //! (forward-mode [`Dual2`] per interval, chained through p), Levenberg-damped where the
-//! Hessian is not positive definite, takes 4 steps per solve on the half-rings
-//! (0.02 s for both solves).
+//! Hessian is not positive definite, converges in a few steps per solve from the paper's
+//! torus, which is already close.
 
 use crate::numeric::{Dual2, Scalar};
 use nalgebra::{DMatrix, DVector};
@@ -65,13 +65,12 @@ const MAX_STEPS: usize = 100;
 
 /// The minimising surface of revolution of `ribbon` with radial reference curvature
 /// `kappa_per_mm(u)`: solved on [`INTERVALS`] and half as many intervals and extrapolated
-/// (Richardson, second order). One solve's error grows as (kappa w / N)^2, 1e-4 in lambda
-/// at kappa w = 5 on 128 intervals; the extrapolation leaves under 1e-5 (tests/theory.rs).
+/// (Richardson, second order). One solve's error grows as (kappa w / N)^2; the
+/// extrapolation cancels that leading term (tests/theory.rs pins what is left).
 /// When the two solves disagree by more than 1% in lambda (they found different shapes), the
 /// finer one is returned as it is; when the finer one does not converge, it is returned
-/// unconverged. In a sweep of R/w = 0.6 to 1000, t/w = 1e-3 to 0.2 and kappa w up to 4 pi
-/// that happened at or past the closed torus (kappa w >= 2 pi) and on the thinnest, most
-/// tightly curved ribbon (R/w = 0.6, t/w = 1e-3, kappa w = pi): where no torus is the shape.
+/// unconverged. That happens at or past the closed torus (kappa w >= 2 pi) and on the
+/// thinnest, most tightly curved ribbons: where no torus is the shape.
 pub fn toroidal_state(ribbon: &Ribbon, kappa_per_mm: &dyn Fn(f64) -> f64) -> Revolution {
     let fine = toroidal_state_on(ribbon, kappa_per_mm, INTERVALS, None);
     if !fine.converged {

@@ -115,7 +115,12 @@ mod tests {
         // |g| = 1e-9 with noise 1e-9: at the floor.
         assert!(at_gradient_floor(&[1e-9, 0.0], &[0.0, 0.0], 1e-9, g0));
         // |g| = 1e-6 with noise 1e-9: still reducible.
-        assert!(!at_gradient_floor(&[1e-6, 0.0], &[1e-6 - 1e-9, 0.0], 1e-6, g0));
+        assert!(!at_gradient_floor(
+            &[1e-6, 0.0],
+            &[1e-6 - 1e-9, 0.0],
+            1e-6,
+            g0
+        ));
         // Noise near the initial gradient: a broken state, not a floor.
         assert!(!at_gradient_floor(&[0.5, 0.0], &[0.0, 0.0], 0.5, g0));
     }
