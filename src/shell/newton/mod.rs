@@ -3,13 +3,13 @@
 //! Each iteration assembles per-face Hessians — Gauss-Newton `J^T Q J` away from the
 //! minimum (PSD by construction, since the energy is a PSD quadratic form Q in the strains)
 //! and the true Hessian near it, where Newton converges quadratically — factors the free
-//! block ([`cholesky`]: symbolic analysis once, a diagonal shift when the true Hessian is
-//! indefinite) and takes an Armijo step ([`linesearch`]). It stops at the tolerance on
+//! block (`cholesky`: symbolic analysis once, a diagonal shift when the true Hessian is
+//! indefinite) and takes an Armijo step (`linesearch`). It stops at the tolerance on
 //! |g| / |g0| or at the round-off floor below which the tolerance cannot be met
-//! ([`converge`]).
+//! (`converge`).
 //!
 //! A stationary point is not always a minimum: at convergence the true Hessian is tested
-//! and a saddle is left along its direction of negative curvature ([`saddle`];
+//! and a saddle is left along its direction of negative curvature (`saddle`;
 //! [`NewtonResult::stable`] reports the test). Six coordinates of three vertices are held
 //! fixed to remove rigid motions.
 
