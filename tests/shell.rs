@@ -1,5 +1,5 @@
 //! The thin-shell solver: element derivatives against finite differences, exact zero-energy
-//! states, relaxation to the compatible cylinder, the issue's overcurvature cases, monotone
+//! states, relaxation to the compatible cylinder, the half-ring overcurvature cases, monotone
 //! energy, determinism and the `predict` CLI output.
 
 // Index loops over local DOFs and grid rows mirror the maths.
@@ -152,43 +152,21 @@ fn face_gradient_and_hessian_match_finite_differences() {
     }
 }
 
+/// The Gauss-Newton Hessian Newton uses away from the minimum must be PSD (its Cholesky
+/// then needs no shift), and the true one symmetric (only its upper triangle is assembled).
 #[test]
-fn gauss_newton_and_clamped_hessians_are_psd_and_exact_is_symmetric() {
+fn gauss_newton_hessian_is_psd_and_exact_is_symmetric() {
     let (l, r) = random_face(3, [true; 3], [true, true, false]);
-    for kind in [
-        HessianKind::GaussNewton,
-        HessianKind::Projected,
-        HessianKind::Mirrored,
-    ] {
-        let h = face_eval(&l, &r, kind).hess;
-        let m = nalgebra::SMatrix::<f64, NDOF, NDOF>::from_fn(|i, j| h[i][j]);
-        let min = m.symmetric_eigen().eigenvalues.min();
-        let max = m.symmetric_eigen().eigenvalues.max();
-        assert!(min > -1e-10 * max, "{kind:?}: min eigenvalue {min}");
-    }
+    let h = face_eval(&l, &r, HessianKind::GaussNewton).hess;
+    let m = nalgebra::SMatrix::<f64, NDOF, NDOF>::from_fn(|i, j| h[i][j]);
+    let min = m.symmetric_eigen().eigenvalues.min();
+    let max = m.symmetric_eigen().eigenvalues.max();
+    assert!(min > -1e-10 * max, "min eigenvalue {min}");
     let h = face_eval(&l, &r, HessianKind::Exact).hess;
     for i in 0..NDOF {
         for j in 0..NDOF {
             assert_eq!(h[i][j], h[j][i]);
         }
-    }
-    // The mirrored Hessian's spectrum is the true one's in absolute value.
-    let spectrum = |kind| {
-        let h = face_eval(&l, &r, kind).hess;
-        let m = nalgebra::SMatrix::<f64, NDOF, NDOF>::from_fn(|i, j| h[i][j]);
-        let mut e: Vec<f64> = m.symmetric_eigen().eigenvalues.iter().copied().collect();
-        e.sort_by(f64::total_cmp);
-        e
-    };
-    let mut abs: Vec<f64> = spectrum(HessianKind::Exact)
-        .iter()
-        .map(|v| v.abs())
-        .collect();
-    abs.sort_by(f64::total_cmp);
-    let mirrored = spectrum(HessianKind::Mirrored);
-    let scale = abs[NDOF - 1];
-    for (a, m) in abs.iter().zip(&mirrored) {
-        assert!((a - m).abs() <= 1e-9 * scale, "{abs:?} vs {mirrored:?}");
     }
 }
 
@@ -463,7 +441,8 @@ fn circumradius(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> f64 {
     x * y * z / (4.0 * area)
 }
 
-fn issue_problem(kappa_w: f64) -> Problem {
+/// The benchmark half-ring (R = 100, w = 10, t = 0.5, nu = 0.5, theta0 = pi) at `kappa_w`.
+fn half_ring(kappa_w: f64) -> Problem {
     Problem {
         mid_radius_mm: 100.0,
         width_mm: 10.0,
@@ -495,7 +474,7 @@ fn check_history(sol: &shell::Solution) {
 
 #[test]
 fn overcurvature_kappa_w_half_pi() {
-    let sol = shell::solve(&issue_problem(PI / 2.0), &SolveOptions::default()).unwrap();
+    let sol = shell::solve(&half_ring(PI / 2.0), &SolveOptions::default()).unwrap();
     assert_eq!(sol.triangles, 3504);
     assert!(sol.converged);
     let l = sol.overcurvature.unwrap();
@@ -512,7 +491,7 @@ fn overcurvature_kappa_w_half_pi() {
 /// its ends do not matter. Returns the reference and the shell's lambda at ~3500 and ~14000
 /// triangles.
 fn against_the_surface_of_revolution(kappa_w: f64) -> (f64, f64, f64) {
-    let p = issue_problem(kappa_w);
+    let p = half_ring(kappa_w);
     let torus = p.toroidal_state().unwrap();
     assert!(torus.converged);
     let l = |n: usize| {
@@ -539,14 +518,11 @@ fn overcurvature_kappa_w_half_pi_converges_to_the_surface_of_revolution() {
     assert!((fine / torus - 1.0).abs() < 1e-3, "{fine} vs {torus}");
 }
 
-/// The issue's second case, kappa w = pi (peer 1.2476, eq. lambda 4/pi = 1.2732). The
-/// minimum of the issue's energy over surfaces of revolution is lambda = 1.26309; the shell is
-/// 0.13% below it at 3504 triangles and 0.06% at 14016 (1.26239), converging from below. The peer's
-/// 1.2476 is 1.2% below that minimum, and the best torus held at lambda = 1.2476 has 0.85%
-/// more energy than the free one: it is not a minimiser of the energy the issue states. (With
-/// a third of the bending weight, t / sqrt 3 = 0.2887, the shell gives 1.24700 and 1.06415,
-/// both peer values to 0.12%.) eq. (lambda) keeps only the R >> w hoop stretching; finite
-/// R/w and t put the torus 0.8% below it.
+/// The second half-ring case, kappa w = pi: the shell converges from below to the minimum of
+/// eq. (energy) over surfaces of revolution as its mesh refines, and that minimum lies below
+/// eq. (lambda)'s 4/pi, which keeps only the R >> w hoop stretching. A peer's lower lambda
+/// (1.2476) is no minimiser of this energy: the best torus held there has more energy than
+/// the free one (it matches a third of the bending weight, t / sqrt 3, instead).
 #[test]
 fn overcurvature_kappa_w_pi_converges_to_the_surface_of_revolution() {
     let (torus, mid, fine) = against_the_surface_of_revolution(PI);
@@ -685,7 +661,7 @@ fn solves_are_deterministic() {
         target_triangles: 600,
         ..Default::default()
     };
-    let p = issue_problem(1.0);
+    let p = half_ring(1.0);
     let a = shell::solve(&p, &opts).unwrap();
     let b = shell::solve(&p, &opts).unwrap();
     assert_eq!(a.mesh, b.mesh);
@@ -697,7 +673,7 @@ fn solves_are_deterministic() {
 fn facet_counter_finds_corner_peaks() {
     let p = Problem {
         span: Span::Closed,
-        ..issue_problem(1.0)
+        ..half_ring(1.0)
     };
     let model = shell::build_model(
         &p,
@@ -729,14 +705,24 @@ fn facet_counter_finds_corner_peaks() {
     assert_eq!(shell::measure::facets(&model, &peaks), Some(5));
 }
 
+/// The shell's own default options are the spec's defaults: a spec that names nothing under
+/// `[solver]` solves as `SolveOptions::default()` does.
+#[test]
+fn default_solve_options_are_the_spec_defaults() {
+    let from_spec = SolveOptions::from(&ribbonfab::spec::SolverSettings::default());
+    assert_eq!(from_spec, SolveOptions::default());
+}
+
 #[test]
 fn problem_from_spec_names_missing_keys() {
     let text = "[ribbon]\nmid_radius_mm = 60.0\nwidth_mm = 10.0\nopening_deg = 180.0\nkappa_per_mm = 0.1\npoisson = 0.4\n";
     let spec = ribbonfab::Spec::parse(text).unwrap();
-    let err = Problem::from_spec(&spec).unwrap_err().to_string();
+    let err = spec.problem().unwrap_err().to_string();
     assert!(err.contains("ribbon.thickness_mm"), "{err}");
     let text = text.replace("poisson = 0.4\n", "thickness_mm = 0.3\n");
-    let err = Problem::from_spec(&ribbonfab::Spec::parse(&text).unwrap())
+    let err = ribbonfab::Spec::parse(&text)
+        .unwrap()
+        .problem()
         .unwrap_err()
         .to_string();
     assert!(err.contains("ribbon.poisson"), "{err}");
@@ -962,7 +948,7 @@ fn polygon_seed_is_a_continuous_polygon_of_rolled_tubes() {
 fn initial_states_reach_the_same_toroidal_minimum() {
     // The paper's convergence check: flat, toroidal and pre-overcurved starts agree.
     use ribbonfab::spec::Initial;
-    let p = issue_problem(PI / 2.0);
+    let p = half_ring(PI / 2.0);
     let lambda = |initial| {
         let opts = SolveOptions {
             target_triangles: 900,
@@ -1030,7 +1016,7 @@ fn latex_kappa_profile_sets_the_cross_section_curvature() {
     assert!(l > 1.0 && l < 1.1, "lambda = {l}");
 }
 
-/// The solve's time split (issue 6, "where the time goes") covers its phases without double
+/// The solve's time split (where the time goes) covers its phases without double
 /// counting: every part is non-negative, assembly and factorisation ran, and the parts add
 /// up to no more than the wall time.
 #[test]
@@ -1039,7 +1025,7 @@ fn timings_split_the_wall_time() {
         target_triangles: 400,
         ..Default::default()
     };
-    let sol = shell::solve(&issue_problem(PI / 2.0), &opts).unwrap();
+    let sol = shell::solve(&half_ring(PI / 2.0), &opts).unwrap();
     let t = sol.timings;
     let parts = t.parts();
     assert!(

@@ -3,8 +3,32 @@
 //! periodic out-of-plane perturbation of n0 lobes to nucleate facets).
 
 use super::model::{Geometry, Model};
-use crate::spec::Initial;
 use crate::theory::overcurvature;
+
+/// Initial state of the shell solve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Initial {
+    /// The flat arc (the paper's default).
+    Flat,
+    /// The paper's toroidal ansatz with lambda = 1.
+    Toroidal,
+    /// A flat arc pre-overcurved by lambda(kappa w) (eq. lambda).
+    Overcurved,
+    /// A flat arc with a periodic out-of-plane perturbation of `lobes` lobes (facet nucleation).
+    Lobes {
+        /// Lobes along the ribbon.
+        lobes: u32,
+        /// Out-of-plane amplitude; `None` lets the solver pick a fraction of the width.
+        amplitude_mm: Option<f64>,
+    },
+    /// The faceted ansatz: a polygon of `sides` straight tubes, each rolled to the reference
+    /// curvature across its width and mitred into the next ("Shape transitions": the
+    /// stretching-dominated shape is piecewise tubular).
+    Polygon {
+        /// Straight tubes around the polygon.
+        sides: u32,
+    },
+}
 
 /// `sin(k u) / k` and `(1 - cos(k u)) / k`, continuous at k = 0.
 fn roll(kappa: f64, u: f64) -> (f64, f64) {
@@ -112,7 +136,7 @@ fn polygon_point(
 
 /// Six coordinates that pin the rigid motions: all of vertex A, the two coordinates of B
 /// other than the dominant direction of AB, and the coordinate of C most normal to ABC.
-pub fn rigid_fix(q: &[f64], a: usize, b: usize, c: usize) -> Vec<usize> {
+pub(crate) fn rigid_fix(q: &[f64], a: usize, b: usize, c: usize) -> Vec<usize> {
     let p = |v: usize| [q[3 * v], q[3 * v + 1], q[3 * v + 2]];
     let (pa, pb, pc) = (p(a), p(b), p(c));
     let ab = [pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]];
