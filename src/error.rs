@@ -50,6 +50,19 @@ pub enum Error {
     /// The solver could not produce a result (bad mesh, non-finite state, ...).
     #[error("solver: {0}")]
     Solver(String),
+    /// A result could not be written as JSON (a non-finite number where JSON has none).
+    #[error("{what} could not be written as JSON: {source}")]
+    Json {
+        what: String,
+        #[source]
+        source: serde_json::Error,
+    },
+    /// Generated G-code failed to parse back; nothing was written.
+    #[error("the G-code does not read back ({message}); nothing written: please report it with the spec")]
+    ReadBack { message: String },
+    /// A prediction was asked for with no initial state to solve from.
+    #[error("`solver.initial`: no initial state to solve from; name one, e.g. initial = \"flat\"")]
+    NoInitialState,
 }
 
 impl Error {

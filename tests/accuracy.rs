@@ -1,15 +1,15 @@
-//! Accuracy on demand (issue 6, item 2): `[solver] tolerance_overcurvature` picks the
+//! Accuracy on demand: `[solver] tolerance_overcurvature` picks the
 //! coarsest mesh the measured error model says meets the target; checked against a
 //! Richardson estimate computed here, and against the work of the default mesh.
 
 use ribbonfab::bench::richardson;
 use ribbonfab::predict::accuracy::{self, LAMBDA_MODEL, SAFETY};
-use ribbonfab::predict::run::inputs;
+use ribbonfab::predict::inputs;
 use ribbonfab::profile::ProfileSet;
 use ribbonfab::shell::{self, SolveOptions};
 use ribbonfab::spec::Spec;
 
-/// The solver issue's kappa w = pi/2 half-ring, with an optional `[solver]` table.
+/// The reference kappa w = pi/2 half-ring, with an optional `[solver]` table.
 fn half_ring(solver: &str) -> Spec {
     let text = format!(
         "name = \"acc\"\n[ribbon]\nmid_radius_mm = 100.0\nwidth_mm = 10.0\nopening_deg = 180.0\n\

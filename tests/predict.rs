@@ -1,6 +1,6 @@
 //! Predictions users act on: regimes and facet counts of solved ribbons against the paper.
 
-use ribbonfab::predict::run::{inputs, predict};
+use ribbonfab::predict::{inputs, predict};
 use ribbonfab::profile::ProfileSet;
 use ribbonfab::spec::Spec;
 use ribbonfab::theory::transitions::Regime;
@@ -83,9 +83,9 @@ fn faceted_arcs_also_start_overcurved_and_rings_do_not() {
     assert_eq!(ring.candidates[0], Initial::Flat);
 }
 
-/// The solver issue's half-ring (R = 100, w = 10, t = 0.5, kappa w = pi/2, nu = 0.5) with
+/// The reference half-ring (R = 100, w = 10, t = 0.5, kappa w = pi/2, nu = 0.5) with
 /// `solver` appended to its spec, resolved to solve inputs.
-fn issue_half_ring(solver: &str) -> ribbonfab::predict::run::Inputs {
+fn reference_half_ring(solver: &str) -> ribbonfab::predict::Inputs {
     let spec = Spec::parse(&format!(
         "[ribbon]\nmid_radius_mm = 100\nwidth_mm = 10\nopening_deg = 180\nthickness_mm = 0.5\nkappa_w = 1.5707963267948966\npoisson = 0.5\n{solver}"
     ))
@@ -96,7 +96,7 @@ fn issue_half_ring(solver: &str) -> ribbonfab::predict::run::Inputs {
 #[test]
 fn narrow_thick_ribbon_is_toroidal_with_the_formula_lambda() {
     // R t kappa^2 = 1.2 at kappa w = pi/2: deep in the bending-dominated regime, one solve.
-    let i = issue_half_ring("");
+    let i = reference_half_ring("");
     assert_eq!(
         i.candidates,
         vec![ribbonfab::spec::Initial::Toroidal],
@@ -105,8 +105,8 @@ fn narrow_thick_ribbon_is_toroidal_with_the_formula_lambda() {
     let p = predict(&i, None).unwrap();
     assert_eq!(p.record.attempts.len(), 1);
     assert!(p.record.attempts[0].converged);
-    // The same minimum as from flat (the issue's default start), in fewer iterations.
-    let f = predict(&issue_half_ring("[solver]\ninitial = \"flat\"\n"), None).unwrap();
+    // The same minimum as from flat (the default start), in fewer iterations.
+    let f = predict(&reference_half_ring("[solver]\ninitial = \"flat\"\n"), None).unwrap();
     assert!(p.record.iterations < f.record.iterations);
     assert!((p.record.energy.total / f.record.energy.total - 1.0).abs() < 1e-9);
     assert!((p.record.overcurvature.unwrap() / f.record.overcurvature.unwrap() - 1.0).abs() < 1e-7);
@@ -218,16 +218,16 @@ fn unconverged_prediction_names_the_fix_and_still_writes_the_mesh() {
 #[test]
 fn an_unconverged_torus_start_falls_back_to_flat() {
     let tried = |solver: &str| {
-        let p = predict(&issue_half_ring(solver), None).unwrap();
+        let p = predict(&reference_half_ring(solver), None).unwrap();
         assert!(p.record.attempts.iter().all(|a| !a.converged));
         p.record
             .attempts
             .iter()
-            .map(|a| a.initial.clone())
+            .map(|a| ribbonfab::predict::record::initial_name(&a.initial))
             .collect::<Vec<_>>()
     };
     assert_eq!(
-        issue_half_ring("").candidates,
+        reference_half_ring("").candidates,
         vec![ribbonfab::spec::Initial::Toroidal]
     );
     assert_eq!(

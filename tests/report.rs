@@ -86,7 +86,7 @@ fn html_is_self_contained() {
 }
 
 /// The lambda chart's finite-thickness curve is the surface of revolution of the ribbon: at
-/// the half-ring it passes through that model's 1.06246 (kappa w = pi/2) and 1.26309
+/// the reference half-ring it passes through that model's 1.06246 (kappa w = pi/2) and 1.26309
 /// (pi), below eq. (lambda), and the chart draws it as one more line with its legend.
 #[test]
 fn lambda_chart_draws_the_ribbon_s_own_thickness_curve() {

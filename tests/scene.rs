@@ -1,7 +1,6 @@
 //! Scenes compute what they ask for and nothing more; predictions are cached by content.
 
-use ribbonfab::commands::Context;
-use ribbonfab::scene::{run, Scene};
+use ribbonfab::scene::{self, Scene};
 use std::path::Path;
 
 const RIBBON: &str = r#"
@@ -30,11 +29,9 @@ fn scene(dir: &Path, outputs: &str, body: &str) -> std::path::PathBuf {
     p
 }
 
-fn quiet() -> Context {
-    Context {
-        profiles_dir: None,
-        quiet: true,
-    }
+/// No progress display and only the bundled profiles.
+fn quiet() -> scene::Options<'static> {
+    scene::Options::default()
 }
 
 #[test]
@@ -42,11 +39,11 @@ fn cache_reuses_unchanged_solves_and_redoes_changed_ones() {
     let d = crate::common::tempdir("scene-cache");
     let out = d.join("out");
     let p = scene(&d, "[\"predict\", \"gcode\"]", RIBBON);
-    let r1 = run::run(&Scene::load(&p).unwrap(), &out, &quiet()).unwrap();
+    let r1 = scene::execute(&Scene::load(&p).unwrap(), &out, &quiet()).unwrap();
     assert_eq!((r1.solves_run, r1.solves_cached), (1, 0));
     let json1 = std::fs::read_to_string(out.join("a/prediction.json")).unwrap();
     // Unchanged: no solve.
-    let r2 = run::run(&Scene::load(&p).unwrap(), &out, &quiet()).unwrap();
+    let r2 = scene::execute(&Scene::load(&p).unwrap(), &out, &quiet()).unwrap();
     assert_eq!((r2.solves_run, r2.solves_cached), (0, 1));
     assert_eq!(
         std::fs::read_to_string(out.join("a/prediction.json")).unwrap(),
@@ -58,7 +55,7 @@ fn cache_reuses_unchanged_solves_and_redoes_changed_ones() {
         "[\"predict\", \"gcode\"]",
         &RIBBON.replace("print_speed_mm_s = 50.0", "print_speed_mm_s = 40.0"),
     );
-    let r3 = run::run(&Scene::load(&p).unwrap(), &out, &quiet()).unwrap();
+    let r3 = scene::execute(&Scene::load(&p).unwrap(), &out, &quiet()).unwrap();
     assert_eq!((r3.solves_run, r3.solves_cached), (0, 1));
     // A solver input (the layers change kappa; the mesh size changes the discretisation).
     let p = scene(
@@ -66,14 +63,14 @@ fn cache_reuses_unchanged_solves_and_redoes_changed_ones() {
         "[\"predict\"]",
         &RIBBON.replace("target_triangles = 300", "target_triangles = 320"),
     );
-    let r4 = run::run(&Scene::load(&p).unwrap(), &out, &quiet()).unwrap();
+    let r4 = scene::execute(&Scene::load(&p).unwrap(), &out, &quiet()).unwrap();
     assert_eq!((r4.solves_run, r4.solves_cached), (1, 0));
     let p = scene(
         &d,
         "[\"predict\"]",
         &RIBBON.replace("active_layers = 2", "active_layers = 3"),
     );
-    let r5 = run::run(&Scene::load(&p).unwrap(), &out, &quiet()).unwrap();
+    let r5 = scene::execute(&Scene::load(&p).unwrap(), &out, &quiet()).unwrap();
     assert_eq!((r5.solves_run, r5.solves_cached), (1, 0));
 }
 
@@ -92,7 +89,7 @@ r_min_mm = 50.0
 r_max_mm = 70.0
 "#;
     let p = scene(&d, "[\"cut\"]", body);
-    let r = run::run(&Scene::load(&p).unwrap(), &out, &quiet()).unwrap();
+    let r = scene::execute(&Scene::load(&p).unwrap(), &out, &quiet()).unwrap();
     assert_eq!((r.solves_run, r.solves_cached), (0, 0));
     for f in ["strips.svg", "strips.dxf", "ribbon.svg", "ribbon.dxf"] {
         assert!(out.join("a").join(f).is_file(), "{f}");
@@ -108,7 +105,7 @@ fn report_scene_writes_valid_pictures_and_page() {
     let d = crate::common::tempdir("scene-report");
     let out = d.join("out");
     let p = scene(&d, "[\"report\"]", RIBBON);
-    let r = run::run(&Scene::load(&p).unwrap(), &out, &quiet()).unwrap();
+    let r = scene::execute(&Scene::load(&p).unwrap(), &out, &quiet()).unwrap();
     assert_eq!(r.solves_run, 1);
     for f in ["shape.svg", "lambda.svg", "phase.svg"] {
         let t = std::fs::read_to_string(out.join("a").join(f)).unwrap();
@@ -135,7 +132,7 @@ fn two_pla_ribbons_share_one_bed() {
     let out = d.join("out");
     let body = format!("{RIBBON}\n[[ribbons]]\nname = \"b\"\n{RIBBON}");
     let p = scene(&d, "[\"gcode\"]", &body);
-    let r = run::run(&Scene::load(&p).unwrap(), &out, &quiet()).unwrap();
+    let r = scene::execute(&Scene::load(&p).unwrap(), &out, &quiet()).unwrap();
     assert_eq!(r.solves_run, 0);
     let g = std::fs::read_to_string(out.join("s.gcode")).unwrap();
     let parsed = ribbonfab::print::parse::parse(&g).unwrap();

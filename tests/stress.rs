@@ -438,7 +438,7 @@ fn stress_sweep() {
 mod props {
     use proptest::prelude::*;
     use ribbonfab::commands::{self, Context};
-    use ribbonfab::predict::run::{inputs, predict};
+    use ribbonfab::predict::{inputs, predict};
     use ribbonfab::profile::ProfileSet;
     use ribbonfab::spec::{Span, Spec};
 

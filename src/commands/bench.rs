@@ -9,9 +9,12 @@ use std::path::Path;
 /// How long a ladder to run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Size {
+    /// `--quick`: a short ladder.
     Quick,
+    /// The default ladder.
     #[default]
     Standard,
+    /// `--full`: up to the finest meshes.
     Full,
 }
 

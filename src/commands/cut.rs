@@ -21,7 +21,7 @@ pub fn run(spec_path: &Path, out: Option<&Path>, ctx: &Context) -> Result<Outcom
         .collect();
     crate::io::write_all_atomic(&files)?;
 
-    let mut warnings: Vec<String> = spec_warnings.into_iter().map(|w| w.0).collect();
+    let mut warnings = super::lines(spec_warnings);
     warnings.extend(plan.warnings.iter().cloned());
     let [ki, km, ko] = plan.kappa_across_per_mm();
     let r = &plan.ribbon;

@@ -2,13 +2,13 @@
 
 use super::{Context, Outcome};
 use crate::error::Result;
-use crate::scene::{run, Scene};
+use crate::scene::{self, Scene};
 use std::path::Path;
 
 /// Run a scene and say what it wrote and what it reused.
 pub fn run(scene_path: &Path, out: &Path, ctx: &Context) -> Result<Outcome> {
     let scene = Scene::load(scene_path)?;
-    let rep = run::run(&scene, out, ctx)?;
+    let rep = scene::execute(&scene, out, &ctx.scene_options())?;
     let mut summary = rep.summary.clone();
     summary.push(format!(
         "{} file(s) in {}; solves: {} run, {} from the cache",

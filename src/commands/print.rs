@@ -24,16 +24,13 @@ pub fn run(spec_path: &Path, out: Option<&Path>, ctx: &Context) -> Result<Outcom
         "as given"
     };
     // Read the file's text back and measure it, so the user sees what will be printed.
-    let g = print::parse::parse(&printed.gcode.text).map_err(|m| {
-        Error::Solver(format!(
-            "the G-code does not read back ({m}); nothing written"
-        ))
-    })?;
+    let g =
+        print::parse::parse(&printed.gcode.text).map_err(|message| Error::ReadBack { message })?;
     let sector = print::Sector::of(&spec.ribbon);
     let volumes = print::inspect::volume_ratios(&g, &sector, plan.printer.filament_diameter_mm);
     let cov = print::inspect::coverage(&g, 0, &sector, plan.centre_mm, 0.1);
     crate::io::write_atomic(out, printed.gcode.text.as_bytes())?;
-    let mut warnings: Vec<String> = spec_warnings.into_iter().map(|w| w.0).collect();
+    let mut warnings = super::lines(spec_warnings);
     warnings.extend(printed.warnings.iter().cloned());
     let mut summary = vec![
         format!(

@@ -3,12 +3,12 @@
 
 use super::Context;
 use crate::error::Result;
-use crate::predict::run::{predict, Inputs, Prediction};
+use crate::predict::{predict, Inputs, Prediction};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 
 /// A bar of `len` steps, or None when output is quiet or not a terminal.
-pub fn bar(len: u64, what: &str, ctx: &Context) -> Option<ProgressBar> {
+pub(crate) fn bar(len: u64, what: &str, ctx: &Context) -> Option<ProgressBar> {
     if ctx.quiet || !std::io::stderr().is_terminal() {
         return None;
     }
@@ -24,7 +24,7 @@ pub fn bar(len: u64, what: &str, ctx: &Context) -> Option<ProgressBar> {
 
 /// Run a prediction with a spinner that shows the Newton iterations and the gradient.
 /// The bar appears only after a second, so quick solves print nothing.
-pub fn solve_with_bar(inputs: &Inputs, ctx: &Context) -> Result<Prediction> {
+pub(crate) fn solve_with_bar(inputs: &Inputs, ctx: &Context) -> Result<Prediction> {
     if ctx.quiet || !std::io::stderr().is_terminal() {
         return predict(inputs, None);
     }

@@ -3,7 +3,7 @@
 use super::{Context, Outcome};
 use crate::error::{Error, Result};
 use crate::predict::analytic::{analytic, CALIBRATION};
-use crate::predict::run::{nucleation_candidates, predict, Inputs};
+use crate::predict::{nucleation_candidates, predict, Inputs};
 use crate::report::charts::{phase_chart, Point};
 use crate::shell::{Kappa, Problem, SolveOptions};
 use crate::spec::Route;
@@ -12,7 +12,7 @@ use crate::theory::transitions::{boundary_x, Calibration};
 use std::path::{Path, PathBuf};
 
 /// Solve one sweep point as a prediction does: the starts [`nucleation_candidates`] picks from
-/// the analytic model ([`crate::predict::run::predict`]), lowest energy kept.
+/// the analytic model ([`crate::predict::predict`]), lowest energy kept.
 pub fn solve_point(p: &SweepPoint, base: &SolveOptions) -> Result<Row> {
     let problem = Problem {
         mid_radius_mm: p.mid_radius_mm,
@@ -47,7 +47,7 @@ pub fn solve_point(p: &SweepPoint, base: &SolveOptions) -> Result<Row> {
         poisson: p.poisson,
         closed: p.span.is_closed(),
         converged: r.converged,
-        stop: r.stop,
+        stop: r.stop.as_str().to_string(),
         iterations: r.iterations,
         triangles: r.triangles,
         wall_s: r.wall_s,

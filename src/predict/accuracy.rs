@@ -17,7 +17,9 @@ use crate::shell::SolveOptions;
 /// `relative error of lambda = coefficient * n^(-order)`, n the cells across the width.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ErrorModel {
+    /// C of `C n^(-p)`.
     pub coefficient: f64,
+    /// p of `C n^(-p)`.
     pub order: f64,
 }
 
@@ -56,7 +58,9 @@ pub const MAX_ACROSS: usize = 128;
 pub struct Choice {
     /// Cells across the width (even, so a vertex row lies on the midline).
     pub across: usize,
+    /// The mesh size that gives `across` cells over the width.
     pub mesh_size_mm: f64,
+    /// The Newton tolerance |g|/|g0|.
     pub tolerance: f64,
     /// The model's relative error of lambda for this mesh.
     pub estimated_error: f64,

@@ -33,6 +33,7 @@ pub struct Analytic {
     pub lambda_revolution: Option<f64>,
     /// eq. (theta).
     pub theta_c_rad: f64,
+    /// theta_c in degrees.
     pub theta_c_deg: f64,
     /// theta0/theta_c (arc) or 2 pi/theta_c (ring), unrounded.
     pub sides: f64,
@@ -40,6 +41,7 @@ pub struct Analytic {
     pub transition_width_small_mm: f64,
     /// eq. (trans2): w = c2 t R kappa, c2 from the calibration (`Calibration::c2`).
     pub transition_width_large_mm: f64,
+    /// The regime the calibrated transition model predicts.
     pub regime: Regime,
     /// The faceted boundary X_b at this kappa w (`transitions::boundary_x`).
     pub faceted_below_rtk2: f64,

@@ -31,6 +31,7 @@ pub struct FaceSample {
 /// What the classifier found.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Classification {
+    /// The regime the energy split and the bending profile say.
     pub regime: Regime,
     /// Number of tubular sections (None when toroidal).
     pub facets: Option<usize>,

@@ -7,6 +7,7 @@
 //! in the part frame: [`hilbert`], [`radial`]) -> [`gcode::emit`] (placed parts on one bed).
 //! [`parse`] reads G-code back; [`inspect`] measures volume and coverage from it.
 
+pub mod bed;
 pub mod flow;
 pub mod gcode;
 pub mod hilbert;

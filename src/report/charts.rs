@@ -11,15 +11,20 @@ use std::f64::consts::PI;
 /// A solver result placed on a chart.
 #[derive(Debug, Clone)]
 pub struct Point {
+    /// kappa w, the phase diagram's horizontal axis.
     pub kappa_w: f64,
+    /// R t kappa^2, its vertical axis.
     pub rtk2: f64,
+    /// The solved overcurvature (eq. lambda), if any.
     pub lambda: Option<f64>,
+    /// The solved regime; None draws the point hollow (no reliable shape).
     pub regime: Option<Regime>,
+    /// Shown beside the point (empty for none).
     pub label: String,
 }
 
 /// Colour of a regime (the paper's Fig. 2a: blue, orange, green).
-pub fn regime_colour(r: Regime) -> &'static str {
+pub(crate) fn regime_colour(r: Regime) -> &'static str {
     match r {
         Regime::Toroidal => "#1f77b4",
         Regime::Intermediate => "#ff7f0e",

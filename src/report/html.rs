@@ -4,14 +4,18 @@
 /// A report section: a heading, rows of (name, value) and inline SVG figures.
 #[derive(Debug, Clone, Default)]
 pub struct Section {
+    /// The section's title.
     pub heading: String,
+    /// (quantity, value) rows of its table.
     pub rows: Vec<(String, String)>,
+    /// SVG documents, inlined in order.
     pub figures: Vec<String>,
+    /// Paragraphs under the figures.
     pub notes: Vec<String>,
 }
 
 /// Escape text for HTML.
-pub fn escape(s: &str) -> String {
+pub(crate) fn escape(s: &str) -> String {
     let mut o = String::with_capacity(s.len());
     for c in s.chars() {
         match c {

@@ -1,6 +1,8 @@
 //! Reports: SVG charts and shape views, and a self-contained HTML page that embeds them.
+#![warn(missing_docs)]
 
 pub mod charts;
 pub mod html;
-pub mod plot;
+pub(crate) mod plot;
 pub mod shape;
+pub(crate) mod table;

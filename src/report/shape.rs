@@ -8,14 +8,18 @@ use svg::Document;
 
 /// A triangle mesh with one scalar per face.
 pub struct ShapeView<'a> {
+    /// Vertex positions.
     pub positions_mm: &'a [[f64; 3]],
+    /// Triangles as vertex indices.
     pub faces: &'a [[usize; 3]],
+    /// The value each face is coloured by.
     pub face_value: &'a [f64],
+    /// What the value is, for the colour bar.
     pub value_label: &'a str,
 }
 
 /// Viridis-like colour map on [0, 1].
-pub fn colour_map(t: f64) -> [f64; 3] {
+pub(crate) fn colour_map(t: f64) -> [f64; 3] {
     const STOPS: [[f64; 3]; 5] = [
         [0.267, 0.005, 0.329],
         [0.231, 0.322, 0.545],
@@ -44,34 +48,20 @@ fn hex(c: [f64; 3]) -> String {
     format!("#{:02x}{:02x}{:02x}", q(c[0]), q(c[1]), q(c[2]))
 }
 
+/// Panel side and padding of the figure, in px.
+const PANEL: f64 = 300.0;
+const PAD: f64 = 20.0;
+/// Top of the panels, below the title.
+const PANEL_TOP: f64 = 40.0;
+
 /// Render the three views. Colours are scaled to the 98th percentile of the face values so
 /// that one corner does not wash out the rest.
 pub fn shape_svg(v: &ShapeView, title: &str) -> String {
-    let panel = 300.0;
-    let pad = 20.0;
-    let (width, height) = (3.0 * panel + 4.0 * pad, panel + 150.0);
-    let mut lo = [f64::INFINITY; 3];
-    let mut hi = [f64::NEG_INFINITY; 3];
-    for p in v.positions_mm {
-        for k in 0..3 {
-            lo[k] = lo[k].min(p[k]);
-            hi[k] = hi[k].max(p[k]);
-        }
-    }
+    let (width, height) = (3.0 * PANEL + 4.0 * PAD, PANEL + 150.0);
+    let (lo, hi) = bounds(v.positions_mm);
     let extent = (0..3).map(|k| hi[k] - lo[k]).fold(1e-9, f64::max);
-    let scale = (panel - 20.0) / extent;
-    let mut vals: Vec<f64> = v
-        .face_value
-        .iter()
-        .cloned()
-        .filter(|x| x.is_finite())
-        .collect();
-    vals.sort_by(|a, b| a.total_cmp(b));
-    let vmax = if vals.is_empty() {
-        1.0
-    } else {
-        vals[((vals.len() - 1) as f64 * 0.98) as usize].max(1e-300)
-    };
+    let scale = (PANEL - 20.0) / extent;
+    let vmax = colour_top(v.face_value);
     // (horizontal axis, vertical axis, depth axis, name); the eye looks along -depth.
     let views: [(usize, usize, usize, &str); 3] = [
         (0, 1, 2, "top (x-y)"),
@@ -91,71 +81,23 @@ pub fn shape_svg(v: &ShapeView, title: &str) -> String {
         )
         .add(
             Text::new(title)
-                .set("x", pad)
+                .set("x", PAD)
                 .set("y", 22)
                 .set("font-family", "sans-serif")
                 .set("font-size", 15)
                 .set("font-weight", "bold"),
         );
-    for (vi, &(ha, va, da, name)) in views.iter().enumerate() {
-        let ox = pad + vi as f64 * (panel + pad);
-        let oy = 40.0;
-        let cx = 0.5 * (lo[ha] + hi[ha]);
-        let cy = 0.5 * (lo[va] + hi[va]);
-        let to_px = |p: [f64; 3]| {
-            (
-                ox + panel / 2.0 + (p[ha] - cx) * scale,
-                oy + panel / 2.0 - (p[va] - cy) * scale,
-            )
-        };
-        let mut order: Vec<(f64, usize)> = v
-            .faces
-            .iter()
-            .enumerate()
-            .map(|(i, f)| {
-                let d = f.iter().map(|&k| v.positions_mm[k][da]).sum::<f64>() / 3.0;
-                (d, i)
-            })
-            .collect();
-        // Back to front: smaller depth first (the viewer sits at +depth). Ties by index.
-        order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        let mut g = Group::new()
-            .set("stroke-width", 0.2)
-            .set("stroke-linejoin", "round");
-        for (_, i) in order {
-            let f = v.faces[i];
-            let p = [
-                v.positions_mm[f[0]],
-                v.positions_mm[f[1]],
-                v.positions_mm[f[2]],
-            ];
-            let n = cross(sub(p[1], p[0]), sub(p[2], p[0]));
-            let len = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt().max(1e-300);
-            let shade = 0.45 + 0.55 * (n[da] / len).abs();
-            let c = colour_map(v.face_value[i] / vmax);
-            let col = hex([c[0] * shade, c[1] * shade, c[2] * shade]);
-            let pts = p
-                .iter()
-                .map(|&q| {
-                    let (a, b) = to_px(q);
-                    format!("{a:.1},{b:.1}")
-                })
-                .collect::<Vec<_>>()
-                .join(" ");
-            g = g.add(
-                Polygon::new()
-                    .set("points", pts)
-                    .set("fill", col.clone())
-                    .set("stroke", col),
-            );
-        }
+    for (vi, &axes) in views.iter().enumerate() {
+        let ox = PAD + vi as f64 * (PANEL + PAD);
+        let centre = |k: usize| 0.5 * (lo[k] + hi[k]);
+        let (g, name) = (view_faces(v, axes, ox, centre, scale, vmax), axes.3);
         doc = doc
             .add(
                 Rectangle::new()
                     .set("x", ox)
-                    .set("y", oy)
-                    .set("width", panel)
-                    .set("height", panel)
+                    .set("y", PANEL_TOP)
+                    .set("width", PANEL)
+                    .set("height", PANEL)
                     .set("fill", "#f7f7f7")
                     .set("stroke", "#999"),
             )
@@ -163,40 +105,131 @@ pub fn shape_svg(v: &ShapeView, title: &str) -> String {
             .add(
                 Text::new(name)
                     .set("x", ox + 6.0)
-                    .set("y", oy + 16.0)
+                    .set("y", PANEL_TOP + 16.0)
                     .set("font-family", "sans-serif")
                     .set("font-size", 12),
             );
     }
-    // Scale bar: a round length near a quarter of the panel.
-    let target_mm = (panel / 4.0) / scale;
+    let y0 = PANEL_TOP + PANEL + 30.0;
+    let doc = scale_bar(doc, scale, y0);
+    colour_bar(doc, vmax, v.value_label, y0).to_string()
+}
+
+/// Per-axis minimum and maximum of the positions.
+fn bounds(positions: &[[f64; 3]]) -> ([f64; 3], [f64; 3]) {
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    for p in positions {
+        for k in 0..3 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    (lo, hi)
+}
+
+/// The value at the top of the colour map: the 98th percentile of the finite values.
+fn colour_top(values: &[f64]) -> f64 {
+    let mut vals: Vec<f64> = values.iter().cloned().filter(|x| x.is_finite()).collect();
+    vals.sort_by(|a, b| a.total_cmp(b));
+    if vals.is_empty() {
+        1.0
+    } else {
+        vals[((vals.len() - 1) as f64 * 0.98) as usize].max(1e-300)
+    }
+}
+
+/// One view's faces, painted back to front and shaded by how squarely they face the eye.
+fn view_faces(
+    v: &ShapeView,
+    (ha, va, da, _): (usize, usize, usize, &str),
+    ox: f64,
+    centre: impl Fn(usize) -> f64,
+    scale: f64,
+    vmax: f64,
+) -> Group {
+    let (cx, cy) = (centre(ha), centre(va));
+    let to_px = |p: [f64; 3]| {
+        (
+            ox + PANEL / 2.0 + (p[ha] - cx) * scale,
+            PANEL_TOP + PANEL / 2.0 - (p[va] - cy) * scale,
+        )
+    };
+    let mut order: Vec<(f64, usize)> = v
+        .faces
+        .iter()
+        .enumerate()
+        .map(|(i, f)| {
+            let d = f.iter().map(|&k| v.positions_mm[k][da]).sum::<f64>() / 3.0;
+            (d, i)
+        })
+        .collect();
+    // Back to front: smaller depth first (the viewer sits at +depth). Ties by index.
+    order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    let mut g = Group::new()
+        .set("stroke-width", 0.2)
+        .set("stroke-linejoin", "round");
+    for (_, i) in order {
+        let f = v.faces[i];
+        let p = [
+            v.positions_mm[f[0]],
+            v.positions_mm[f[1]],
+            v.positions_mm[f[2]],
+        ];
+        let n = cross(sub(p[1], p[0]), sub(p[2], p[0]));
+        let len = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt().max(1e-300);
+        let shade = 0.45 + 0.55 * (n[da] / len).abs();
+        let c = colour_map(v.face_value[i] / vmax);
+        let col = hex([c[0] * shade, c[1] * shade, c[2] * shade]);
+        let pts = p
+            .iter()
+            .map(|&q| {
+                let (a, b) = to_px(q);
+                format!("{a:.1},{b:.1}")
+            })
+            .collect::<Vec<_>>()
+            .join(" ");
+        g = g.add(
+            Polygon::new()
+                .set("points", pts)
+                .set("fill", col.clone())
+                .set("stroke", col),
+        );
+    }
+    g
+}
+
+/// A round length near a quarter of a panel, drawn under the first view.
+fn scale_bar(doc: Document, scale: f64, y0: f64) -> Document {
+    let target_mm = (PANEL / 4.0) / scale;
     let mag = 10f64.powf(target_mm.log10().floor());
     let bar_mm = [1.0, 2.0, 5.0, 10.0]
         .iter()
         .map(|m| m * mag)
         .rfind(|b| *b <= target_mm)
         .unwrap_or(mag);
-    let y0 = 40.0 + panel + 30.0;
-    doc = doc
-        .add(
-            Line::new()
-                .set("x1", pad)
-                .set("x2", pad + bar_mm * scale)
-                .set("y1", y0)
-                .set("y2", y0)
-                .set("stroke", "black")
-                .set("stroke-width", 3),
-        )
-        .add(
-            Text::new(format!("{bar_mm} mm"))
-                .set("x", pad)
-                .set("y", y0 + 18.0)
-                .set("font-family", "sans-serif")
-                .set("font-size", 12),
-        );
-    // Colour bar.
-    let bx = pad + panel + pad;
-    let bw = 2.0 * panel;
+    doc.add(
+        Line::new()
+            .set("x1", PAD)
+            .set("x2", PAD + bar_mm * scale)
+            .set("y1", y0)
+            .set("y2", y0)
+            .set("stroke", "black")
+            .set("stroke-width", 3),
+    )
+    .add(
+        Text::new(format!("{bar_mm} mm"))
+            .set("x", PAD)
+            .set("y", y0 + 18.0)
+            .set("font-family", "sans-serif")
+            .set("font-size", 12),
+    )
+}
+
+/// The colour map from 0 to `vmax`, under the other two views.
+fn colour_bar(doc: Document, vmax: f64, label: &str, y0: f64) -> Document {
+    let bx = PAD + PANEL + PAD;
+    let bw = 2.0 * PANEL;
     let mut bar = Group::new();
     for i in 0..64 {
         let t = i as f64 / 63.0;
@@ -209,15 +242,11 @@ pub fn shape_svg(v: &ShapeView, title: &str) -> String {
                 .set("fill", hex(colour_map(t))),
         );
     }
-    doc = doc.add(bar).add(
-        Text::new(format!(
-            "0 .. {vmax:.3e}  {} (98th percentile)",
-            v.value_label
-        ))
-        .set("x", bx)
-        .set("y", y0 + 26.0)
-        .set("font-family", "sans-serif")
-        .set("font-size", 12),
-    );
-    doc.to_string()
+    doc.add(bar).add(
+        Text::new(format!("0 .. {vmax:.3e}  {label} (98th percentile)"))
+            .set("x", bx)
+            .set("y", y0 + 26.0)
+            .set("font-family", "sans-serif")
+            .set("font-size", 12),
+    )
 }

@@ -16,10 +16,12 @@
 //!
 //! A scene computes exactly what its outputs need: a cut-only scene never meshes or solves;
 //! a prediction is cached under the output folder by a content hash of everything the solve
-//! depends on ([`cache`]), so changing only print settings reuses it.
+//! depends on (the prediction's cache), so changing only print settings reuses it.
+#![warn(missing_docs)]
 
-pub mod cache;
-pub mod run;
+mod execute;
+
+pub use execute::{execute, Options, SceneReport, Silent, Solver};
 
 use crate::error::{Error, Result};
 use crate::spec::raw::{CutToml, PrintToml, RibbonToml, SolverToml, SpecFile};
@@ -49,9 +51,13 @@ struct SceneRibbonToml {
 /// What a scene can produce.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Output {
+    /// MK3S G-code of the PLA ribbons.
     Gcode,
+    /// Laser files of the latex ribbons.
     Cut,
+    /// `prediction.json` and the actuated mesh of every ribbon.
     Predict,
+    /// The figures and `report.html`.
     Report,
 }
 
@@ -70,14 +76,20 @@ impl Output {
 /// A validated scene.
 #[derive(Debug, Clone)]
 pub struct Scene {
+    /// Names the combined G-code file and the report.
     pub name: String,
+    /// What to produce, sorted, each once.
     pub outputs: Vec<Output>,
+    /// The ribbons, each a validated spec with a unique name.
     pub ribbons: Vec<Spec>,
+    /// The scene file (inline ribbons find their profiles beside it).
     pub source: PathBuf,
+    /// Remarks from loading the ribbons' specs, each naming its ribbon.
     pub warnings: Vec<String>,
 }
 
 impl Scene {
+    /// Whether the scene asks for `o`.
     pub fn wants(&self, o: Output) -> bool {
         self.outputs.contains(&o)
     }

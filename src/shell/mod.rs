@@ -176,7 +176,7 @@ impl From<&SolverSettings> for SolveOptions {
 }
 
 /// The dimensionless energy density U = 8 (1 - nu^2) / (Y t S) E, split in two.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Energy {
     pub stretching: f64,
     pub bending: f64,
@@ -184,8 +184,9 @@ pub struct Energy {
 }
 
 /// The actuated mesh.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ActuatedMesh {
+    #[serde(rename = "positions_mm")]
     pub positions: Vec<[f64; 3]>,
     pub faces: Vec<[usize; 3]>,
     /// (u, theta) of each vertex.

@@ -130,8 +130,9 @@ impl Default for NewtonSettings {
     }
 }
 
-/// Why Newton stopped.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// Why Newton stopped. In JSON as `as_str` spells it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum StopReason {
     /// Relative gradient norm below the tolerance, or the gradient at its round-off floor (no
     /// smaller than its change under a rigid translation of the state, which leaves U

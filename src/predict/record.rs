@@ -1,0 +1,192 @@
+//! What a prediction reports: the record `predict --json` prints and `plan` writes as
+//! `prediction.json`, and the actuated mesh beside it. The solver's own types
+//! ([`StopReason`], [`Energy`], [`ActuatedMesh`]) go into the JSON as they are; the starts
+//! and the route are the spec's types, spelled in JSON as the spec spells them.
+
+use super::analytic::Analytic;
+use crate::shell::{self, ActuatedMesh, Energy, StopReason};
+use crate::spec::{Initial, Route};
+use crate::theory::transitions::Regime;
+use serde::{Deserialize, Serialize};
+
+/// One tried initial state.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Attempt {
+    /// The start, as a spec names it (`"flat"`, `"polygon=5"`, ...).
+    #[serde(with = "initial_text")]
+    pub initial: Initial,
+    /// Whether this start reached the tolerance.
+    pub converged: bool,
+    /// Why its Newton iteration stopped.
+    pub stop: StopReason,
+    /// Newton iterations taken.
+    pub iterations: usize,
+    /// Its final total energy U.
+    pub energy_total: f64,
+    /// Facets as the classifier counts them on this start's result.
+    pub facets: Option<usize>,
+}
+
+/// The curvature the solve used.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct KappaRecord {
+    /// Which curvature: the target, the print layers' or the latex profile's.
+    #[serde(with = "route_text")]
+    pub route: Route,
+    /// The spec's target kappa.
+    pub target_per_mm: f64,
+    /// At the inner edge, the midline and the outer edge.
+    pub used_per_mm: [f64; 3],
+    /// (used at the midline - target) / target.
+    pub relative_to_target: f64,
+}
+
+/// What `predict --json` prints (and the cache stores).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Record {
+    /// The spec's (or scene ribbon's) name.
+    pub name: String,
+    /// Whether the kept solution reached the tolerance.
+    pub converged: bool,
+    /// Why the kept solution's Newton iteration stopped.
+    pub stop: StopReason,
+    /// Newton iterations of the kept solution.
+    pub iterations: usize,
+    /// |g| / |g0| at the end.
+    pub gradient_norm: f64,
+    /// The converged state is a strict local minimum (positive definite true Hessian);
+    /// null when not converged.
+    pub stable: Option<bool>,
+    /// Steps taken out of saddle points (symmetric states that buckle) on the way.
+    pub saddle_escapes: usize,
+    /// Triangles of the mesh.
+    pub triangles: usize,
+    /// Wall time of the whole prediction (every start), in seconds.
+    pub wall_s: f64,
+    /// The dimensionless energy density U and its parts.
+    pub energy: Energy,
+    /// lambda (eq. lambda); null for rings.
+    pub overcurvature: Option<f64>,
+    /// Mean curvature across the width at the midline.
+    pub cross_section_curvature_per_mm: f64,
+    /// Tubular sections, when the shape is faceted.
+    pub facets: Option<usize>,
+    /// The classified regime of the kept solution.
+    pub regime: Regime,
+    /// Corners (localised bending peaks), in degrees along the ribbon.
+    pub corners_deg: Vec<f64>,
+    /// The actuated thickness t the solve used.
+    pub thickness_mm: f64,
+    /// The Poisson ratio the solve used.
+    pub poisson: f64,
+    /// The curvature the solve used.
+    pub kappa: KappaRecord,
+    /// The paper's analytic model for the same ribbon.
+    pub analytic: Analytic,
+    /// Every start tried, in order.
+    pub attempts: Vec<Attempt>,
+}
+
+/// A finished prediction.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Prediction {
+    /// The numbers.
+    pub record: Record,
+    /// The actuated mesh, for pictures and PLY/OBJ.
+    pub mesh: ActuatedMesh,
+}
+
+/// A start as a spec names it: `flat`, `toroidal`, `overcurved`, `lobes=N`, `polygon=N`.
+pub fn initial_name(i: &Initial) -> String {
+    match i {
+        Initial::Flat => "flat".into(),
+        Initial::Toroidal => "toroidal".into(),
+        Initial::Overcurved => "overcurved".into(),
+        Initial::Lobes { lobes, .. } => format!("lobes={lobes}"),
+        Initial::Polygon { sides } => format!("polygon={sides}"),
+    }
+}
+
+/// The inverse of [`initial_name`] (a lobed start's amplitude is not in the name: the
+/// solver's default is read back).
+fn parse_initial(s: &str) -> Option<Initial> {
+    let count = |n: &str| n.parse::<u32>().ok();
+    Some(match s.split_once('=') {
+        None => match s {
+            "flat" => Initial::Flat,
+            "toroidal" => Initial::Toroidal,
+            "overcurved" => Initial::Overcurved,
+            _ => return None,
+        },
+        Some(("lobes", n)) => Initial::Lobes {
+            lobes: count(n)?,
+            amplitude_mm: None,
+        },
+        Some(("polygon", n)) => Initial::Polygon { sides: count(n)? },
+        Some(_) => return None,
+    })
+}
+
+/// The route as `[solver] route` spells it.
+pub fn route_name(r: Route) -> &'static str {
+    match r {
+        Route::Target => "target",
+        Route::Print => "print",
+        Route::Cut => "cut",
+    }
+}
+
+mod initial_text {
+    use crate::spec::Initial;
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub(super) fn serialize<S: Serializer>(i: &Initial, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(&super::initial_name(i))
+    }
+
+    pub(super) fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Initial, D::Error> {
+        let text = String::deserialize(d)?;
+        super::parse_initial(&text)
+            .ok_or_else(|| serde::de::Error::custom(format!("unknown initial state {text:?}")))
+    }
+}
+
+mod route_text {
+    use crate::spec::Route;
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub(super) fn serialize<S: Serializer>(r: &Route, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(super::route_name(*r))
+    }
+
+    pub(super) fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Route, D::Error> {
+        let text = String::deserialize(d)?;
+        [Route::Target, Route::Print, Route::Cut]
+            .into_iter()
+            .find(|r| super::route_name(*r) == text)
+            .ok_or_else(|| serde::de::Error::custom(format!("unknown route {text:?}")))
+    }
+}
+
+fn mesh_comment(p: &Prediction) -> String {
+    format!(
+        "ribbonfab {}: {} {}, lambda {}, U = {:e}",
+        env!("CARGO_PKG_VERSION"),
+        p.record.name,
+        p.record.regime,
+        p.record
+            .overcurvature
+            .map_or("-".into(), |l| format!("{l:.5}")),
+        p.record.energy.total
+    )
+}
+
+/// The actuated mesh as ASCII PLY with per-face energy densities.
+pub(crate) fn ply(p: &Prediction) -> String {
+    shell::export::ply(&p.mesh, &mesh_comment(p))
+}
+
+/// The actuated mesh as OBJ.
+pub(crate) fn obj(p: &Prediction) -> String {
+    shell::export::obj(&p.mesh, &mesh_comment(p))
+}

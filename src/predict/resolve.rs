@@ -1,0 +1,201 @@
+//! From a spec to what a solve depends on: the curvature the fabrication route really
+//! produces, the shell problem, the mesh the accuracy target needs, and the initial states
+//! (facet nucleation only where it can matter).
+
+use super::accuracy::{self, Choice};
+use super::analytic::{analytic, boundary_distance, Analytic, CALIBRATION};
+use crate::error::{Error, Result};
+use crate::profile::ProfileSet;
+use crate::shell::{Kappa, Problem, SolveOptions};
+use crate::spec::{Initial, Route, Span, Spec};
+
+/// Everything a solve depends on, resolved from a spec and its profiles.
+#[derive(Debug, Clone)]
+pub struct Inputs {
+    /// The spec's name, carried into the record.
+    pub name: String,
+    /// The shell problem.
+    pub problem: Problem,
+    /// Mesh and Newton settings.
+    pub options: SolveOptions,
+    /// Which curvature the problem uses.
+    pub route: Route,
+    /// The spec's target kappa (the record compares the used one with it).
+    pub kappa_target_per_mm: f64,
+    /// The initial states to try (one unless nucleation is needed).
+    pub candidates: Vec<Initial>,
+    /// The start to solve as well when none of `candidates` converges (the flat default
+    /// behind a shortcut start; None when the spec names its start).
+    pub fallback: Option<Initial>,
+    /// The paper's analytic model of the same ribbon.
+    pub analytic: Analytic,
+    /// The mesh and tolerance chosen for `solver.tolerance_overcurvature` (None when the spec
+    /// names the mesh, or asks for no accuracy).
+    pub accuracy: Option<Choice>,
+}
+
+/// The route a spec's prediction uses when `[solver] route` is not given: the fabrication
+/// route the spec describes, else the target.
+pub(crate) fn default_route(spec: &Spec) -> Route {
+    match (&spec.print, &spec.cut) {
+        (Some(_), _) => Route::Print,
+        (None, Some(_)) => Route::Cut,
+        (None, None) => Route::Target,
+    }
+}
+
+/// The curvature, actuated thickness and (when the route has a material) Poisson ratio of
+/// the route.
+fn route_curvature(
+    spec: &Spec,
+    profiles: &ProfileSet,
+    route: Route,
+) -> Result<(Kappa, f64, Option<f64>)> {
+    let r = &spec.ribbon;
+    Ok(match route {
+        Route::Target => {
+            let t = r.thickness_mm.ok_or_else(|| Error::Missing {
+                key: "ribbon.thickness_mm".into(),
+                hint:
+                    "a prediction without a [print] or [cut] route needs the actuated thickness t"
+                        .into(),
+            })?;
+            (Kappa::Constant(r.kappa_per_mm), t, None)
+        }
+        Route::Print => {
+            let print = spec.print.as_ref().ok_or_else(|| Error::Missing {
+                key: "print".into(),
+                hint: "solver.route = \"print\" needs a [print] table".into(),
+            })?;
+            let (plan, _) = crate::print::plan::make(spec, profiles)?;
+            let mat = profiles.material(&print.material)?;
+            (
+                Kappa::Constant(plan.kappa_per_mm()),
+                plan.thickness_mm(),
+                Some(mat.poisson),
+            )
+        }
+        Route::Cut => {
+            let c = spec.cut.as_ref().ok_or_else(|| Error::Missing {
+                key: "cut".into(),
+                hint: "solver.route = \"cut\" needs a [cut] table".into(),
+            })?;
+            let lc = crate::cut::latex_curvature(spec, profiles)?;
+            let t = lc.bilayer.thickness_mm();
+            let mat = profiles.material(&c.active)?;
+            (Kappa::Latex(lc), t, Some(mat.poisson))
+        }
+    })
+}
+
+/// The spec's Poisson ratio, else the route material's.
+fn poisson(spec: &Spec, material: Option<f64>) -> Result<f64> {
+    spec.ribbon
+        .poisson
+        .or(material)
+        .ok_or_else(|| Error::Missing {
+            key: "ribbon.poisson".into(),
+            hint: "give the Poisson ratio nu (or a [print]/[cut] route whose material has one)"
+                .into(),
+        })
+}
+
+/// Resolve a spec into solve inputs. Warnings say how far the fabricated curvature is from
+/// the target and which defaults were taken.
+pub fn inputs(spec: &Spec, profiles: &ProfileSet) -> Result<(Inputs, Vec<String>)> {
+    let mut warnings = Vec::new();
+    let r = &spec.ribbon;
+    let route = spec.solver.route.unwrap_or_else(|| default_route(spec));
+    if spec.print.is_some() && spec.cut.is_some() && spec.solver.route.is_none() {
+        warnings.push(
+            "the spec has both [print] and [cut]; the prediction uses the print route (set solver.route = \"cut\" for the other)".into(),
+        );
+    }
+    let (kappa, thickness_mm, material_poisson) = route_curvature(spec, profiles, route)?;
+    let poisson = poisson(spec, material_poisson)?;
+    let kappa_mid = kappa.at(r.mid_radius_mm, 0.0);
+    let rel = (kappa_mid - r.kappa_per_mm) / r.kappa_per_mm;
+    if route != Route::Target && rel.abs() > 0.01 {
+        warnings.push(format!(
+            "the {} route gives kappa = {kappa_mid:.4} /mm at the midline, {:+.1}% from the target {:.4} /mm",
+            super::record::route_name(route),
+            100.0 * rel,
+            r.kappa_per_mm
+        ));
+    }
+    let problem = Problem {
+        mid_radius_mm: r.mid_radius_mm,
+        width_mm: r.width_mm,
+        span: r.span,
+        thickness_mm,
+        poisson,
+        kappa,
+    };
+    let mut options = SolveOptions::from(&spec.solver);
+    // Accuracy on demand: the measured error model picks the coarsest mesh that meets it.
+    let accuracy = match spec.solver.tolerance_overcurvature {
+        Some(target) if !spec.solver.resolution_given => {
+            let c = accuracy::choose(target, r.width_mm);
+            c.apply(&mut options);
+            warnings.push(c.describe(target));
+            Some(c)
+        }
+        _ => None,
+    };
+    let an = analytic(&problem);
+    let (candidates, fallback) = if spec.solver.auto_initial {
+        nucleation_candidates(&an, r.span)
+    } else {
+        (vec![spec.solver.initial], None)
+    };
+    let inputs = Inputs {
+        name: spec.name.clone(),
+        problem,
+        options,
+        route,
+        kappa_target_per_mm: r.kappa_per_mm,
+        candidates,
+        fallback,
+        analytic: an,
+        accuracy,
+    };
+    Ok((inputs, warnings))
+}
+
+/// The starts to try, and the one to fall back to.
+///
+/// Facets are a nucleation problem (the paper seeded n0 = 3..7 lobes and kept the lowest
+/// energy). In the toroidal regime one solve is enough: an open arc starts from the paper's
+/// torus (eq. torus with lambda = 1), which reaches the flat start's lambda and U in fewer
+/// Newton iterations, a ring flat; if the torus start does not converge, [`super::predict`]
+/// solves from flat as well (the returned fallback).
+///
+/// In the intermediate band or the faceted regime, add faceted seeds (polygons of straight
+/// rolled tubes) with one side fewer, the predicted number of sides (eq. theta) and one more:
+/// on thin rings they converge in far fewer iterations than lobed seeds, which may not
+/// converge at all. An open arc also starts pre-overcurved by eq. lambda, as the paper's runs
+/// did, which can end below the energy the flat start reaches.
+pub fn nucleation_candidates(an: &Analytic, span: Span) -> (Vec<Initial>, Option<Initial>) {
+    // Above the intermediate band: no facets expected.
+    if boundary_distance(an) >= CALIBRATION.band.ln() {
+        return match span {
+            Span::Arc { .. } => (vec![Initial::Toroidal], Some(Initial::Flat)),
+            Span::Closed => (vec![Initial::Flat], None),
+        };
+    }
+    let mut c = vec![Initial::Flat];
+    if let Span::Arc { .. } = span {
+        c.push(Initial::Overcurved);
+    }
+    let n = an.sides.round().max(1.0) as i64;
+    let lo = match span {
+        Span::Closed => (n - 1).max(3),
+        Span::Arc { .. } => (n - 1).max(1),
+    };
+    for sides in lo..=(n + 1).max(lo) {
+        c.push(Initial::Polygon {
+            sides: sides as u32,
+        });
+    }
+    (c, None)
+}

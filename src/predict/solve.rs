@@ -1,0 +1,184 @@
+//! One prediction, end to end: solve every initial state of the [`Inputs`] in parallel, keep
+//! the lowest energy, classify it, and set it beside the analytic model.
+
+use super::classify::{classify, Classification, FaceSample};
+use super::record::{Attempt, KappaRecord, Prediction, Record};
+use super::resolve::Inputs;
+use crate::error::{Error, Result};
+use crate::shell::dual::{cross3 as cross, sub3 as sub};
+use crate::shell::{self, Solution};
+use crate::spec::{Initial, Span};
+use rayon::prelude::*;
+
+/// Told about every accepted Newton step of every start (from several threads at once).
+pub type ProgressFn<'a> = &'a (dyn Fn(shell::Progress) + Sync);
+
+/// Classify a solution's shape; corners closer than half the facet angle theta_c
+/// (eq. theta) are one corner.
+pub(crate) fn classify_solution(
+    sol: &Solution,
+    span: Span,
+    mid_radius_mm: f64,
+    width_mm: f64,
+) -> Classification {
+    let m = &sol.mesh;
+    let faces: Vec<FaceSample> = m
+        .faces
+        .iter()
+        .enumerate()
+        .map(|(k, f)| {
+            let th = f.iter().map(|&v| m.coords[v][1]).sum::<f64>() / 3.0;
+            // Reference areas are near uniform by construction; the classifier only needs
+            // relative weights, so the actuated area serves.
+            let p = |i: usize| m.positions[f[i]];
+            let c = cross(sub(p(1), p(0)), sub(p(2), p(0)));
+            FaceSample {
+                theta_rad: th,
+                area_mm2: 0.5 * (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt(),
+                bending_density: m.bending_density[k],
+            }
+        })
+        .collect();
+    let (theta_min, closed) = match span {
+        Span::Arc { opening_rad } => (-0.5 * opening_rad, false),
+        Span::Closed => (0.0, true),
+    };
+    let th_bins = {
+        let mut ths: Vec<f64> = m.coords.iter().map(|c| c[1]).collect();
+        ths.sort_by(|a, b| a.total_cmp(b));
+        ths.dedup();
+        ths.len().max(16)
+    };
+    classify(
+        &faces,
+        theta_min,
+        span.angle_rad(),
+        closed,
+        th_bins,
+        sol.energy.stretching,
+        sol.energy.bending,
+        0.5 * crate::theory::facet_angle_rad(mid_radius_mm, width_mm),
+    )
+}
+
+/// Solve every candidate (in parallel), keep the lowest total energy; when none converged
+/// and the inputs name a fallback start, solve that too.
+pub fn predict(i: &Inputs, progress: Option<ProgressFn>) -> Result<Prediction> {
+    let start = std::time::Instant::now();
+    let mut tried = Tried::default();
+    tried.solve(i, &i.candidates, progress);
+    if let Some(f) = i
+        .fallback
+        .filter(|_| !tried.best.as_ref().is_some_and(|b| b.0.converged))
+    {
+        tried.solve(i, &[f], progress);
+    }
+    let (sol, cls) = match tried.best {
+        Some(b) => b,
+        None => return Err(tried.first_err.unwrap_or(Error::NoInitialState)),
+    };
+    Ok(finish(i, sol, cls, tried.attempts, start))
+}
+
+/// The starts solved so far.
+#[derive(Default)]
+struct Tried {
+    attempts: Vec<Attempt>,
+    best: Option<(Solution, Classification)>,
+    first_err: Option<Error>,
+}
+
+impl Tried {
+    /// Solve `candidates` in parallel and fold them in: converged first, then the lower
+    /// energy (ties: first tried).
+    fn solve(&mut self, i: &Inputs, candidates: &[Initial], progress: Option<ProgressFn>) {
+        let results: Vec<(Initial, Result<Solution>)> = candidates
+            .par_iter()
+            .map(|c| {
+                let mut o = i.options.clone();
+                o.initial = *c;
+                (*c, shell::solve_with_progress(&i.problem, &o, progress))
+            })
+            .collect();
+        for (c, r) in results {
+            match r {
+                Ok(sol) => self.add(i, c, sol),
+                Err(e) => {
+                    self.first_err.get_or_insert(e);
+                }
+            }
+        }
+    }
+
+    fn add(&mut self, i: &Inputs, initial: Initial, sol: Solution) {
+        // Facets as the classifier counts them, as for the chosen solution.
+        let p = &i.problem;
+        let cls = classify_solution(&sol, p.span, p.mid_radius_mm, p.width_mm);
+        self.attempts.push(Attempt {
+            initial,
+            converged: sol.converged,
+            stop: sol.stop,
+            iterations: sol.iterations,
+            energy_total: sol.energy.total,
+            facets: cls.facets,
+        });
+        let better = match &self.best {
+            None => true,
+            Some((b, _)) => {
+                (sol.converged && !b.converged)
+                    || (sol.converged == b.converged && sol.energy.total < b.energy.total)
+            }
+        };
+        if better {
+            self.best = Some((sol, cls));
+        }
+    }
+}
+
+/// The record and mesh of the chosen solution.
+fn finish(
+    i: &Inputs,
+    sol: Solution,
+    cls: Classification,
+    attempts: Vec<Attempt>,
+    start: std::time::Instant,
+) -> Prediction {
+    let p = &i.problem;
+    let w2 = 0.5 * p.width_mm;
+    let used = [
+        p.kappa.at(p.mid_radius_mm, -w2),
+        p.kappa.at(p.mid_radius_mm, 0.0),
+        p.kappa.at(p.mid_radius_mm, w2),
+    ];
+    let record = Record {
+        name: i.name.clone(),
+        converged: sol.converged,
+        stop: sol.stop,
+        iterations: sol.iterations,
+        gradient_norm: sol.gradient_norm,
+        stable: sol.stable,
+        saddle_escapes: sol.saddle_escapes,
+        triangles: sol.triangles,
+        wall_s: start.elapsed().as_secs_f64(),
+        energy: sol.energy,
+        overcurvature: sol.overcurvature,
+        cross_section_curvature_per_mm: sol.cross_section_curvature_per_mm,
+        facets: cls.facets,
+        regime: cls.regime,
+        corners_deg: cls.corners_rad.iter().map(|c| c.to_degrees()).collect(),
+        thickness_mm: p.thickness_mm,
+        poisson: p.poisson,
+        kappa: KappaRecord {
+            route: i.route,
+            target_per_mm: i.kappa_target_per_mm,
+            used_per_mm: used,
+            relative_to_target: (used[1] - i.kappa_target_per_mm) / i.kappa_target_per_mm,
+        },
+        analytic: i.analytic.clone(),
+        attempts,
+    };
+    Prediction {
+        record,
+        mesh: sol.mesh,
+    }
+}

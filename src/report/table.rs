@@ -1,0 +1,130 @@
+//! The prediction table: the solved ribbon beside the paper's analytic model, one (quantity,
+//! value) row each. `plan` puts it in `report.html`; `predict` prints it.
+
+use crate::predict::Record;
+use crate::spec::Ribbon;
+
+/// "converged", or why the solve stopped.
+pub(crate) fn status(r: &Record) -> &'static str {
+    if r.converged {
+        "converged"
+    } else {
+        r.stop.as_str()
+    }
+}
+
+fn opt4(v: Option<f64>) -> String {
+    v.map_or("-".to_string(), |x| format!("{x:.4}"))
+}
+
+/// The rows for one prediction of `ribbon`.
+pub(crate) fn prediction_rows(ribbon: &Ribbon, r: &Record) -> Vec<(String, String)> {
+    let a = &r.analytic;
+    let k = &r.kappa;
+    let row = |label: &str, value: String| (label.to_string(), value);
+    vec![
+        row(
+            "R, w, t (mm)",
+            format!(
+                "{}, {}, {}",
+                ribbon.mid_radius_mm, ribbon.width_mm, r.thickness_mm
+            ),
+        ),
+        row(
+            "kappa target / used at inner, mid, outer (1/mm)",
+            format!(
+                "{:.4} / {:.4}, {:.4}, {:.4} ({} route, {:+.1}%)",
+                k.target_per_mm,
+                k.used_per_mm[0],
+                k.used_per_mm[1],
+                k.used_per_mm[2],
+                crate::predict::record::route_name(k.route),
+                100.0 * k.relative_to_target
+            ),
+        ),
+        row(
+            "kappa w, R t kappa^2",
+            format!("{:.4}, {:.4e}", a.kappa_w, a.rtk2),
+        ),
+        row(
+            "regime: solver / analytic",
+            format!("{} / {}", r.regime, a.regime),
+        ),
+        row(
+            "analytic: faceted below t / toroidal above t (mm)",
+            format!(
+                "{:.4} / {:.4}",
+                a.faceted_below_thickness_mm, a.toroidal_above_thickness_mm
+            ),
+        ),
+        row(
+            "overcurvature lambda: solver / surface of revolution / eq. (lambda)",
+            format!(
+                "{} / {} / {:.4}",
+                opt4(r.overcurvature),
+                opt4(a.lambda_revolution),
+                a.lambda
+            ),
+        ),
+        row("facets: solver / eq. (theta) sides", facets(r)),
+        row(
+            "cross-section curvature (1/mm)",
+            format!("{:.4}", r.cross_section_curvature_per_mm),
+        ),
+        row(
+            "energy U: stretching / bending / total",
+            format!(
+                "{:.4e} / {:.4e} / {:.4e}",
+                r.energy.stretching, r.energy.bending, r.energy.total
+            ),
+        ),
+        row(
+            "solve",
+            format!(
+                "{} triangles, {} iterations, |g|/|g0| = {:.1e}, {:.2} s, {}",
+                r.triangles,
+                r.iterations,
+                r.gradient_norm,
+                r.wall_s,
+                r.stop.as_str()
+            ),
+        ),
+        row("initial states tried", attempts(r)),
+    ]
+}
+
+/// Facets beside eq. (theta); a shape with corners but no facets says how many.
+fn facets(r: &Record) -> String {
+    let a = &r.analytic;
+    let defects = match (r.facets, r.corners_deg.len()) {
+        (None, n) if n > 0 => format!("; {n} localised defects"),
+        _ => String::new(),
+    };
+    format!(
+        "{} / {:.2} (theta_c = {:.2} deg){defects}",
+        r.facets.map_or("-".into(), |n| n.to_string()),
+        a.sides,
+        a.theta_c_deg
+    )
+}
+
+/// Every start with its energy; the lowest-energy converged one is kept.
+fn attempts(r: &Record) -> String {
+    r.attempts
+        .iter()
+        .map(|t| {
+            format!(
+                "{} (U = {:.4e}{})",
+                crate::predict::record::initial_name(&t.initial),
+                t.energy_total,
+                if t.converged { "" } else { ", not converged" }
+            )
+        })
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// The rows as text lines, `quantity: value`.
+pub(crate) fn lines(rows: &[(String, String)]) -> Vec<String> {
+    rows.iter().map(|(k, v)| format!("{k}: {v}")).collect()
+}
