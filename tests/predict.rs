@@ -28,7 +28,7 @@ fn check_ring(r_over_w: f64, triangles: usize) {
     assert!(
         p.record.converged && p.record.stable == Some(true),
         "R/w = {r_over_w}: {} after {} iterations, stable {:?}",
-        p.record.stop,
+        p.record.stop.as_str(),
         p.record.iterations,
         p.record.stable
     );

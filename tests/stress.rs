@@ -539,7 +539,7 @@ mod props {
             let p = predict(&i, None).map_err(|e| TestCaseError::fail(format!("{e}")))?;
             let rec = &p.record;
             prop_assert!(rec.energy.total.is_finite() && rec.energy.total >= 0.0);
-            prop_assert!(p.mesh.positions_mm.iter().flatten().all(|v| v.is_finite()));
+            prop_assert!(p.mesh.positions.iter().flatten().all(|v| v.is_finite()));
             match spec.ribbon.span {
                 Span::Arc { .. } => {
                     let l = rec.overcurvature.expect("an arc has a lambda");
