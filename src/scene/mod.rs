@@ -102,28 +102,7 @@ impl Scene {
             path: origin.clone(),
             message: e.message().to_string(),
         })?;
-        let dir = path.parent().unwrap_or(Path::new("."));
-        let outputs_raw = raw.outputs.ok_or_else(|| Error::Missing {
-            key: "outputs".into(),
-            hint: "list what the scene should produce, e.g. outputs = [\"gcode\", \"predict\", \"report\"]".into(),
-        })?;
-        let mut outputs = Vec::new();
-        for o in &outputs_raw {
-            let v = Output::parse(o).ok_or_else(|| {
-                Error::invalid(
-                    "outputs",
-                    format!("{o:?}"),
-                    "each output is one of \"gcode\", \"cut\", \"predict\", \"report\"",
-                )
-            })?;
-            if !outputs.contains(&v) {
-                outputs.push(v);
-            }
-        }
-        if outputs.is_empty() {
-            return Err(Error::invalid("outputs", "[]", "at least one output"));
-        }
-        outputs.sort();
+        let outputs = outputs(raw.outputs)?;
         let list = raw.ribbons.unwrap_or_default();
         if list.is_empty() {
             return Err(Error::Missing {
@@ -132,67 +111,13 @@ impl Scene {
                     .into(),
             });
         }
-        let mut ribbons = Vec::new();
+        let mut ribbons: Vec<Spec> = Vec::new();
         let mut warnings = Vec::new();
         for (i, r) in list.into_iter().enumerate() {
-            let key = format!("ribbons[{i}]");
-            let inline =
-                r.ribbon.is_some() || r.print.is_some() || r.cut.is_some() || r.solver.is_some();
-            let mut s = match (&r.spec, inline) {
-                (Some(_), true) => {
-                    return Err(Error::Conflict {
-                        first: format!("{key}.spec"),
-                        second: format!("{key}.ribbon"),
-                        why: "give either a spec file or inline tables".into(),
-                    })
-                }
-                (Some(p), false) => {
-                    let sp = dir.join(p);
-                    let (s, w) = Spec::load(&sp)?;
-                    warnings.extend(w.into_iter().map(|w| format!("{}: {w}", sp.display())));
-                    s
-                }
-                (None, true) => {
-                    let file = SpecFile {
-                        name: r.name.clone(),
-                        ribbon: r.ribbon,
-                        print: r.print,
-                        cut: r.cut,
-                        solver: r.solver,
-                    };
-                    let (mut s, w) = spec::validate(&file, &format!("{origin} {key}"))?;
-                    warnings.extend(w.into_iter().map(|w| format!("{key}: {w}")));
-                    s.source = Some(path.to_path_buf());
-                    s
-                }
-                (None, false) => {
-                    return Err(Error::Missing {
-                        key: format!("{key}.spec"),
-                        hint: "each ribbon needs spec = \"file.toml\" or a [ribbons.ribbon] table"
-                            .into(),
-                    })
-                }
-            };
-            if let Some(n) = r.name {
-                s.name = n;
-            }
-            if s.name.is_empty() {
-                s.name = format!("ribbon-{}", i + 1);
-            }
-            if !s
-                .name
-                .chars()
-                .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
-            {
+            let s = ribbon(path, i, r, &mut warnings)?;
+            if ribbons.iter().any(|o| o.name == s.name) {
                 return Err(Error::invalid(
-                    &format!("{key}.name"),
-                    format!("{:?}", s.name),
-                    "letters, digits, '-' and '_' (it names the output folder)",
-                ));
-            }
-            if ribbons.iter().any(|o: &Spec| o.name == s.name) {
-                return Err(Error::invalid(
-                    &format!("{key}.name"),
+                    &format!("ribbons[{i}].name"),
                     format!("{:?}", s.name),
                     "ribbon names must be unique within a scene",
                 ));
@@ -227,4 +152,91 @@ impl Scene {
         }
         Ok(scene)
     }
+}
+
+/// The `outputs` list, parsed, each once, sorted.
+fn outputs(raw: Option<Vec<String>>) -> Result<Vec<Output>> {
+    let outputs_raw = raw.ok_or_else(|| Error::Missing {
+        key: "outputs".into(),
+        hint: "list what the scene should produce, e.g. outputs = [\"gcode\", \"predict\", \"report\"]".into(),
+    })?;
+    let mut outputs = Vec::new();
+    for o in &outputs_raw {
+        let v = Output::parse(o).ok_or_else(|| {
+            Error::invalid(
+                "outputs",
+                format!("{o:?}"),
+                "each output is one of \"gcode\", \"cut\", \"predict\", \"report\"",
+            )
+        })?;
+        if !outputs.contains(&v) {
+            outputs.push(v);
+        }
+    }
+    if outputs.is_empty() {
+        return Err(Error::invalid("outputs", "[]", "at least one output"));
+    }
+    outputs.sort();
+    Ok(outputs)
+}
+
+/// Ribbon `i` of the scene file at `path`: its spec file or inline tables, validated and
+/// named; its warnings are prefixed with where they come from.
+fn ribbon(path: &Path, i: usize, r: SceneRibbonToml, warnings: &mut Vec<String>) -> Result<Spec> {
+    let key = format!("ribbons[{i}]");
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let inline = r.ribbon.is_some() || r.print.is_some() || r.cut.is_some() || r.solver.is_some();
+    let mut s = match (&r.spec, inline) {
+        (Some(_), true) => {
+            return Err(Error::Conflict {
+                first: format!("{key}.spec"),
+                second: format!("{key}.ribbon"),
+                why: "give either a spec file or inline tables".into(),
+            })
+        }
+        (Some(p), false) => {
+            let sp = dir.join(p);
+            let (s, w) = Spec::load(&sp)?;
+            warnings.extend(w.into_iter().map(|w| format!("{}: {w}", sp.display())));
+            s
+        }
+        (None, true) => {
+            let file = SpecFile {
+                name: r.name.clone(),
+                ribbon: r.ribbon,
+                print: r.print,
+                cut: r.cut,
+                solver: r.solver,
+            };
+            let origin = path.display().to_string();
+            let (mut s, w) = spec::validate(&file, &format!("{origin} {key}"))?;
+            warnings.extend(w.into_iter().map(|w| format!("{key}: {w}")));
+            s.source = Some(path.to_path_buf());
+            s
+        }
+        (None, false) => {
+            return Err(Error::Missing {
+                key: format!("{key}.spec"),
+                hint: "each ribbon needs spec = \"file.toml\" or a [ribbons.ribbon] table".into(),
+            })
+        }
+    };
+    if let Some(n) = r.name {
+        s.name = n;
+    }
+    if s.name.is_empty() {
+        s.name = format!("ribbon-{}", i + 1);
+    }
+    if !s
+        .name
+        .chars()
+        .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
+    {
+        return Err(Error::invalid(
+            &format!("{key}.name"),
+            format!("{:?}", s.name),
+            "letters, digits, '-' and '_' (it names the output folder)",
+        ));
+    }
+    Ok(s)
 }
