@@ -4,7 +4,7 @@ use super::StopReason;
 use super::Timings;
 
 /// The dimensionless energy density U = 8 (1 - nu^2) / (Y t S) E, split in two.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Energy {
     /// The stretching part, from E_S.
     pub stretching: f64,
@@ -15,9 +15,10 @@ pub struct Energy {
 }
 
 /// The actuated mesh.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ActuatedMesh {
     /// Vertex positions (mm).
+    #[serde(rename = "positions_mm")]
     pub positions: Vec<[f64; 3]>,
     /// Triangles as vertex indices.
     pub faces: Vec<[usize; 3]>,
