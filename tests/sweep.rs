@@ -2,6 +2,7 @@
 
 use ribbonfab::sweep::row::{read_rows, Row};
 use ribbonfab::sweep::{fit, runner, Shard, Sweep, SweepPoint};
+use ribbonfab::theory::transitions::Regime;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 const SWEEP: &str = r#"
@@ -24,7 +25,11 @@ fn fake(p: &SweepPoint) -> ribbonfab::Result<Row> {
     } else {
         p.kappa_w
     };
-    let regime = if p.rtk2 < xb { "faceted" } else { "toroidal" };
+    let regime = if p.rtk2 < xb {
+        Regime::Faceted
+    } else {
+        Regime::Toroidal
+    };
     Ok(Row {
         index: p.index,
         kappa_w: p.kappa_w,
@@ -44,9 +49,9 @@ fn fake(p: &SweepPoint) -> ribbonfab::Result<Row> {
         energy_stretching: p.rtk2,
         energy_bending: 1.0 / 3.0,
         energy_total: p.rtk2 + 1.0 / 3.0,
-        regime: regime.into(),
+        regime,
         facets: None,
-        analytic_regime: "toroidal".into(),
+        analytic_regime: Regime::Toroidal,
         analytic_lambda: 1.0,
         analytic_sides: 3.5,
     })
@@ -176,7 +181,7 @@ fn a_converged_rerun_supersedes_an_unconverged_row() {
             if p.kappa_w == 4.0 {
                 r.converged = false;
                 r.stop = "max_iterations".into();
-                r.regime = "intermediate".into();
+                r.regime = Regime::Intermediate;
             }
             r
         })
@@ -264,7 +269,11 @@ fn prefactor_fit_recovers_the_transition_model() {
         .map(|p| {
             let mut r = fake(p).unwrap();
             let xb = boundary_x(&cal, p.kappa_w);
-            r.regime = if p.rtk2 < xb { "faceted" } else { "toroidal" }.into();
+            r.regime = if p.rtk2 < xb {
+                Regime::Faceted
+            } else {
+                Regime::Toroidal
+            };
             r
         })
         .collect();
@@ -305,12 +314,11 @@ fn real_points_solve_like_a_prediction() {
         "real",
     )
     .unwrap();
-    let base = ribbonfab::shell::SolveOptions::from(&s.solver);
-    let r = ribbonfab::commands::sweep::solve_point(&s.points[0], &base).unwrap();
+    let r = ribbonfab::sweep::solve_point(&s.points[0], &s.solver).unwrap();
     assert!(r.converged);
     assert_eq!(
-        (r.regime.as_str(), r.analytic_regime.as_str()),
-        ("toroidal", "toroidal")
+        (r.regime, r.analytic_regime),
+        (Regime::Toroidal, Regime::Toroidal)
     );
     let lam = r.lambda.unwrap();
     assert!(

@@ -2,88 +2,10 @@
 
 use super::{Context, Outcome};
 use crate::error::{Error, Result};
-use crate::predict::analytic::{analytic, CALIBRATION};
-use crate::predict::run::{nucleation_candidates, predict, Inputs};
-use crate::report::charts::{phase_chart, Point};
-use crate::shell::{Kappa, Problem, SolveOptions};
-use crate::spec::Route;
-use crate::sweep::{fit, row, runner, Row, Shard, Sweep, SweepPoint};
+use crate::report::phase::phase_svg;
+use crate::sweep::{fit, row, runner, solve_point, Row, Shard, Sweep, SweepPoint};
 use crate::theory::transitions::{boundary_x, Calibration};
 use std::path::{Path, PathBuf};
-
-/// Solve one sweep point as a prediction does: the starts [`nucleation_candidates`] picks from
-/// the analytic model ([`crate::predict::run::predict`]), lowest energy kept.
-pub fn solve_point(p: &SweepPoint, base: &SolveOptions) -> Result<Row> {
-    let problem = Problem {
-        mid_radius_mm: p.mid_radius_mm,
-        width_mm: p.width_mm,
-        span: p.span,
-        thickness_mm: p.thickness_mm,
-        poisson: p.poisson,
-        kappa: Kappa::Constant(p.kappa_per_mm),
-    };
-    let an = analytic(&problem);
-    let (candidates, fallback) = nucleation_candidates(&an, p.span);
-    let inputs = Inputs {
-        name: format!("point-{}", p.index),
-        problem,
-        options: base.clone(),
-        route: Route::Target,
-        kappa_target_per_mm: p.kappa_per_mm,
-        candidates,
-        fallback,
-        analytic: an,
-        accuracy: None,
-    };
-    let r = predict(&inputs, None)?.record;
-    Ok(Row {
-        index: p.index,
-        kappa_w: p.kappa_w,
-        rtk2: p.rtk2,
-        mid_radius_mm: p.mid_radius_mm,
-        width_mm: p.width_mm,
-        thickness_mm: p.thickness_mm,
-        kappa_per_mm: p.kappa_per_mm,
-        poisson: p.poisson,
-        closed: p.span.is_closed(),
-        converged: r.converged,
-        stop: r.stop,
-        iterations: r.iterations,
-        triangles: r.triangles,
-        wall_s: r.wall_s,
-        lambda: r.overcurvature,
-        energy_stretching: r.energy.stretching,
-        energy_bending: r.energy.bending,
-        energy_total: r.energy.total,
-        regime: r.regime.to_string(),
-        facets: r.facets,
-        analytic_regime: r.analytic.regime.to_string(),
-        analytic_lambda: r.analytic.lambda,
-        analytic_sides: r.analytic.sides,
-    })
-}
-
-/// The phase diagram of a set of rows.
-pub fn phase_svg(rows: &[Row]) -> String {
-    let pts: Vec<Point> = rows
-        .iter()
-        .map(|r| Point {
-            kappa_w: r.kappa_w,
-            rtk2: r.rtk2,
-            lambda: r.lambda,
-            // A solve that did not converge has no reliable shape: drawn hollow.
-            regime: match r.regime.as_str() {
-                _ if !r.converged => None,
-                "toroidal" => Some(crate::theory::transitions::Regime::Toroidal),
-                "intermediate" => Some(crate::theory::transitions::Regime::Intermediate),
-                "faceted" => Some(crate::theory::transitions::Regime::Faceted),
-                _ => None,
-            },
-            label: String::new(),
-        })
-        .collect();
-    phase_chart(&CALIBRATION, &pts)
-}
 
 /// The transition slopes of a sweep's boundary, measured and as the transition model
 /// predicts through the same kappa w, over the paper's two ranges (below kappa w = 1, where
@@ -132,12 +54,20 @@ fn slope_lines(rows: &[Row]) -> Vec<String> {
     lines
 }
 
+/// Read the rows of `csv` back and draw their phase diagram beside it (same name, `.svg`).
+fn draw_phase(csv: &Path) -> Result<(Vec<Row>, PathBuf)> {
+    let rows = row::read_rows(&std::fs::read_to_string(csv).map_err(|e| Error::io(csv, e))?);
+    let samples: Vec<_> = rows.iter().map(Row::phase_sample).collect();
+    let svg_path = csv.with_extension("svg");
+    crate::io::write_atomic(&svg_path, phase_svg(&samples).as_bytes())?;
+    Ok((rows, svg_path))
+}
+
 /// Run a sweep (or one shard of it).
 pub fn run(path: &Path, out: &Path, shard: Option<&str>, ctx: &Context) -> Result<Outcome> {
     let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
     let sweep = Sweep::parse(&text, &path.display().to_string())?;
     let shard: Option<Shard> = shard.map(str::parse).transpose()?;
-    let base = SolveOptions::from(&sweep.solver);
     let total = sweep
         .points
         .iter()
@@ -145,7 +75,7 @@ pub fn run(path: &Path, out: &Path, shard: Option<&str>, ctx: &Context) -> Resul
         .count();
     let bar = crate::commands::progress::bar(total as u64, "sweep", ctx);
     let solve = |p: &SweepPoint| {
-        let r = solve_point(p, &base);
+        let r = solve_point(p, &sweep.solver);
         if let Some(b) = &bar {
             b.inc(1);
         }
@@ -155,10 +85,7 @@ pub fn run(path: &Path, out: &Path, shard: Option<&str>, ctx: &Context) -> Resul
     if let Some(b) = bar {
         b.finish_and_clear();
     }
-    let rows =
-        row::read_rows(&std::fs::read_to_string(&sum.csv).map_err(|e| Error::io(&sum.csv, e))?);
-    let svg_path = sum.csv.with_extension("svg");
-    crate::io::write_atomic(&svg_path, phase_svg(&rows).as_bytes())?;
+    let (rows, svg_path) = draw_phase(&sum.csv)?;
     let mut summary = vec![format!(
         "{}: {} point(s) solved, {} already done, {} failed; phase diagram {}",
         sum.csv.display(),
@@ -182,9 +109,7 @@ pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<Outcome> {
         std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
     }
     let n = runner::merge(inputs, out)?;
-    let rows = row::read_rows(&std::fs::read_to_string(out).map_err(|e| Error::io(out, e))?);
-    let svg_path = out.with_extension("svg");
-    crate::io::write_atomic(&svg_path, phase_svg(&rows).as_bytes())?;
+    let (rows, svg_path) = draw_phase(out)?;
     let mut summary = vec![format!(
         "{}: {n} rows from {} file(s); phase diagram {}",
         out.display(),

@@ -2,5 +2,6 @@
 
 pub mod charts;
 pub mod html;
+pub mod phase;
 pub mod plot;
 pub mod shape;

@@ -63,13 +63,53 @@ fn name_ok(key: &str, v: &str) -> Result<String> {
     Ok(v.to_string())
 }
 
-/// Validate a parsed spec file.
+/// Validate a parsed spec file: each table by its own check, then the checks across tables.
 pub fn validate(raw: &raw::SpecFile, origin: &str) -> Result<(Spec, Vec<Warning>)> {
-    let mut warnings = Vec::new();
     let r = raw.ribbon.as_ref().ok_or_else(|| Error::Missing {
         key: "ribbon".into(),
         hint: format!("{origin} needs a [ribbon] table with mid_radius_mm, width_mm, kappa_per_mm and opening_deg or closed = true"),
     })?;
+    let ribbon = validate_ribbon(r)?;
+    let print = raw.print.as_ref().map(validate_print).transpose()?;
+    let cut = raw.cut.as_ref().map(validate_cut).transpose()?;
+    let solver = match &raw.solver {
+        Some(s) => validate_solver(s)?,
+        None => SolverSettings::default(),
+    };
+    let warnings = print
+        .as_ref()
+        .zip(ribbon.thickness_mm)
+        .and_then(|(p, t)| layers_disagree(p, t))
+        .into_iter()
+        .collect();
+    Ok((
+        Spec {
+            name: raw.name.clone().unwrap_or_default(),
+            ribbon,
+            print,
+            cut,
+            solver,
+            source: None,
+        },
+        warnings,
+    ))
+}
+
+/// The warning when the spec gives both a thickness and the printed layers and they differ:
+/// the layers win.
+fn layers_disagree(p: &PrintSettings, t: f64) -> Option<Warning> {
+    let n = p.active_layers?;
+    let layers = p.passive_layer_mm + n as f64 * p.active_layer_mm;
+    ((layers - t).abs() > 1e-9).then(|| {
+        Warning(format!(
+            "ribbon.thickness_mm = {t} mm disagrees with the printed layers ({} + {n} x {} = {layers:.3} mm); the print uses {layers:.3} mm",
+            p.passive_layer_mm, p.active_layer_mm
+        ))
+    })
+}
+
+/// `[ribbon]`: the geometry, the curvature and the optional material overrides.
+fn validate_ribbon(r: &raw::RibbonToml) -> Result<Ribbon> {
     let need = |k: &str, v: Option<f64>| {
         v.ok_or_else(|| Error::Missing {
             key: format!("ribbon.{k}"),
@@ -99,7 +139,44 @@ pub fn validate(raw: &raw::SpecFile, origin: &str) -> Result<(Spec, Vec<Warning>
             ),
         ));
     }
-    let span = match (r.closed, r.opening_deg) {
+    let span = validate_span(r)?;
+    let kappa = validate_kappa(r, width)?;
+    let thickness = match r.thickness_mm {
+        Some(t) => {
+            let t = positive("ribbon.thickness_mm", t, " mm")?;
+            if t >= width {
+                return Err(Error::invalid(
+                    "ribbon.thickness_mm",
+                    t,
+                    format!("a thin ribbon needs thickness < width ({width} mm)"),
+                ));
+            }
+            Some(t)
+        }
+        None => None,
+    };
+    let poisson = r
+        .poisson
+        .map(|p| check_range("ribbon.poisson", p, 0.0, 0.5, true, true, ""))
+        .transpose()?;
+    let young = r
+        .young_mpa
+        .map(|y| positive("ribbon.young_mpa", y, " MPa"))
+        .transpose()?;
+    Ok(Ribbon {
+        mid_radius_mm: radius,
+        width_mm: width,
+        span,
+        thickness_mm: thickness,
+        kappa_per_mm: kappa,
+        poisson,
+        young_mpa: young,
+    })
+}
+
+/// `opening_deg` or `closed = true`, exactly one of them.
+fn validate_span(r: &raw::RibbonToml) -> Result<Span> {
+    Ok(match (r.closed, r.opening_deg) {
         (Some(true), Some(_)) => {
             return Err(Error::Conflict {
                 first: "ribbon.closed".into(),
@@ -127,8 +204,13 @@ pub fn validate(raw: &raw::SpecFile, origin: &str) -> Result<(Spec, Vec<Warning>
                 hint: "give the arc's opening angle, or `closed = true` for a ring".into(),
             })
         }
-    };
-    let kappa = match (r.kappa_per_mm, r.kappa_w) {
+    })
+}
+
+/// The radial reference curvature, given as `kappa_per_mm` or as `kappa_w` (either way,
+/// kappa w up to 4 pi).
+fn validate_kappa(r: &raw::RibbonToml, width: f64) -> Result<f64> {
+    Ok(match (r.kappa_per_mm, r.kappa_w) {
         (Some(_), Some(_)) => {
             return Err(Error::Conflict {
                 first: "ribbon.kappa_per_mm".into(),
@@ -163,67 +245,7 @@ pub fn validate(raw: &raw::SpecFile, origin: &str) -> Result<(Spec, Vec<Warning>
                 "give the radial reference curvature as kappa_per_mm or as kappa_w = kappa * width"
                     .into(),
         }),
-    };
-    let thickness = match r.thickness_mm {
-        Some(t) => {
-            let t = positive("ribbon.thickness_mm", t, " mm")?;
-            if t >= width {
-                return Err(Error::invalid(
-                    "ribbon.thickness_mm",
-                    t,
-                    format!("a thin ribbon needs thickness < width ({width} mm)"),
-                ));
-            }
-            Some(t)
-        }
-        None => None,
-    };
-    let poisson = r
-        .poisson
-        .map(|p| check_range("ribbon.poisson", p, 0.0, 0.5, true, true, ""))
-        .transpose()?;
-    let young = r
-        .young_mpa
-        .map(|y| positive("ribbon.young_mpa", y, " MPa"))
-        .transpose()?;
-    let ribbon = Ribbon {
-        mid_radius_mm: radius,
-        width_mm: width,
-        span,
-        thickness_mm: thickness,
-        kappa_per_mm: kappa,
-        poisson,
-        young_mpa: young,
-    };
-
-    let print = raw.print.as_ref().map(validate_print).transpose()?;
-    let cut = raw.cut.as_ref().map(validate_cut).transpose()?;
-    let solver = match &raw.solver {
-        Some(s) => validate_solver(s)?,
-        None => SolverSettings::default(),
-    };
-    if let (Some(p), Some(t)) = (&print, thickness) {
-        if let Some(n) = p.active_layers {
-            let layers = p.passive_layer_mm + n as f64 * p.active_layer_mm;
-            if (layers - t).abs() > 1e-9 {
-                warnings.push(Warning(format!(
-                    "ribbon.thickness_mm = {t} mm disagrees with the printed layers ({} + {n} x {} = {layers:.3} mm); the print uses {layers:.3} mm",
-                    p.passive_layer_mm, p.active_layer_mm
-                )));
-            }
-        }
-    }
-    Ok((
-        Spec {
-            name: raw.name.clone().unwrap_or_default(),
-            ribbon,
-            print,
-            cut,
-            solver,
-            source: None,
-        },
-        warnings,
-    ))
+    })
 }
 
 fn validate_print(p: &raw::PrintToml) -> Result<PrintSettings> {
@@ -390,23 +412,35 @@ fn validate_solver(s: &raw::SolverToml) -> Result<SolverSettings> {
     if let Some(y) = s.young_mpa {
         out.young_mpa = Some(positive("solver.young_mpa", y, " MPa")?);
     }
-    out.route = match s.route.as_deref() {
-        None => None,
-        Some("target") => Some(Route::Target),
-        Some("print") => Some(Route::Print),
-        Some("cut") => Some(Route::Cut),
-        Some(o) => {
+    out.route = s.route.as_deref().map(validate_route).transpose()?;
+    out.auto_initial = s.initial.is_none();
+    out.initial = s
+        .initial
+        .as_ref()
+        .map_or(Ok(Initial::Flat), validate_initial)?;
+    Ok(out)
+}
+
+/// `solver.route`: which fabricated curvature the prediction uses.
+fn validate_route(route: &str) -> Result<Route> {
+    Ok(match route {
+        "target" => Route::Target,
+        "print" => Route::Print,
+        "cut" => Route::Cut,
+        o => {
             return Err(Error::invalid(
                 "solver.route",
                 format!("{o:?}"),
                 "expected \"target\", \"print\" or \"cut\"",
             ))
         }
-    };
-    out.auto_initial = s.initial.is_none();
-    out.initial = match &s.initial {
-        None => Initial::Flat,
-        Some(InitialToml::Name(n)) => match n.as_str() {
+    })
+}
+
+/// `solver.initial`: a named start, `{ lobes = n }` or `{ polygon = n }`.
+fn validate_initial(initial: &InitialToml) -> Result<Initial> {
+    Ok(match initial {
+        InitialToml::Name(n) => match n.as_str() {
             "flat" => Initial::Flat,
             "toroidal" => Initial::Toroidal,
             "overcurved" => Initial::Overcurved,
@@ -416,7 +450,7 @@ fn validate_solver(s: &raw::SolverToml) -> Result<SolverSettings> {
                 "expected \"flat\", \"toroidal\", \"overcurved\", { lobes = n } or { polygon = n }",
             )),
         },
-        Some(InitialToml::Lobes(l)) => {
+        InitialToml::Lobes(l) => {
             if !(1..=64).contains(&l.lobes) {
                 return Err(Error::invalid(
                     "solver.initial.lobes",
@@ -433,7 +467,7 @@ fn validate_solver(s: &raw::SolverToml) -> Result<SolverSettings> {
                 amplitude_mm: a,
             }
         }
-        Some(InitialToml::Polygon(p)) => {
+        InitialToml::Polygon(p) => {
             if !(1..=256).contains(&p.polygon) {
                 return Err(Error::invalid(
                     "solver.initial.polygon",
@@ -445,6 +479,5 @@ fn validate_solver(s: &raw::SolverToml) -> Result<SolverSettings> {
                 sides: p.polygon as u32,
             }
         }
-    };
-    Ok(out)
+    })
 }

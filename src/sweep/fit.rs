@@ -9,7 +9,7 @@
 //! (`crate::theory::transitions`).
 
 use super::row::Row;
-use crate::theory::transitions::unit_boundary_x;
+use crate::theory::transitions::{unit_boundary_x, Regime};
 
 /// A boundary point on the phase plane.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -18,28 +18,35 @@ pub struct BoundaryPoint {
     pub rtk2: f64,
 }
 
-/// The faceted / non-faceted boundary for each kappa w that shows both regimes.
-pub fn boundary(rows: &[Row]) -> Vec<BoundaryPoint> {
-    let rows: Vec<Row> = rows.iter().filter(|r| r.converged).cloned().collect();
-    let rows = &rows[..];
+/// The converged rows of each kappa w of the grid, ordered by X = R t kappa^2, with the
+/// index of the last faceted one (lines without a faceted row are left out).
+fn faceted_lines(rows: &[Row]) -> Vec<(f64, Vec<&Row>, usize)> {
+    let rows: Vec<&Row> = rows.iter().filter(|r| r.converged).collect();
     let mut kws: Vec<f64> = rows.iter().map(|r| r.kappa_w).collect();
     kws.sort_by(|a, b| a.total_cmp(b));
     kws.dedup();
-    let mut out = Vec::new();
-    for kw in kws {
-        let mut line: Vec<&Row> = rows.iter().filter(|r| r.kappa_w == kw).collect();
-        line.sort_by(|a, b| a.rtk2.total_cmp(&b.rtk2));
-        let last_faceted = line.iter().rposition(|r| r.regime == "faceted");
-        if let Some(i) = last_faceted {
-            if let Some(next) = line.get(i + 1) {
-                out.push(BoundaryPoint {
-                    kappa_w: kw,
-                    rtk2: (line[i].rtk2 * next.rtk2).sqrt(),
-                });
-            }
-        }
-    }
-    out
+    kws.into_iter()
+        .filter_map(|kw| {
+            let mut line: Vec<&Row> = rows.iter().copied().filter(|r| r.kappa_w == kw).collect();
+            line.sort_by(|a, b| a.rtk2.total_cmp(&b.rtk2));
+            let last_faceted = line.iter().rposition(|r| r.regime == Regime::Faceted)?;
+            Some((kw, line, last_faceted))
+        })
+        .collect()
+}
+
+/// The faceted / non-faceted boundary for each kappa w that shows both regimes.
+pub fn boundary(rows: &[Row]) -> Vec<BoundaryPoint> {
+    faceted_lines(rows)
+        .into_iter()
+        .filter_map(|(kw, line, i)| {
+            let next = line.get(i + 1)?;
+            Some(BoundaryPoint {
+                kappa_w: kw,
+                rtk2: (line[i].rtk2 * next.rtk2).sqrt(),
+            })
+        })
+        .collect()
 }
 
 /// A fitted slope and how many boundary points it rests on.
@@ -121,25 +128,19 @@ pub fn model_slope(points: &[BoundaryPoint]) -> Option<SlopeFit> {
 /// boundary X_b (see [`boundary`]) and the geometric mean of the smallest toroidal X above
 /// it and the X before that; geometric mean over kappa w.
 pub fn band(rows: &[Row]) -> Option<f64> {
-    let rows: Vec<Row> = rows.iter().filter(|r| r.converged).cloned().collect();
-    let rows = &rows[..];
-    let mut kws: Vec<f64> = rows.iter().map(|r| r.kappa_w).collect();
-    kws.sort_by(|a, b| a.total_cmp(b));
-    kws.dedup();
     let mut logs = Vec::new();
-    for kw in kws {
-        let mut line: Vec<&Row> = rows.iter().filter(|r| r.kappa_w == kw).collect();
-        line.sort_by(|a, b| a.rtk2.total_cmp(&b.rtk2));
-        if let Some(i) = line.iter().rposition(|r| r.regime == "faceted") {
-            if let Some(j) = line[i + 1..].iter().position(|r| r.regime == "toroidal") {
-                let j = i + 1 + j;
-                if j > i + 1 {
-                    let xb = (line[i].rtk2 * line[i + 1].rtk2).sqrt();
-                    let xt = (line[j - 1].rtk2 * line[j].rtk2).sqrt();
-                    logs.push((xt / xb).ln());
-                } else {
-                    logs.push(0.0);
-                }
+    for (_, line, i) in faceted_lines(rows) {
+        if let Some(j) = line[i + 1..]
+            .iter()
+            .position(|r| r.regime == Regime::Toroidal)
+        {
+            let j = i + 1 + j;
+            if j > i + 1 {
+                let xb = (line[i].rtk2 * line[i + 1].rtk2).sqrt();
+                let xt = (line[j - 1].rtk2 * line[j].rtk2).sqrt();
+                logs.push((xt / xb).ln());
+            } else {
+                logs.push(0.0);
             }
         }
     }

@@ -16,8 +16,8 @@
 //! Each point sets kappa = kappa_w / w and t = rtk2 / (R kappa^2).
 
 use crate::error::{Error, Result};
-use crate::spec::raw::SolverToml;
-use crate::spec::{SolverSettings, Span};
+use crate::spec::raw::{RibbonToml, SolverToml, SpecFile};
+use crate::spec::{Route, SolverSettings, Span};
 use serde::Deserialize;
 
 #[derive(Debug, Clone, Deserialize)]
@@ -147,102 +147,121 @@ impl Sweep {
             message: e.message().to_string(),
         })?;
         let b = &raw.base;
-        if !(b.mid_radius_mm.is_finite() && b.mid_radius_mm > 0.0) {
-            return Err(Error::invalid(
-                "base.mid_radius_mm",
-                b.mid_radius_mm,
-                "expected > 0 mm",
-            ));
-        }
-        if !(b.width_mm.is_finite() && b.width_mm > 0.0 && b.width_mm < 2.0 * b.mid_radius_mm) {
-            return Err(Error::invalid(
-                "base.width_mm",
-                b.width_mm,
-                format!("expected 0 < w < 2R = {} mm", 2.0 * b.mid_radius_mm),
-            ));
-        }
-        if !(0.0..=0.5).contains(&b.poisson) {
-            return Err(Error::invalid(
-                "base.poisson",
-                b.poisson,
-                "expected [0, 0.5]",
-            ));
-        }
-        let span = match (b.closed, b.opening_deg) {
-            (Some(true), None) => Span::Closed,
-            (Some(true), Some(_)) => {
-                return Err(Error::Conflict {
-                    first: "base.closed".into(),
-                    second: "base.opening_deg".into(),
-                    why: "a ring has no opening".into(),
-                })
-            }
-            (_, Some(d)) if d > 0.0 && d < 360.0 => Span::Arc {
-                opening_rad: d.to_radians(),
-            },
-            (_, Some(d)) => {
-                return Err(Error::invalid(
-                    "base.opening_deg",
-                    d,
-                    "expected (0, 360) deg",
-                ))
-            }
-            (_, None) => {
-                return Err(Error::Missing {
-                    key: "base.opening_deg".into(),
-                    hint: "or closed = true".into(),
-                })
-            }
-        };
+        let span = b.span()?;
         let solver = match &raw.solver {
-            Some(s) => {
-                let f = crate::spec::raw::SpecFile {
-                    ribbon: Some(crate::spec::raw::RibbonToml {
-                        mid_radius_mm: Some(b.mid_radius_mm),
-                        width_mm: Some(b.width_mm),
-                        opening_deg: Some(90.0),
-                        kappa_w: Some(1.0),
-                        ..Default::default()
-                    }),
-                    solver: Some(s.clone()),
-                    ..Default::default()
-                };
-                crate::spec::validate(&f, origin)?.0.solver
-            }
+            Some(s) => b.solver(s, origin)?,
             None => SolverSettings::default(),
         };
         let kws = raw.grid.kappa_w.values("grid.kappa_w")?;
         let xs = raw.grid.rtk2.values("grid.rtk2")?;
-        let mut points = Vec::new();
-        let mut skipped = 0;
-        for &kw in &kws {
-            for &x in &xs {
-                let kappa = kw / b.width_mm;
-                let t = x / (b.mid_radius_mm * kappa * kappa);
-                // Outside thin-shell theory (t/w > 0.2) or below what a mesh resolves: the
-                // index still advances so that shards and merges stay aligned.
-                if !(MIN_THICKNESS_RATIO..=MAX_THICKNESS_RATIO).contains(&(t / b.width_mm)) {
-                    skipped += 1;
-                    continue;
-                }
-                points.push(SweepPoint {
-                    index: points.len() + skipped,
-                    kappa_w: kw,
-                    rtk2: x,
-                    mid_radius_mm: b.mid_radius_mm,
-                    width_mm: b.width_mm,
-                    thickness_mm: t,
-                    kappa_per_mm: kappa,
-                    poisson: b.poisson,
-                    span,
-                });
-            }
-        }
         Ok(Sweep {
             name: raw.name.unwrap_or_else(|| "sweep".into()),
-            points,
+            points: b.points(span, &kws, &xs),
             solver,
         })
+    }
+}
+
+impl BaseToml {
+    /// The ribbon's span, after the base values are checked.
+    fn span(&self) -> Result<Span> {
+        if !(self.mid_radius_mm.is_finite() && self.mid_radius_mm > 0.0) {
+            return Err(Error::invalid(
+                "base.mid_radius_mm",
+                self.mid_radius_mm,
+                "expected > 0 mm",
+            ));
+        }
+        let two_r = 2.0 * self.mid_radius_mm;
+        if !(self.width_mm.is_finite() && self.width_mm > 0.0 && self.width_mm < two_r) {
+            return Err(Error::invalid(
+                "base.width_mm",
+                self.width_mm,
+                format!("expected 0 < w < 2R = {two_r} mm"),
+            ));
+        }
+        if !(0.0..=0.5).contains(&self.poisson) {
+            return Err(Error::invalid(
+                "base.poisson",
+                self.poisson,
+                "expected [0, 0.5]",
+            ));
+        }
+        match (self.closed, self.opening_deg) {
+            (Some(true), None) => Ok(Span::Closed),
+            (Some(true), Some(_)) => Err(Error::Conflict {
+                first: "base.closed".into(),
+                second: "base.opening_deg".into(),
+                why: "a ring has no opening".into(),
+            }),
+            (_, Some(d)) if d > 0.0 && d < 360.0 => Ok(Span::Arc {
+                opening_rad: d.to_radians(),
+            }),
+            (_, Some(d)) => Err(Error::invalid(
+                "base.opening_deg",
+                d,
+                "expected (0, 360) deg",
+            )),
+            (_, None) => Err(Error::Missing {
+                key: "base.opening_deg".into(),
+                hint: "or closed = true".into(),
+            }),
+        }
+    }
+
+    /// The `[solver]` table, checked as a spec's is (through a stand-in spec of the base
+    /// ribbon). A sweep solves the target ribbon, so no other route is accepted.
+    fn solver(&self, s: &SolverToml, origin: &str) -> Result<SolverSettings> {
+        let f = SpecFile {
+            ribbon: Some(RibbonToml {
+                mid_radius_mm: Some(self.mid_radius_mm),
+                width_mm: Some(self.width_mm),
+                opening_deg: Some(90.0),
+                kappa_w: Some(1.0),
+                ..Default::default()
+            }),
+            solver: Some(s.clone()),
+            ..Default::default()
+        };
+        let solver = crate::spec::validate(&f, origin)?.0.solver;
+        if let Some(route) = solver.route.filter(|r| *r != Route::Target) {
+            return Err(Error::invalid(
+                "solver.route",
+                format!("{route:?}").to_lowercase(),
+                "a sweep has no [print] or [cut] table; omit it or give \"target\"",
+            ));
+        }
+        Ok(solver)
+    }
+
+    /// The grid points, row-major over (kappa w, X): kappa = kappa_w / w and
+    /// t = X / (R kappa^2).
+    fn points(&self, span: Span, kws: &[f64], xs: &[f64]) -> Vec<SweepPoint> {
+        let mut points = Vec::new();
+        let mut index = 0;
+        for &kw in kws {
+            for &x in xs {
+                let kappa = kw / self.width_mm;
+                let t = x / (self.mid_radius_mm * kappa * kappa);
+                // Outside thin-shell theory (t/w > 0.2) or below what a mesh resolves: the
+                // index still advances so that shards and merges stay aligned.
+                if (MIN_THICKNESS_RATIO..=MAX_THICKNESS_RATIO).contains(&(t / self.width_mm)) {
+                    points.push(SweepPoint {
+                        index,
+                        kappa_w: kw,
+                        rtk2: x,
+                        mid_radius_mm: self.mid_radius_mm,
+                        width_mm: self.width_mm,
+                        thickness_mm: t,
+                        kappa_per_mm: kappa,
+                        poisson: self.poisson,
+                        span,
+                    });
+                }
+                index += 1;
+            }
+        }
+        points
     }
 }
 

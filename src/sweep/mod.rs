@@ -4,8 +4,10 @@
 
 pub mod fit;
 pub mod grid;
+mod point;
 pub mod row;
 pub mod runner;
 
 pub use grid::{Shard, Sweep, SweepPoint};
+pub use point::solve_point;
 pub use row::Row;

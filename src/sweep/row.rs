@@ -1,6 +1,8 @@
 //! One CSV row per sweep point, written as soon as the point finishes.
 
 use crate::error::{Error, Result};
+use crate::report::phase::PhaseSample;
+use crate::theory::transitions::Regime;
 
 /// The CSV header (column order is the file format).
 pub const HEADER: &str = "index,kappa_w,rtk2,mid_radius_mm,width_mm,thickness_mm,kappa_per_mm,poisson,closed,converged,stop,iterations,triangles,wall_s,lambda,energy_stretching,energy_bending,energy_total,regime,facets,analytic_regime,analytic_lambda,analytic_sides";
@@ -26,9 +28,9 @@ pub struct Row {
     pub energy_stretching: f64,
     pub energy_bending: f64,
     pub energy_total: f64,
-    pub regime: String,
+    pub regime: Regime,
     pub facets: Option<usize>,
-    pub analytic_regime: String,
+    pub analytic_regime: Regime,
     pub analytic_lambda: f64,
     pub analytic_sides: f64,
 }
@@ -39,6 +41,7 @@ fn f(v: f64) -> String {
 }
 
 impl Row {
+    /// The CSV line of this row (no newline), in [`HEADER`]'s column order.
     pub fn to_csv(&self) -> String {
         [
             self.index.to_string(),
@@ -59,33 +62,49 @@ impl Row {
             f(self.energy_stretching),
             f(self.energy_bending),
             f(self.energy_total),
-            self.regime.clone(),
+            self.regime.to_string(),
             self.facets.map(|n| n.to_string()).unwrap_or_default(),
-            self.analytic_regime.clone(),
+            self.analytic_regime.to_string(),
             f(self.analytic_lambda),
             f(self.analytic_sides),
         ]
         .join(",")
     }
 
+    /// Parse one CSV line; the error names the row (its index column) and the column that
+    /// does not parse.
     pub fn from_csv(line: &str) -> Result<Row> {
         let c: Vec<&str> = line.trim_end().split(',').collect();
-        let bad = |what: &str| Error::Parse {
-            path: "csv".into(),
-            message: format!("bad {what} in row {line:?}"),
-        };
-        if c.len() != HEADER.split(',').count() {
-            return Err(bad("column count"));
+        let columns = HEADER.split(',').count();
+        if c.len() != columns {
+            return Err(Error::Parse {
+                path: "csv".into(),
+                message: format!(
+                    "row {line:?} has {} columns, expected {columns} ({HEADER})",
+                    c.len()
+                ),
+            });
         }
-        let num = |i: usize| {
-            c[i].parse::<f64>()
-                .map_err(|_| bad(HEADER.split(',').nth(i).unwrap_or("")))
+        let bad = |i: usize, expected: &str| Error::Parse {
+            path: "csv".into(),
+            message: format!(
+                "row {}, column `{}`: {:?} is not {expected}",
+                c[0],
+                HEADER.split(',').nth(i).unwrap_or(""),
+                c[i]
+            ),
         };
-        let int = |i: usize| {
-            c[i].parse::<usize>()
-                .map_err(|_| bad(HEADER.split(',').nth(i).unwrap_or("")))
+        let num = |i: usize| c[i].parse::<f64>().map_err(|_| bad(i, "a number"));
+        let int = |i: usize| c[i].parse::<usize>().map_err(|_| bad(i, "a count"));
+        let boolean = |i: usize| c[i].parse::<bool>().map_err(|_| bad(i, "true or false"));
+        let regime = |i: usize| {
+            REGIMES
+                .into_iter()
+                .find(|r| r.to_string() == c[i])
+                .ok_or_else(|| bad(i, "toroidal, intermediate or faceted"))
         };
-        let boolean = |i: usize| c[i].parse::<bool>().map_err(|_| bad("bool"));
+        // An empty cell is a value the solve did not measure.
+        let maybe = |i: usize| !c[i].is_empty();
         Ok(Row {
             index: int(0)?,
             kappa_w: num(1)?,
@@ -101,26 +120,32 @@ impl Row {
             iterations: int(11)?,
             triangles: int(12)?,
             wall_s: num(13)?,
-            lambda: if c[14].is_empty() {
-                None
-            } else {
-                Some(num(14)?)
-            },
+            lambda: maybe(14).then(|| num(14)).transpose()?,
             energy_stretching: num(15)?,
             energy_bending: num(16)?,
             energy_total: num(17)?,
-            regime: c[18].to_string(),
-            facets: if c[19].is_empty() {
-                None
-            } else {
-                Some(int(19)?)
-            },
-            analytic_regime: c[20].to_string(),
+            regime: regime(18)?,
+            facets: maybe(19).then(|| int(19)).transpose()?,
+            analytic_regime: regime(20)?,
             analytic_lambda: num(21)?,
             analytic_sides: num(22)?,
         })
     }
+
+    /// This row on the phase diagram.
+    pub fn phase_sample(&self) -> PhaseSample {
+        PhaseSample {
+            kappa_w: self.kappa_w,
+            rtk2: self.rtk2,
+            lambda: self.lambda,
+            regime: self.regime,
+            converged: self.converged,
+        }
+    }
 }
+
+/// Every regime, to read one back from the text its `Display` writes.
+const REGIMES: [Regime; 3] = [Regime::Toroidal, Regime::Intermediate, Regime::Faceted];
 
 /// Read the rows of a CSV file, skipping the header and any line that does not parse
 /// (a row cut short by a crash): those points are simply run again.
