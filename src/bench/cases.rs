@@ -1,12 +1,12 @@
 //! The reference ribbons of the benchmark.
 //!
-//! The two half-rings are the solver issue's (R = 100, w = 10, theta0 = 180 deg, t = 0.5,
+//! The two half-rings are the solver's reference (R = 100, w = 10, theta0 = 180 deg, t = 0.5,
 //! nu = 0.5, kappa w = pi/2 and pi); their measured quantity is the overcurvature lambda
 //! (eq. lambda). The faceted ring (R = 50, w = 10, closed, t = 0.05, kappa w = pi) has no
 //! lambda, so its measured quantity is the energy U (eq. energy); it is seeded with the
-//! faceted ansatz of six sides, as facet nucleation needs (at 1500 triangles the 6-sided seed
-//! converges in 39 iterations to the lowest energy of the 4-, 5- and 6-sided seeds, where a
-//! 3-lobe seed left the ladder without a monotone energy). The latex ribbon is the
+//! faceted ansatz of six sides, as facet nucleation needs (it reaches the lowest energy of
+//! the 4-, 5- and 6-sided seeds, where a lobed seed leaves the ladder without a monotone
+//! energy). The latex ribbon is the
 //! example spec `examples/latex-half-ring.toml` with the radial curvature kappa(r) of its
 //! stretched strips.
 
@@ -29,6 +29,7 @@ pub enum Quantity {
 }
 
 impl Quantity {
+    /// The quantity's symbol in tables and messages.
     pub fn symbol(&self) -> &'static str {
         match self {
             Quantity::Overcurvature => "lambda",
@@ -44,8 +45,11 @@ pub struct Case {
     pub id: &'static str,
     /// Human description.
     pub title: String,
+    /// The shell problem solved on every rung.
     pub problem: Problem,
+    /// The start every rung solves from.
     pub initial: Initial,
+    /// What the case measures.
     pub quantity: Quantity,
     /// A slow case (hundreds of Newton iterations per solve): the ladder stops at
     /// [`super::ladder::Plan::slow_max_across`] and skips the tolerance sweep.
@@ -77,7 +81,7 @@ pub fn half_ring_half_pi() -> Case {
 }
 
 /// The kappa w = pi half-ring.
-pub fn half_ring_pi() -> Case {
+pub(crate) fn half_ring_pi() -> Case {
     Case {
         id: "half-ring-pi",
         title: "half-ring R=100 w=10 t=0.5 nu=0.5, kappa w = pi".into(),
@@ -89,7 +93,7 @@ pub fn half_ring_pi() -> Case {
 }
 
 /// The faceted ring, measured by its energy.
-pub fn faceted_ring() -> Case {
+pub(crate) fn faceted_ring() -> Case {
     let w = 10.0;
     Case {
         id: "faceted-ring",
@@ -110,7 +114,7 @@ pub fn faceted_ring() -> Case {
 
 /// The latex half-ring of `examples/latex-half-ring.toml`: kappa(r) from its strips, t the
 /// bilayer thickness, nu = 0.5 (rubber).
-pub fn latex_half_ring() -> Result<Case> {
+pub(crate) fn latex_half_ring() -> Result<Case> {
     let (spec, _) = Spec::from_str_with_warnings(LATEX_SPEC, "examples/latex-half-ring.toml")?;
     let lc = crate::cut::latex_curvature(&spec, &ProfileSet::bundled())?;
     let r = &spec.ribbon;

@@ -26,6 +26,7 @@ pub struct Plan {
     pub tolerance_sweep_max_across: usize,
     /// The finest mesh of a slow case (cells across).
     pub slow_max_across: usize,
+    /// The Newton budget of every rung.
     pub max_iterations: usize,
 }
 
@@ -66,14 +67,21 @@ impl Plan {
 /// One solve.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Run {
+    /// Cells across the width (0: the mesh came from the default triangle count).
     pub across: usize,
+    /// Triangles of the mesh.
     pub triangles: usize,
+    /// The Newton tolerance |g|/|g0|.
     pub tolerance: f64,
+    /// Newton iterations taken.
     pub iterations: usize,
+    /// Wall time of the solve.
     pub wall_s: f64,
+    /// Why the solve stopped.
     pub stop: StopReason,
     /// lambda (arcs) or None.
     pub overcurvature: Option<f64>,
+    /// The total energy U.
     pub energy: f64,
     /// The facets the solver counted (rings).
     pub facets: Option<usize>,
@@ -84,6 +92,7 @@ pub struct Run {
 /// The estimate of the converged value of one quantity.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Estimate {
+    /// The quantity's symbol.
     pub symbol: &'static str,
     /// From the three finest meshes.
     pub finest: Extrapolation,
@@ -103,7 +112,9 @@ impl Estimate {
 /// All runs of one case.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CaseResult {
+    /// The reference ribbon.
     pub case: Case,
+    /// The ladder's solves, in the order run.
     pub runs: Vec<Run>,
     /// The measured quantity's converged estimate (None if the ladder did not converge
     /// monotonically, in which case errors are not reported).
@@ -117,7 +128,7 @@ pub struct CaseResult {
 
 impl CaseResult {
     /// The reference-tolerance runs, coarsest first.
-    pub fn reference_runs(&self) -> Vec<&Run> {
+    pub(crate) fn reference_runs(&self) -> Vec<&Run> {
         let tol = self
             .runs
             .iter()
@@ -243,7 +254,12 @@ pub fn run_case(case: &Case, plan: &Plan, each: &mut dyn FnMut(&Run)) -> Result<
 }
 
 /// The solve options of one rung.
-pub fn options(case: &Case, across: usize, tolerance: f64, max_iterations: usize) -> SolveOptions {
+pub(crate) fn options(
+    case: &Case,
+    across: usize,
+    tolerance: f64,
+    max_iterations: usize,
+) -> SolveOptions {
     SolveOptions {
         mesh_size_mm: Some(case.problem.width_mm / across as f64),
         tolerance,
@@ -254,7 +270,7 @@ pub fn options(case: &Case, across: usize, tolerance: f64, max_iterations: usize
 }
 
 /// The spec-default solve options with the case's initial state.
-pub fn default_options(case: &Case) -> SolveOptions {
+pub(crate) fn default_options(case: &Case) -> SolveOptions {
     SolveOptions {
         initial: case.initial,
         ..SolveOptions::default()
@@ -262,7 +278,12 @@ pub fn default_options(case: &Case) -> SolveOptions {
 }
 
 /// One solve of a case on a mesh of `across` cells across the width.
-pub fn solve_one(case: &Case, across: usize, tolerance: f64, max_iterations: usize) -> Result<Run> {
+pub(crate) fn solve_one(
+    case: &Case,
+    across: usize,
+    tolerance: f64,
+    max_iterations: usize,
+) -> Result<Run> {
     solve_with(
         case,
         across,

@@ -8,8 +8,11 @@ use std::fmt::Write;
 /// Where and how the benchmark ran (the machine line of the document).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Machine {
+    /// The CPU model.
     pub cpu: String,
+    /// The cores the OS gives this process.
     pub cores: usize,
+    /// `rustc --version`.
     pub rustc: String,
     /// The command that produced the document.
     pub command: String,

@@ -19,7 +19,7 @@ pub struct Extrapolation {
 
 /// The range of orders accepted: outside it the three values are not in the asymptotic
 /// range (or are at round-off level) and extrapolating would invent accuracy.
-pub const ORDER_RANGE: (f64, f64) = (0.25, 8.0);
+pub(crate) const ORDER_RANGE: (f64, f64) = (0.25, 8.0);
 
 fn ratio_of(h: [f64; 3], p: f64) -> f64 {
     (h[0].powf(p) - h[1].powf(p)) / (h[1].powf(p) - h[2].powf(p))

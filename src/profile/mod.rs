@@ -4,6 +4,8 @@
 //! `profiles/` folder next to the spec file, `./profiles`, then the profiles bundled into the
 //! binary (so an installed `ribbonfab` works anywhere).
 
+#![warn(missing_docs)]
+
 use crate::error::{Error, Result};
 use serde::de::DeserializeOwned;
 use serde::Deserialize;
@@ -13,27 +15,49 @@ use std::path::{Path, PathBuf};
 #[derive(Debug, Clone, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Printer {
+    /// Display name.
     pub name: String,
+    /// Model for the G-code's printer check (M862.3).
     pub model: String,
+    /// Firmware version for the G-code's firmware check (M115 U).
     pub firmware: String,
+    /// Printable width: X in 0..bed_x_mm.
     pub bed_x_mm: f64,
+    /// Printable depth: Y in 0..bed_y_mm.
     pub bed_y_mm: f64,
+    /// Printable height.
     pub max_z_mm: f64,
+    /// Lowest Y a travel may reach (the purge line runs in front of the bed).
     pub travel_min_y_mm: f64,
+    /// Nozzle bore.
     pub nozzle_diameter_mm: f64,
+    /// Filament diameter (extrusion lengths follow from it).
     pub filament_diameter_mm: f64,
+    /// Thinnest layer the printer lays.
     pub min_layer_height_mm: f64,
+    /// Thickest layer the printer lays.
     pub max_layer_height_mm: f64,
+    /// Hottest nozzle allowed.
     pub max_nozzle_temp_c: f64,
+    /// Hottest bed allowed.
     pub max_bed_temp_c: f64,
+    /// Speed of moves without extrusion.
     pub travel_speed_mm_s: f64,
+    /// Speed of Z moves.
     pub z_speed_mm_s: f64,
+    /// Filament pulled back before a travel.
     pub retract_length_mm: f64,
+    /// Speed of the retraction.
     pub retract_speed_mm_s: f64,
+    /// Speed of the push back after it.
     pub deretract_speed_mm_s: f64,
+    /// Lift of the nozzle over a travel.
     pub z_hop_mm: f64,
+    /// Travels shorter than this need no retraction.
     pub retract_before_travel_mm: f64,
+    /// Where the head parks at the end, X.
     pub park_x_mm: f64,
+    /// Where the head parks at the end, Y.
     pub park_y_mm: f64,
     /// Default bead width (else 1.125 x nozzle, as PrusaSlicer's MK3S profile uses).
     pub extrusion_width_mm: Option<f64>,
@@ -41,8 +65,11 @@ pub struct Printer {
     pub min_extrude_temp_c: Option<f64>,
     /// Skip the retraction on a long travel that stays over the part (default false).
     pub only_retract_when_crossing_edges: Option<bool>,
+    /// Firmware machine limits, written into `{limits}`.
     pub limits: MachineLimits,
+    /// Start template; `{name}` placeholders are filled from the plan.
     pub start_gcode: String,
+    /// End template, filled likewise.
     pub end_gcode: String,
 }
 
@@ -50,20 +77,35 @@ pub struct Printer {
 #[derive(Debug, Clone, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct MachineLimits {
+    /// M201 X.
     pub max_acceleration_x_mm_s2: f64,
+    /// M201 Y.
     pub max_acceleration_y_mm_s2: f64,
+    /// M201 Z.
     pub max_acceleration_z_mm_s2: f64,
+    /// M201 E.
     pub max_acceleration_e_mm_s2: f64,
+    /// M203 X.
     pub max_feedrate_x_mm_s: f64,
+    /// M203 Y.
     pub max_feedrate_y_mm_s: f64,
+    /// M203 Z.
     pub max_feedrate_z_mm_s: f64,
+    /// M203 E.
     pub max_feedrate_e_mm_s: f64,
+    /// M204 P.
     pub acceleration_print_mm_s2: f64,
+    /// M204 R.
     pub acceleration_retract_mm_s2: f64,
+    /// M204 T.
     pub acceleration_travel_mm_s2: f64,
+    /// M205 X.
     pub jerk_x_mm_s: f64,
+    /// M205 Y.
     pub jerk_y_mm_s: f64,
+    /// M205 Z.
     pub jerk_z_mm_s: f64,
+    /// M205 E.
     pub jerk_e_mm_s: f64,
 }
 
@@ -72,25 +114,43 @@ pub struct MachineLimits {
 #[derive(Debug, Clone, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Material {
+    /// Display name.
     pub name: String,
     /// "filament" or "sheet".
     pub kind: String,
+    /// Young's modulus Y.
     pub young_mpa: f64,
+    /// Poisson ratio nu.
     pub poisson: f64,
+    /// Density.
     pub density_g_cm3: Option<f64>,
+    /// Default nozzle temperature.
     pub nozzle_temp_c: Option<f64>,
+    /// Default bed temperature.
     pub bed_temp_c: Option<f64>,
+    /// Hottest nozzle the material takes.
     pub max_nozzle_temp_c: Option<f64>,
+    /// Hottest bed the material takes.
     pub max_bed_temp_c: Option<f64>,
+    /// Default print speed.
     pub print_speed_mm_s: Option<f64>,
+    /// Default first-layer speed.
     pub first_layer_speed_mm_s: Option<f64>,
+    /// Part-cooling fan.
     pub fan_percent: Option<u32>,
+    /// Bath temperature that actuates the print.
     pub activation_temp_c: Option<f64>,
+    /// Isotropic shrink strain of the passive layer (negative).
     pub passive_strain: Option<f64>,
+    /// Along-line shrink strain of the active layers (negative).
     pub active_strain: Option<f64>,
+    /// Most negative along-line strain the material reaches.
     pub active_strain_min: Option<f64>,
+    /// Least negative along-line strain the material reaches.
     pub active_strain_max: Option<f64>,
+    /// Sheet thickness.
     pub thickness_mm: Option<f64>,
+    /// Largest pre-stretch the sheet takes.
     pub max_strain: Option<f64>,
 }
 
@@ -98,13 +158,21 @@ pub struct Material {
 #[derive(Debug, Clone, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Laser {
+    /// Display name.
     pub name: String,
+    /// Bed width.
     pub bed_x_mm: f64,
+    /// Bed depth.
     pub bed_y_mm: f64,
+    /// Width the beam removes.
     pub kerf_mm: f64,
+    /// Narrowest strip the laser leaves standing.
     pub min_feature_mm: f64,
+    /// SVG stroke width the laser software reads as a vector cut.
     pub hairline_mm: f64,
+    /// Stroke colour of cuts.
     pub cut_colour: String,
+    /// Stroke colour of scores.
     pub score_colour: String,
 }
 
@@ -219,12 +287,15 @@ impl ProfileSet {
         })
     }
 
+    /// The printer profile `name`.
     pub fn printer(&self, name: &str) -> Result<Printer> {
         self.load("printers", "printer", name)
     }
+    /// The material profile `name`.
     pub fn material(&self, name: &str) -> Result<Material> {
         self.load("materials", "material", name)
     }
+    /// The laser profile `name`.
     pub fn laser(&self, name: &str) -> Result<Laser> {
         self.load("lasers", "laser", name)
     }

@@ -5,10 +5,13 @@
 //! coordinates `R - w/2 <= R + u <= R + w/2`, `-theta0/2 <= theta <= theta0/2` (or a closed
 //! ring), reference metric `diag(1, (R+u)^2)` and reference curvature `diag(kappa, 0)`.
 
-pub mod raw;
+#![warn(missing_docs)]
+
+pub(crate) mod raw;
 mod validate;
 
-pub use validate::{validate, Warning};
+pub(crate) use validate::validate;
+pub use validate::Warning;
 
 use crate::error::{Error, Result};
 use std::path::{Path, PathBuf};
@@ -17,7 +20,10 @@ use std::path::{Path, PathBuf};
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Span {
     /// An open arc of opening angle theta0 (radians, in (0, 2 pi)).
-    Arc { opening_rad: f64 },
+    Arc {
+        /// theta0.
+        opening_rad: f64,
+    },
     /// A closed ring (periodic in theta).
     Closed,
 }
@@ -30,6 +36,7 @@ impl Span {
             Span::Closed => std::f64::consts::TAU,
         }
     }
+    /// A ring rather than an arc.
     pub fn is_closed(&self) -> bool {
         matches!(self, Span::Closed)
     }
@@ -42,6 +49,7 @@ pub struct Ribbon {
     pub mid_radius_mm: f64,
     /// w: width, across the ribbon.
     pub width_mm: f64,
+    /// The arc or ring.
     pub span: Span,
     /// t: total thickness of the actuated bilayer, when the spec gives it.
     pub thickness_mm: Option<f64>,
@@ -58,9 +66,11 @@ impl Ribbon {
     pub fn kappa_w(&self) -> f64 {
         self.kappa_per_mm * self.width_mm
     }
+    /// R - w/2.
     pub fn inner_radius_mm(&self) -> f64 {
         self.mid_radius_mm - 0.5 * self.width_mm
     }
+    /// R + w/2.
     pub fn outer_radius_mm(&self) -> f64 {
         self.mid_radius_mm + 0.5 * self.width_mm
     }
@@ -69,32 +79,54 @@ impl Ribbon {
 /// Validated `[print]` settings (profile-dependent checks happen when the plan is made).
 #[derive(Debug, Clone, PartialEq)]
 pub struct PrintSettings {
+    /// The printer profile's name.
     pub printer: String,
+    /// The filament profile's name.
     pub material: String,
+    /// Height of the passive (first) layer.
     pub passive_layer_mm: f64,
+    /// Height of each active layer.
     pub active_layer_mm: f64,
+    /// How many active layers; None derives it from kappa.
     pub active_layers: Option<u32>,
+    /// Where the ribbon's centre sits on the bed, when given.
     pub centre_mm: Option<[f64; 2]>,
+    /// Bead width (else the printer's).
     pub extrusion_width_mm: Option<f64>,
+    /// Nozzle temperature (else the material's).
     pub nozzle_temp_c: Option<f64>,
+    /// Bed temperature (else the material's).
     pub bed_temp_c: Option<f64>,
+    /// Print speed (else the material's).
     pub print_speed_mm_s: Option<f64>,
+    /// First-layer speed (else the material's).
     pub first_layer_speed_mm_s: Option<f64>,
+    /// The active layers' along-line shrink strain (negative), over the material's.
     pub active_strain: Option<f64>,
+    /// The passive layer's isotropic shrink strain (negative), over the material's.
     pub passive_strain: Option<f64>,
 }
 
 /// Validated `[cut]` settings.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CutSettings {
+    /// The laser profile's name.
     pub laser: String,
+    /// The stretched (active) sheet's material profile.
     pub active: String,
+    /// The unstretched (passive) sheet's material profile.
     pub passive: String,
+    /// Angular pitch of the strips.
     pub strip_pitch_deg: Option<f64>,
+    /// Inner radius of the strain profile, when given.
     pub r_min_mm: Option<f64>,
+    /// Outer radius of the strain profile, when given.
     pub r_max_mm: Option<f64>,
+    /// Radius of the circular stretching frame, when given.
     pub frame_radius_mm: Option<f64>,
+    /// Active sheet thickness (else the material's).
     pub active_thickness_mm: Option<f64>,
+    /// Passive sheet thickness (else the material's).
     pub passive_thickness_mm: Option<f64>,
 }
 
@@ -109,6 +141,7 @@ pub enum Initial {
     Overcurved,
     /// A flat arc with a periodic out-of-plane perturbation of `lobes` lobes (facet nucleation).
     Lobes {
+        /// How many lobes around the span.
         lobes: u32,
         /// Out-of-plane amplitude; `None` lets the solver pick a fraction of the width.
         amplitude_mm: Option<f64>,
@@ -116,7 +149,10 @@ pub enum Initial {
     /// The faceted ansatz: a polygon of `sides` straight tubes, each rolled to the reference
     /// curvature across its width and mitred into the next ("Shape transitions": the
     /// stretching-dominated shape is piecewise tubular).
-    Polygon { sides: u32 },
+    Polygon {
+        /// How many tubes.
+        sides: u32,
+    },
 }
 
 /// Which curvature the prediction uses.
@@ -133,20 +169,28 @@ pub enum Route {
 /// Validated `[solver]` settings.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SolverSettings {
+    /// The mesh's triangle count when no mesh size is given.
     pub target_triangles: usize,
+    /// The mesh's edge length, over `target_triangles`.
     pub mesh_size_mm: Option<f64>,
+    /// Newton stops at |g| / |g0| below this.
     pub tolerance: f64,
+    /// The Newton budget.
     pub max_iterations: usize,
+    /// The start when the spec names one.
     pub initial: Initial,
     /// True when the spec names no `initial`: the prediction then chooses the initial
     /// states itself (one solve, from the torus for an arc above the intermediate band; near
     /// or in the faceted regime flat, overcurved and polygon seeds).
     pub auto_initial: bool,
+    /// The relative error on lambda the prediction may have: the mesh is chosen for it.
     pub tolerance_overcurvature: Option<f64>,
     /// True when the spec names `target_triangles` or `mesh_size_mm` (then
     /// `tolerance_overcurvature` does not choose the mesh).
     pub resolution_given: bool,
+    /// Which curvature the prediction uses (else the spec's fabrication route).
     pub route: Option<Route>,
+    /// Y, when given (it only scales the energy, like `ribbon.young_mpa`).
     pub young_mpa: Option<f64>,
 }
 
@@ -156,8 +200,8 @@ impl Default for SolverSettings {
             target_triangles: 3500,
             mesh_size_mm: None,
             tolerance: 1e-8,
-            // Thin strongly curved ribbons crawl: a flat t/w = 0.005, kappa w = pi half-ring
-            // needs 855 Newton iterations, kappa w = 4 at t/w = 0.006 needs 904.
+            // Thin, strongly curved ribbons crawl from a flat start (several hundred Newton
+            // iterations near t/w = 0.005, kappa w = pi): the budget leaves them room.
             max_iterations: 1000,
             initial: Initial::Flat,
             auto_initial: true,
@@ -172,10 +216,15 @@ impl Default for SolverSettings {
 /// A validated spec.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Spec {
+    /// Names reports and output files.
     pub name: String,
+    /// `[ribbon]`.
     pub ribbon: Ribbon,
+    /// `[print]`, the PLA route.
     pub print: Option<PrintSettings>,
+    /// `[cut]`, the latex route.
     pub cut: Option<CutSettings>,
+    /// `[solver]`.
     pub solver: SolverSettings,
     /// Where the spec came from (profiles are looked up next to it).
     pub source: Option<PathBuf>,
@@ -183,7 +232,7 @@ pub struct Spec {
 
 /// Parse TOML text into the raw structs; `origin` names the source in messages. The message
 /// names the dotted key (`print.active_layers`) and the line where toml saw the problem.
-pub fn parse_str(text: &str, origin: &str) -> Result<raw::SpecFile> {
+pub(crate) fn parse_str(text: &str, origin: &str) -> Result<raw::SpecFile> {
     toml::from_str::<raw::SpecFile>(text).map_err(|e| {
         let mut message = e.message().trim().to_string();
         if let Some(span) = e.span() {

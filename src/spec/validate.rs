@@ -64,7 +64,7 @@ fn name_ok(key: &str, v: &str) -> Result<String> {
 }
 
 /// Validate a parsed spec file: each table by its own check, then the checks across tables.
-pub fn validate(raw: &raw::SpecFile, origin: &str) -> Result<(Spec, Vec<Warning>)> {
+pub(crate) fn validate(raw: &raw::SpecFile, origin: &str) -> Result<(Spec, Vec<Warning>)> {
     let r = raw.ribbon.as_ref().ok_or_else(|| Error::Missing {
         key: "ribbon".into(),
         hint: format!("{origin} needs a [ribbon] table with mid_radius_mm, width_mm, kappa_per_mm and opening_deg or closed = true"),

@@ -14,7 +14,9 @@ use crate::theory::transitions::{unit_boundary_x, Regime};
 /// A boundary point on the phase plane.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BoundaryPoint {
+    /// kappa w of the grid line.
     pub kappa_w: f64,
+    /// X_b, the geometric mean of the last faceted X and the next one.
     pub rtk2: f64,
 }
 
@@ -52,7 +54,9 @@ pub fn boundary(rows: &[Row]) -> Vec<BoundaryPoint> {
 /// A fitted slope and how many boundary points it rests on.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SlopeFit {
+    /// d ln X_b / d ln kappa w.
     pub slope: f64,
+    /// The boundary points the fit rests on.
     pub points: usize,
 }
 

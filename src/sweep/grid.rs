@@ -111,31 +111,42 @@ impl Axis {
 }
 
 /// Grid points thicker than this fraction of the width are not thin shells: skipped.
-pub const MAX_THICKNESS_RATIO: f64 = 0.2;
+pub(crate) const MAX_THICKNESS_RATIO: f64 = 0.2;
 /// Grid points thinner than this fraction of the width are skipped (t/w of the paper's
 /// thinnest samples is ~1e-3).
-pub const MIN_THICKNESS_RATIO: f64 = 1e-4;
+pub(crate) const MIN_THICKNESS_RATIO: f64 = 1e-4;
 
 /// One grid point.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SweepPoint {
     /// Index in the full (unsharded) grid: row-major over (kappa_w, rtk2).
     pub index: usize,
+    /// kappa w, the grid's first axis.
     pub kappa_w: f64,
+    /// X = R t kappa^2, the grid's second axis.
     pub rtk2: f64,
+    /// R, from `[base]`.
     pub mid_radius_mm: f64,
+    /// w, from `[base]`.
     pub width_mm: f64,
+    /// t = X / (R kappa^2).
     pub thickness_mm: f64,
+    /// kappa = kappa_w / w.
     pub kappa_per_mm: f64,
+    /// nu, from `[base]`.
     pub poisson: f64,
+    /// The arc or ring of `[base]`.
     pub span: Span,
 }
 
 /// A validated sweep.
 #[derive(Debug, Clone)]
 pub struct Sweep {
+    /// Names the CSV (`NAME.csv`, `NAME.shard-K-of-N.csv`).
     pub name: String,
+    /// The thin-shell grid points, in index order.
     pub points: Vec<SweepPoint>,
+    /// The `[solver]` table, checked as a spec's.
     pub solver: SolverSettings,
 }
 
@@ -268,7 +279,9 @@ impl BaseToml {
 /// `--shard K/N`: every N-th point starting at K (0-based).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Shard {
+    /// This shard's number, 0-based.
     pub k: usize,
+    /// How many shards.
     pub n: usize,
 }
 
@@ -287,6 +300,7 @@ impl std::str::FromStr for Shard {
 }
 
 impl Shard {
+    /// Whether the point of grid index `index` belongs to this shard.
     pub fn contains(&self, index: usize) -> bool {
         index % self.n == self.k
     }

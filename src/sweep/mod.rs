@@ -2,6 +2,8 @@
 //! (resumable), sharded across machines with `--shard K/N`, joined with `merge`, and the
 //! phase diagram drawn from the rows. [`fit`] extracts the transition slopes.
 
+#![warn(missing_docs)]
+
 pub mod fit;
 pub mod grid;
 mod point;

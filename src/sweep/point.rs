@@ -13,7 +13,7 @@ use crate::spec::{Ribbon, SolverSettings, Spec};
 impl SweepPoint {
     /// The spec of this point's ribbon: curvature, thickness and Poisson ratio given, no
     /// fabrication route (so the prediction takes the target route and needs no profile).
-    pub fn spec(&self, solver: &SolverSettings) -> Spec {
+    pub(crate) fn spec(&self, solver: &SolverSettings) -> Spec {
         Spec {
             name: format!("point-{}", self.index),
             ribbon: Ribbon {

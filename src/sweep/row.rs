@@ -5,33 +5,56 @@ use crate::report::phase::PhaseSample;
 use crate::theory::transitions::Regime;
 
 /// The CSV header (column order is the file format).
-pub const HEADER: &str = "index,kappa_w,rtk2,mid_radius_mm,width_mm,thickness_mm,kappa_per_mm,poisson,closed,converged,stop,iterations,triangles,wall_s,lambda,energy_stretching,energy_bending,energy_total,regime,facets,analytic_regime,analytic_lambda,analytic_sides";
+pub(crate) const HEADER: &str = "index,kappa_w,rtk2,mid_radius_mm,width_mm,thickness_mm,kappa_per_mm,poisson,closed,converged,stop,iterations,triangles,wall_s,lambda,energy_stretching,energy_bending,energy_total,regime,facets,analytic_regime,analytic_lambda,analytic_sides";
 
 /// A finished sweep point.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Row {
+    /// The point's grid index.
     pub index: usize,
+    /// kappa w.
     pub kappa_w: f64,
+    /// X = R t kappa^2.
     pub rtk2: f64,
+    /// R.
     pub mid_radius_mm: f64,
+    /// w.
     pub width_mm: f64,
+    /// t.
     pub thickness_mm: f64,
+    /// kappa.
     pub kappa_per_mm: f64,
+    /// nu.
     pub poisson: f64,
+    /// A ring rather than an arc.
     pub closed: bool,
+    /// Whether the kept solve converged.
     pub converged: bool,
+    /// Why the kept solve stopped.
     pub stop: String,
+    /// Newton iterations of the kept solve.
     pub iterations: usize,
+    /// Triangles of the mesh.
     pub triangles: usize,
+    /// Wall time of the whole prediction.
     pub wall_s: f64,
+    /// The measured overcurvature (eq. lambda's lambda; none for a ring).
     pub lambda: Option<f64>,
+    /// The stretching part of eq. energy.
     pub energy_stretching: f64,
+    /// The bending part of eq. energy.
     pub energy_bending: f64,
+    /// Their sum.
     pub energy_total: f64,
+    /// The regime the solved shape was classified as.
     pub regime: Regime,
+    /// The number of facets, when faceted.
     pub facets: Option<usize>,
+    /// The regime the transition model predicts.
     pub analytic_regime: Regime,
+    /// lambda of eq. lambda.
     pub analytic_lambda: f64,
+    /// The predicted number of sides (eq. theta), unrounded.
     pub analytic_sides: f64,
 }
 
@@ -133,7 +156,7 @@ impl Row {
     }
 
     /// This row on the phase diagram.
-    pub fn phase_sample(&self) -> PhaseSample {
+    pub(crate) fn phase_sample(&self) -> PhaseSample {
         PhaseSample {
             kappa_w: self.kappa_w,
             rtk2: self.rtk2,
@@ -157,7 +180,7 @@ pub fn read_rows(text: &str) -> Vec<Row> {
 }
 
 /// The whole CSV text for `rows`, sorted by index.
-pub fn write_rows(rows: &[Row]) -> String {
+pub(crate) fn write_rows(rows: &[Row]) -> String {
     let mut rows = rows.to_vec();
     rows.sort_by_key(|r| r.index);
     let mut s = String::from(HEADER);

@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
 /// The CSV a sweep (or shard) writes into `dir`.
-pub fn csv_path(dir: &Path, sweep: &Sweep, shard: Option<Shard>) -> PathBuf {
+fn csv_path(dir: &Path, sweep: &Sweep, shard: Option<Shard>) -> PathBuf {
     match shard {
         None => dir.join(format!("{}.csv", sweep.name)),
         Some(s) => dir.join(format!("{}.shard-{}-of-{}.csv", sweep.name, s.k, s.n)),
@@ -19,9 +19,13 @@ pub fn csv_path(dir: &Path, sweep: &Sweep, shard: Option<Shard>) -> PathBuf {
 /// What a run did.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunSummary {
+    /// The CSV written.
     pub csv: PathBuf,
+    /// Points solved by this run.
     pub ran: usize,
+    /// Points the CSV already held.
     pub skipped: usize,
+    /// Points whose solve failed: (index, error), by index.
     pub failed: Vec<(usize, String)>,
 }
 
