@@ -3,6 +3,7 @@
 
 pub mod charts;
 pub mod html;
+pub mod phase;
 pub(crate) mod plot;
 pub mod shape;
 pub(crate) mod table;
