@@ -1,7 +1,7 @@
 //! ribbonfab: fabricate and predict MCP-frustrated ribbons.
 //!
 //! Two data flows, each one way:
-//! - fabrication: [`spec`] -> plan ([`print::plan`] or [`cut::plan`]) -> paths -> emitters
+//! - fabrication: [`spec`] -> plan ([`print::plan()`] or [`cut::plan()`]) -> paths -> emitters
 //!   (G-code, SVG, DXF);
 //! - prediction: [`spec`] -> reference tensors -> mesh -> solve -> measurements ([`shell`])
 //!   -> report.
@@ -13,6 +13,7 @@ pub mod bench;
 pub mod commands;
 pub mod cut;
 pub mod error;
+pub mod geom;
 pub mod io;
 pub mod predict;
 pub mod print;

@@ -8,7 +8,7 @@ use ribbonfab::commands::{self, Context};
 use ribbonfab::cut::{self, Plan};
 use ribbonfab::profile::ProfileSet;
 use ribbonfab::spec::Spec;
-use ribbonfab::theory::timoshenko::{Bilayer, Layer};
+use ribbonfab::theory::timoshenko::{Bilayer, Ply};
 use ribbonfab::Error;
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
@@ -683,11 +683,11 @@ fn timoshenko_gain_matches_an_energy_minimisation() {
         (0.1, 2.0, 0.3, 7.0),
     ] {
         let b = Bilayer {
-            first: Layer {
+            first: Ply {
                 thickness_mm: t1,
                 young_mpa: e1,
             },
-            second: Layer {
+            second: Ply {
                 thickness_mm: t2,
                 young_mpa: e2,
             },

@@ -123,7 +123,7 @@ fn print_route_solves_with_the_kappa_the_layers_give() {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/half-ring.toml");
     let (spec, _) = Spec::load(std::path::Path::new(path)).unwrap();
     let (i, warnings) = inputs(&spec, &ProfileSet::bundled()).unwrap();
-    let (plan, _) = ribbonfab::print::plan::make(&spec, &ProfileSet::bundled()).unwrap();
+    let (plan, _) = ribbonfab::print::plan(&spec, &ProfileSet::bundled()).unwrap();
     match i.problem.kappa {
         ribbonfab::shell::Kappa::Constant(k) => assert_eq!(k, plan.kappa_per_mm()),
         other => panic!("{other:?}"),

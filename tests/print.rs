@@ -6,6 +6,7 @@
 //! through the CLI.
 
 use crate::common;
+use ribbonfab::geom::Point;
 use ribbonfab::print::parse::{self, Gcode, Move};
 use ribbonfab::print::{self, flow, hilbert, plan, Sector};
 use ribbonfab::profile::ProfileSet;
@@ -27,11 +28,12 @@ fn example() -> Spec {
 
 /// Signed distance to the ribbon's boundary (negative inside), part frame.
 fn signed_distance(s: &Sector, p: [f64; 2]) -> f64 {
+    let p = Point::new(p[0], p[1]);
     let out = s.outside_distance_mm(p);
     if out > 0.0 {
         return out;
     }
-    let (r, t) = print::path::xy_to_polar(p);
+    let (r, t) = (p.radius_mm(), s.angle_from_mid_rad(p));
     let mut d = (r - s.r_in_mm).min(s.r_out_mm - r);
     if !s.closed {
         d = d.min(r * (0.5 * s.opening_rad - t.abs()).sin());
@@ -94,7 +96,7 @@ fn coverage(g: &Gcode, layer: usize, s: &Sector, c: [f64; 2]) -> (f64, f64) {
     for j in 0..ny {
         for i in 0..nx {
             let p = [b[0] + i as f64 * step, b[1] + j as f64 * step];
-            if s.contains(p) {
+            if s.contains(Point::new(p[0], p[1])) {
                 inside += 1;
                 covered += hit[j * nx + i] as usize;
                 if signed_distance(s, p) > -0.5 {
@@ -118,7 +120,7 @@ fn check(name: &str, spec: &Spec) -> Measured {
     let pr = &plan.printer;
     let g = parse::parse(&printed.gcode.text).unwrap();
     let s = Sector::of(&spec.ribbon);
-    let c = plan.centre_mm;
+    let c = [plan.centre_mm.x_mm, plan.centre_mm.y_mm];
     let n = plan.active_layers as usize;
     let e_nom = plan.extrusion_width_mm;
 
@@ -256,7 +258,7 @@ fn check(name: &str, spec: &Spec) -> Measured {
     // First layer: coverage at a 0.1 mm raster; bead widths near nominal where cells stretch.
     let (cov, edge_cov) = coverage(&g, 0, &s, c);
     // The library's own measure (what the CLI reports) agrees with this independent one.
-    let lib_cov = print::inspect::coverage(&g, 0, &s, c, 0.1);
+    let lib_cov = print::inspect::coverage(&g, 0, &s, plan.centre_mm, 0.1);
     assert!((lib_cov - cov).abs() < 1e-3, "{name}: {lib_cov} vs {cov}");
     let lib_vol = print::inspect::volume_ratios(&g, &s, pr.filament_diameter_mm);
     for (a, b) in lib_vol.iter().zip(&volume_ratios) {
@@ -371,11 +373,11 @@ fn closed_ring_prints_as_specified() {
     assert!(m.retractions <= 4);
     // The Hilbert curve of a ring ends one cell from its start, across the seam: the bead
     // closes the loop instead of leaving a gap there.
-    let (p, _) = plan::make(&ring, &ProfileSet::bundled()).unwrap();
+    let (p, _) = plan::plan(&ring, &ProfileSet::bundled()).unwrap();
     let passive = &print::part(&ring, &p).layers[0];
     assert_eq!(passive.strokes.len(), 1);
     let s = &passive.strokes[0];
-    assert!(print::path::dist_mm(s.first(), s.last()) < 1e-9);
+    assert!(s.first().dist_mm(&s.last()) < 1e-9);
 }
 
 #[test]
@@ -489,7 +491,7 @@ fn layers_chosen_from_kappa_when_absent_and_reported() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let stdout = String::from_utf8_lossy(&o.stdout);
     let spec = Spec::load(&specf).unwrap().0;
-    let (p, warnings) = plan::make(&spec, &ProfileSet::bundled()).unwrap();
+    let (p, warnings) = plan::plan(&spec, &ProfileSet::bundled()).unwrap();
     let best = plan::choose_active_layers(0.157, 0.15, -0.05, 0.05, -0.10, plan::AUTO_LAYERS);
     assert!(p.layers_from_kappa && p.active_layers == best);
     assert!(stdout.contains("chosen from kappa"), "{stdout}");
@@ -551,7 +553,7 @@ fn reader_round_trips_the_filament_and_footer() {
             .iter()
             .flat_map(|s| {
                 s.points.windows(2).zip(&s.spacings_mm).map(|(p, sp)| {
-                    let len = (p[1][0] - p[0][0]).hypot(p[1][1] - p[0][1]);
+                    let len = p[1].dist_mm(&p[0]);
                     flow::e_mm(
                         len,
                         flow::width_from_spacing_mm(*sp, layer.height_mm),
@@ -583,10 +585,10 @@ fn several_parts_print_on_one_bed() {
         "mid_radius_mm = 40.0\nwidth_mm = 6.0\nopening_deg = 60.0",
         "active_layers = 2\ncentre_mm = [70.0, 40.0]",
     );
-    let (plan, _) = plan::make(&a, &ProfileSet::bundled()).unwrap();
+    let (plan, _) = plan::plan(&a, &ProfileSet::bundled()).unwrap();
     let p1 = print::part(&a, &plan);
     let mut p2 = p1.clone();
-    p2.offset_mm = [170.0, 60.0];
+    p2.offset_mm = Point::new(170.0, 60.0);
     let both = print::gcode::emit(&[p1.clone(), p2], &plan).unwrap();
     let one = print::gcode::emit(&[p1], &plan).unwrap();
     let (gb, g1) = (
@@ -606,7 +608,7 @@ fn several_parts_print_on_one_bed() {
     }
     // A part pushed off the bed is refused.
     let mut off = print::part(&a, &plan);
-    off.offset_mm = [240.0, 40.0];
+    off.offset_mm = Point::new(240.0, 40.0);
     assert!(print::gcode::emit(&[off], &plan).is_err());
 }
 
@@ -798,20 +800,20 @@ fn time_estimate_grows_by_length_over_speed() {
         "mid_radius_mm = 60.0\nwidth_mm = 10.0\nopening_deg = 180.0",
         "active_layers = 1",
     );
-    let (plan, _) = plan::make(&a, &ProfileSet::bundled()).unwrap();
+    let (plan, _) = plan::plan(&a, &ProfileSet::bundled()).unwrap();
     let time = |len: f64| {
         let layer = |z: f64, h: f64, role| print::Layer {
             z_mm: z,
             height_mm: h,
             role,
             strokes: vec![print::Stroke {
-                points: vec![[0.0, 0.0], [len, 0.0]],
+                points: vec![Point::new(0.0, 0.0), Point::new(len, 0.0)],
                 spacings_mm: vec![0.42],
             }],
         };
         let part = print::PlacedPart {
             name: "line".into(),
-            offset_mm: [20.0, 100.0],
+            offset_mm: Point::new(20.0, 100.0),
             layers: vec![
                 layer(0.15, 0.15, print::Role::Passive),
                 layer(0.2, 0.05, print::Role::Active),
@@ -922,6 +924,7 @@ fn shorter_outer_lines_keep_local_gaps_bounded() {
         r_in_mm: 15.0,
         r_out_mm: 25.0,
         opening_rad: PI,
+        start_rad: 0.0,
         closed: false,
     };
     let pitch = 0.44;

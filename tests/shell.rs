@@ -987,13 +987,13 @@ fn initial_states_reach_the_same_toroidal_minimum() {
 #[test]
 fn latex_kappa_profile_sets_the_cross_section_curvature() {
     use ribbonfab::theory::latex::LatexCurvature;
-    use ribbonfab::theory::{Bilayer, Layer};
+    use ribbonfab::theory::{Bilayer, Ply};
     let bilayer = Bilayer {
-        first: Layer {
+        first: Ply {
             thickness_mm: 0.25,
             young_mpa: 1.0,
         },
-        second: Layer {
+        second: Ply {
             thickness_mm: 0.25,
             young_mpa: 1.0,
         },

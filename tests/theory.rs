@@ -1,6 +1,6 @@
 //! The paper's closed forms against values computed by hand.
 
-use ribbonfab::theory::timoshenko::{Bilayer, Layer};
+use ribbonfab::theory::timoshenko::{Bilayer, Ply};
 use ribbonfab::theory::{facet_angle_rad, overcurvature};
 use std::f64::consts::PI;
 
@@ -32,11 +32,11 @@ fn facet_angle_limits() {
 fn timoshenko_equal_layers() {
     // m = n = 1: kappa = 6 de 4 / (h (12 + 2 * 2)) = 1.5 de / h.
     let b = Bilayer {
-        first: Layer {
+        first: Ply {
             thickness_mm: 0.1,
             young_mpa: 3.0,
         },
-        second: Layer {
+        second: Ply {
             thickness_mm: 0.1,
             young_mpa: 3.0,
         },
@@ -45,11 +45,11 @@ fn timoshenko_equal_layers() {
     assert!((b.mismatch_for(b.curvature_per_mm(0.037)) - 0.037).abs() < 1e-15);
     // Swapping the layers changes nothing.
     let a = Bilayer {
-        first: Layer {
+        first: Ply {
             thickness_mm: 0.15,
             young_mpa: 1.5,
         },
-        second: Layer {
+        second: Ply {
             thickness_mm: 0.05,
             young_mpa: 1500.0,
         },

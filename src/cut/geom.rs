@@ -1,37 +1,15 @@
 //! Drawing primitives in millimetres, in the sheet's own frame: origin at the frame centre,
-//! x to the right, y up (the DXF convention; the SVG writer mirrors y). Angles are radians,
-//! counter-clockwise from +x.
+//! x to the right, y up (the DXF convention; the SVG writer mirrors y). Points and angles
+//! follow [`crate::geom`]: radians, counter-clockwise from +x.
 
-/// A point in mm.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Point {
-    pub x_mm: f64,
-    pub y_mm: f64,
-}
-
-impl Point {
-    pub fn new(x_mm: f64, y_mm: f64) -> Self {
-        Point { x_mm, y_mm }
-    }
-
-    /// The point at radius `r_mm` and angle `theta_rad`.
-    pub fn polar(r_mm: f64, theta_rad: f64) -> Self {
-        Point::new(r_mm * theta_rad.cos(), r_mm * theta_rad.sin())
-    }
-
-    pub fn radius_mm(&self) -> f64 {
-        self.x_mm.hypot(self.y_mm)
-    }
-
-    pub fn dist_mm(&self, o: &Point) -> f64 {
-        (self.x_mm - o.x_mm).hypot(self.y_mm - o.y_mm)
-    }
-}
+pub use crate::geom::Point;
 
 /// A straight segment.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Line {
+    /// Where the beam starts.
     pub from: Point,
+    /// Where it stops.
     pub to: Point,
 }
 
@@ -39,21 +17,27 @@ pub struct Line {
 /// (`end_rad > start_rad`, sweep below 2 pi).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Arc {
+    /// Centre of the circle.
     pub centre: Point,
+    /// Its radius.
     pub radius_mm: f64,
+    /// Angle of the counter-clockwise sweep's first end.
     pub start_rad: f64,
+    /// Angle of its last end.
     pub end_rad: f64,
 }
 
 impl Arc {
+    /// The point at `start_rad`.
     pub fn start(&self) -> Point {
-        let p = Point::polar(self.radius_mm, self.start_rad);
-        Point::new(self.centre.x_mm + p.x_mm, self.centre.y_mm + p.y_mm)
+        self.centre
+            .plus(Point::polar(self.radius_mm, self.start_rad))
     }
+    /// The point at `end_rad`.
     pub fn end(&self) -> Point {
-        let p = Point::polar(self.radius_mm, self.end_rad);
-        Point::new(self.centre.x_mm + p.x_mm, self.centre.y_mm + p.y_mm)
+        self.centre.plus(Point::polar(self.radius_mm, self.end_rad))
     }
+    /// Angle swept.
     pub fn sweep_rad(&self) -> f64 {
         self.end_rad - self.start_rad
     }
@@ -62,7 +46,9 @@ impl Arc {
 /// A full circle.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Circle {
+    /// Its centre.
     pub centre: Point,
+    /// Its radius.
     pub radius_mm: f64,
 }
 
@@ -72,12 +58,15 @@ pub enum Edge {
     Line(Line),
     /// An arc, traversed counter-clockwise (`reversed = false`) or clockwise.
     Arc {
+        /// The arc as drawn counter-clockwise.
         arc: Arc,
+        /// Traversed from its end back to its start.
         reversed: bool,
     },
 }
 
 impl Edge {
+    /// Where the traversal starts.
     pub fn start(&self) -> Point {
         match self {
             Edge::Line(l) => l.from,
@@ -90,6 +79,7 @@ impl Edge {
             }
         }
     }
+    /// Where it ends.
     pub fn end(&self) -> Point {
         match self {
             Edge::Line(l) => l.to,
@@ -107,7 +97,9 @@ impl Edge {
 /// What the laser draws.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Shape {
+    /// An open cut or score.
     Line(Line),
+    /// A full circle.
     Circle(Circle),
     /// A closed chain of edges; each edge ends where the next starts.
     Outline(Vec<Edge>),
@@ -149,13 +141,17 @@ impl Operation {
 /// The shapes of one operation, in the order the laser should run them.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Group {
+    /// What the laser does to these shapes.
     pub operation: Operation,
+    /// The shapes, in order.
     pub shapes: Vec<Shape>,
 }
 
 /// One cutting job: a square sheet of side `size_mm` whose centre is the frame centre.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Drawing {
+    /// Side of the square sheet.
     pub size_mm: f64,
+    /// Operations, in the order the laser runs them.
     pub groups: Vec<Group>,
 }

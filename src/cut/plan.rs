@@ -11,11 +11,12 @@
 //! to lie inside the unstretched slit band, which the stretched band contains.
 
 use crate::error::{Error, Result};
+use crate::geom::ARC_MID_ANGLE_RAD;
 use crate::profile::{Laser, Material, ProfileSet};
 use crate::spec::{CutSettings, Ribbon, Span, Spec};
 use crate::theory::latex::LatexCurvature;
-use crate::theory::timoshenko::{Bilayer, Layer};
-use std::f64::consts::{FRAC_PI_2, TAU};
+use crate::theory::timoshenko::{Bilayer, Ply};
+use std::f64::consts::TAU;
 
 /// Clear sheet outside the frame circle, on every side of the drawing.
 pub const SHEET_MARGIN_MM: f64 = 5.0;
@@ -24,21 +25,25 @@ pub const SHEET_MARGIN_MM: f64 = 5.0;
 pub const FRAME_CLEARANCE_MM: f64 = 10.0;
 /// Curvature variation across the ribbon above which the plan warns.
 pub const KAPPA_VARIATION_WARN: f64 = 0.05;
-/// Where the middle of an open arc points: up (+y), so a half ring reads as an arch.
-pub const ARC_MID_ANGLE_RAD: f64 = FRAC_PI_2;
 
 /// Everything the strip and ribbon files are made from.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Plan {
+    /// The spec's ribbon.
     pub ribbon: Ribbon,
+    /// The laser profile.
     pub laser: Laser,
+    /// The sheet that is slit and stretched.
     pub active: Material,
+    /// The sheet glued on it.
     pub passive: Material,
     /// The stretched (active) and glued (passive) layers.
     pub bilayer: Bilayer,
     /// kappa(r) with eps0 chosen for kappa(R) = target.
     pub curvature: LatexCurvature,
+    /// Inner end of the slits.
     pub r_min_mm: f64,
+    /// Outer end of the slits.
     pub r_max_mm: f64,
     /// The slit pitch actually cut (the requested one rounded to a whole number of slits).
     pub pitch_rad: f64,
@@ -49,11 +54,13 @@ pub struct Plan {
     pub slits_closed: bool,
     /// Number of slits.
     pub slit_count: usize,
+    /// Radius of the frame the stretched strips are clamped on.
     pub frame_radius_mm: f64,
     /// Side of the square drawing (and of the sheet to load).
     pub sheet_size_mm: f64,
     /// Direction of the middle of the ribbon (and of the slit fan).
     pub mid_angle_rad: f64,
+    /// What the plan warns about.
     pub warnings: Vec<String>,
 }
 
@@ -133,7 +140,7 @@ impl Plan {
     }
 }
 
-fn sheet_layer(kind_key: &str, m: &Material, thickness_override: Option<f64>) -> Result<Layer> {
+fn sheet_ply(kind_key: &str, m: &Material, thickness_override: Option<f64>) -> Result<Ply> {
     if m.kind != "sheet" {
         return Err(Error::invalid(
             kind_key,
@@ -166,7 +173,7 @@ fn sheet_layer(kind_key: &str, m: &Material, thickness_override: Option<f64>) ->
             ),
         });
     }
-    Ok(Layer {
+    Ok(Ply {
         thickness_mm: t,
         young_mpa: m.young_mpa,
     })
@@ -226,8 +233,8 @@ pub fn plan(spec: &Spec, profiles: &ProfileSet) -> Result<Plan> {
     let active = profiles.material(&cut.active)?;
     let passive = profiles.material(&cut.passive)?;
     let bilayer = Bilayer {
-        first: sheet_layer("cut.active", &active, cut.active_thickness_mm)?,
-        second: sheet_layer("cut.passive", &passive, cut.passive_thickness_mm)?,
+        first: sheet_ply("cut.active", &active, cut.active_thickness_mm)?,
+        second: sheet_ply("cut.passive", &passive, cut.passive_thickness_mm)?,
     };
     let mut warnings = Vec::new();
     if let Some(t) = ribbon.thickness_mm {
@@ -238,8 +245,43 @@ pub fn plan(spec: &Spec, profiles: &ProfileSet) -> Result<Plan> {
             ));
         }
     }
+    let (r_min, r_max) = slit_band(&ribbon, cut, laser.kerf_mm)?;
+    let slits = Slits::of(&ribbon, cut, &laser, r_min)?;
+    let curvature = LatexCurvature::for_target(
+        bilayer,
+        r_min,
+        r_max,
+        ribbon.mid_radius_mm,
+        ribbon.kappa_per_mm,
+    );
+    check_strain(&ribbon, cut, &active, &curvature, r_min)?;
+    let delta = curvature.profile.displacement_mm();
+    let (frame_radius_mm, sheet_size_mm) = frame_and_sheet(&ribbon, cut, &laser, r_max + delta)?;
+    let mut plan = Plan {
+        ribbon,
+        laser,
+        active,
+        passive,
+        bilayer,
+        curvature,
+        r_min_mm: r_min,
+        r_max_mm: r_max,
+        pitch_rad: slits.pitch_rad,
+        slit_span_rad: slits.span_rad,
+        slits_closed: slits.closed,
+        slit_count: slits.count,
+        frame_radius_mm,
+        sheet_size_mm,
+        mid_angle_rad: slits.mid_angle_rad,
+        warnings,
+    };
+    shape_warnings(&mut plan);
+    Ok(plan)
+}
 
-    let k = laser.kerf_mm;
+/// The slit band `[r_min, r_max]`: the spec's, or the ribbon's kerf-compensated cut path with
+/// a margin; the cut path must lie inside it.
+fn slit_band(ribbon: &Ribbon, cut: &CutSettings, k: f64) -> Result<(f64, f64)> {
     let (r_in, r_out) = (ribbon.inner_radius_mm(), ribbon.outer_radius_mm());
     // The ribbon's kerf-compensated cut path must stay inside the band.
     let (need_lo, need_hi) = (r_in - 0.5 * k, r_out + 0.5 * k);
@@ -280,76 +322,95 @@ pub fn plan(spec: &Spec, profiles: &ProfileSet) -> Result<Plan> {
             ),
         });
     }
+    Ok((r_min, r_max))
+}
 
-    // Pitch: strips about w/5 wide at the midline (fine against the ribbon, as the paper's
-    // "every small angle"), and at least twice what the kerf and the minimum feature allow
-    // at r_min, where strips are narrowest.
-    let pitch_min_rad = (k + laser.min_feature_mm) / r_min;
-    let requested = match cut.strip_pitch_deg {
-        Some(d) => {
-            let p = d.to_radians();
-            if p < pitch_min_rad {
-                return Err(Error::invalid(
-                    "cut.strip_pitch_deg",
-                    d,
-                    format!(
-                        "at least {:.4} deg: at r_min_mm = {r_min} the strips (r_min dtheta - kerf {k} mm) must be at least the laser's min_feature_mm = {} mm",
-                        pitch_min_rad.to_degrees(),
-                        laser.min_feature_mm
-                    ),
-                ));
-            }
-            p
-        }
-        None => (ribbon.width_mm / (5.0 * ribbon.mid_radius_mm)).max(2.0 * pitch_min_rad),
-    };
-    let (slits_closed, slit_span_rad, mid_angle_rad) = match ribbon.span {
-        Span::Closed => (true, TAU, 0.0),
-        Span::Arc { opening_rad } => {
-            let s = opening_rad + 2.0 * requested;
-            if s >= TAU - 0.5 * requested {
-                (true, TAU, ARC_MID_ANGLE_RAD)
-            } else {
-                (false, s, ARC_MID_ANGLE_RAD)
-            }
-        }
-    };
-    let intervals = ((slit_span_rad / requested).round() as usize).max(1);
-    let pitch_rad = slit_span_rad / intervals as f64;
-    let slit_count = if slits_closed {
-        intervals
-    } else {
-        intervals + 1
-    };
-    // Rounding to whole slits can shrink the pitch a little below the kerf limit.
-    if r_min * pitch_rad - k < laser.min_feature_mm {
-        return Err(Error::invalid(
-            "cut.strip_pitch_deg",
-            requested.to_degrees(),
-            format!(
-                "rounded to {:.4} deg for a whole number of slits, the strips at r_min are {:.3} mm, below min_feature_mm = {} mm; use a larger pitch",
-                pitch_rad.to_degrees(),
-                r_min * pitch_rad - k,
-                laser.min_feature_mm
-            ),
-        ));
-    }
-    if slits_closed && slit_count < 3 {
-        return Err(Error::invalid(
-            "cut.strip_pitch_deg",
-            requested.to_degrees(),
-            "at most 120 deg for a ring of slits",
-        ));
-    }
+/// The slit fan: a whole number of slits over the span, each strip wide enough to cut.
+struct Slits {
+    pitch_rad: f64,
+    span_rad: f64,
+    closed: bool,
+    count: usize,
+    mid_angle_rad: f64,
+}
 
-    let curvature = LatexCurvature::for_target(
-        bilayer,
-        r_min,
-        r_max,
-        ribbon.mid_radius_mm,
-        ribbon.kappa_per_mm,
-    );
-    let delta = curvature.profile.displacement_mm();
+impl Slits {
+    fn of(ribbon: &Ribbon, cut: &CutSettings, laser: &Laser, r_min: f64) -> Result<Slits> {
+        let k = laser.kerf_mm;
+        // Pitch: strips about w/5 wide at the midline (fine against the ribbon, as the paper's
+        // "every small angle"), and at least twice what the kerf and the minimum feature allow
+        // at r_min, where strips are narrowest.
+        let pitch_min_rad = (k + laser.min_feature_mm) / r_min;
+        let requested = match cut.strip_pitch_deg {
+            Some(d) => {
+                let p = d.to_radians();
+                if p < pitch_min_rad {
+                    return Err(Error::invalid(
+                        "cut.strip_pitch_deg",
+                        d,
+                        format!(
+                            "at least {:.4} deg: at r_min_mm = {r_min} the strips (r_min dtheta - kerf {k} mm) must be at least the laser's min_feature_mm = {} mm",
+                            pitch_min_rad.to_degrees(),
+                            laser.min_feature_mm
+                        ),
+                    ));
+                }
+                p
+            }
+            None => (ribbon.width_mm / (5.0 * ribbon.mid_radius_mm)).max(2.0 * pitch_min_rad),
+        };
+        let (closed, span_rad, mid_angle_rad) = match ribbon.span {
+            Span::Closed => (true, TAU, 0.0),
+            Span::Arc { opening_rad } => {
+                let s = opening_rad + 2.0 * requested;
+                if s >= TAU - 0.5 * requested {
+                    (true, TAU, ARC_MID_ANGLE_RAD)
+                } else {
+                    (false, s, ARC_MID_ANGLE_RAD)
+                }
+            }
+        };
+        let intervals = ((span_rad / requested).round() as usize).max(1);
+        let pitch_rad = span_rad / intervals as f64;
+        let count = if closed { intervals } else { intervals + 1 };
+        // Rounding to whole slits can shrink the pitch a little below the kerf limit.
+        if r_min * pitch_rad - k < laser.min_feature_mm {
+            return Err(Error::invalid(
+                "cut.strip_pitch_deg",
+                requested.to_degrees(),
+                format!(
+                    "rounded to {:.4} deg for a whole number of slits, the strips at r_min are {:.3} mm, below min_feature_mm = {} mm; use a larger pitch",
+                    pitch_rad.to_degrees(),
+                    r_min * pitch_rad - k,
+                    laser.min_feature_mm
+                ),
+            ));
+        }
+        if closed && count < 3 {
+            return Err(Error::invalid(
+                "cut.strip_pitch_deg",
+                requested.to_degrees(),
+                "at most 120 deg for a ring of slits",
+            ));
+        }
+        Ok(Slits {
+            pitch_rad,
+            span_rad,
+            closed,
+            count,
+            mid_angle_rad,
+        })
+    }
+}
+
+/// The strain at r_min must stay within the active sheet's limit.
+fn check_strain(
+    ribbon: &Ribbon,
+    cut: &CutSettings,
+    active: &Material,
+    curvature: &LatexCurvature,
+    r_min: f64,
+) -> Result<()> {
     let max_strain = curvature.profile.strain(r_min);
     if let Some(limit) = active.max_strain {
         if max_strain > limit {
@@ -363,8 +424,18 @@ pub fn plan(spec: &Spec, profiles: &ProfileSet) -> Result<Plan> {
             ));
         }
     }
+    Ok(())
+}
 
-    let frame_min = r_max + delta + FRAME_CLEARANCE_MM;
+/// The frame radius (room for the strips stretched to `stretched_mm`, the clamp and the flag)
+/// and the square sheet around it, which must fit the laser's bed.
+fn frame_and_sheet(
+    ribbon: &Ribbon,
+    cut: &CutSettings,
+    laser: &Laser,
+    stretched_mm: f64,
+) -> Result<(f64, f64)> {
+    let frame_min = stretched_mm + FRAME_CLEARANCE_MM;
     let frame_radius_mm = match cut.frame_radius_mm {
         Some(f) if f < frame_min => {
             return Err(Error::invalid(
@@ -400,25 +471,12 @@ pub fn plan(spec: &Spec, profiles: &ProfileSet) -> Result<Plan> {
             ),
         ));
     }
+    Ok((frame_radius_mm, sheet_size_mm))
+}
 
-    let mut plan = Plan {
-        ribbon,
-        laser,
-        active,
-        passive,
-        bilayer,
-        curvature,
-        r_min_mm: r_min,
-        r_max_mm: r_max,
-        pitch_rad,
-        slit_span_rad,
-        slits_closed,
-        slit_count,
-        frame_radius_mm,
-        sheet_size_mm,
-        mid_angle_rad,
-        warnings,
-    };
+/// Warnings about the released shape: kappa varying across the ribbon, strips wide against it.
+fn shape_warnings(plan: &mut Plan) {
+    let k = plan.laser.kerf_mm;
     let var = plan.kappa_variation();
     if var > KAPPA_VARIATION_WARN {
         let [ki, _, ko] = plan.kappa_across_per_mm();
@@ -435,5 +493,4 @@ pub fn plan(spec: &Spec, profiles: &ProfileSet) -> Result<Plan> {
             plan.ribbon.width_mm
         ));
     }
-    Ok(plan)
 }

@@ -73,7 +73,7 @@ pub fn inputs(spec: &Spec, profiles: &ProfileSet) -> Result<(Inputs, Vec<String>
                     hint: "solver.route = \"print\" needs a [print] table".into(),
                 });
             }
-            let (plan, _) = crate::print::plan::make(spec, profiles)?;
+            let (plan, _) = crate::print::plan(spec, profiles)?;
             let p = spec
                 .print
                 .as_ref()

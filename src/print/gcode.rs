@@ -9,26 +9,34 @@
 
 use super::flow;
 use super::parse;
-use super::path::{dist, PlacedPart};
-use super::plan::PrintPlan;
+use super::path::{Layer, PlacedPart};
+use super::plan::Plan;
 use super::sector::Sector;
 use crate::error::{Error, Result};
+use crate::geom::Point;
 use crate::profile::Printer;
 
 /// What a G-code file holds, beside its text.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Stats {
+    /// Filament fed, start and end templates included.
     pub filament_mm: f64,
+    /// Its mass.
     pub filament_g: f64,
+    /// Estimated printing time (heating waits not counted).
     pub time_s: f64,
+    /// Retract-and-lift travels.
     pub retractions: usize,
+    /// `;LAYER_CHANGE` layers.
     pub layers: usize,
 }
 
 /// The emitted file.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Output {
+    /// The G-code.
     pub text: String,
+    /// What it holds.
     pub stats: Stats,
 }
 
@@ -88,6 +96,11 @@ struct Writer<'a> {
 }
 
 impl Writer<'_> {
+    /// Where the nozzle is, in the bed plane.
+    fn xy(&self) -> Point {
+        Point::new(self.pos[0], self.pos[1])
+    }
+
     fn text(&mut self, s: impl Into<String>) {
         self.items.push(Item::Text(s.into()));
     }
@@ -120,19 +133,19 @@ impl Writer<'_> {
 
     /// Travel to `xy` at height `z`, retracting and lifting when the travel is long and
     /// (if the printer allows) leaves the part's `footprint` (bed frame via `offset`).
-    fn travel(&mut self, xy: [f64; 2], z: f64, footprint: Option<(&Sector, [f64; 2])>) {
+    fn travel(&mut self, xy: Point, z: f64, footprint: Option<(&Sector, Point)>) {
         let p = self.printer;
-        let from = [self.pos[0], self.pos[1]];
-        let len = dist(from, xy);
+        let from = self.xy();
+        let len = from.dist_mm(&xy);
         let over_part = p.only_retract_when_crossing_edges.unwrap_or(false)
             && footprint.is_some_and(|(s, off)| {
                 let k = (len / 0.1).ceil().max(1.0) as usize;
                 (0..=k).all(|i| {
                     let t = i as f64 / k as f64;
-                    let q = [
-                        from[0] + t * (xy[0] - from[0]) - off[0],
-                        from[1] + t * (xy[1] - from[1]) - off[1],
-                    ];
+                    let q = Point::new(
+                        from.x_mm + t * (xy.x_mm - from.x_mm) - off.x_mm,
+                        from.y_mm + t * (xy.y_mm - from.y_mm) - off.y_mm,
+                    );
                     s.outside_distance_mm(q) <= 1e-6
                 })
             });
@@ -143,8 +156,8 @@ impl Writer<'_> {
             self.motion(self.pos, -p.retract_length_mm, p.retract_speed_mm_s, a);
             let lift = [self.pos[0], self.pos[1], self.pos[2].max(z) + p.z_hop_mm];
             self.motion(lift, 0.0, p.z_speed_mm_s, a);
-            self.motion([xy[0], xy[1], lift[2]], 0.0, p.travel_speed_mm_s, a);
-            self.motion([xy[0], xy[1], z], 0.0, p.z_speed_mm_s, a);
+            self.motion([xy.x_mm, xy.y_mm, lift[2]], 0.0, p.travel_speed_mm_s, a);
+            self.motion([xy.x_mm, xy.y_mm, z], 0.0, p.z_speed_mm_s, a);
             self.motion(self.pos, p.retract_length_mm, p.deretract_speed_mm_s, a);
         } else {
             if (self.pos[2] - z).abs() > 1e-12 {
@@ -155,9 +168,9 @@ impl Writer<'_> {
                     self.travel_accel,
                 );
             }
-            if dist([self.pos[0], self.pos[1]], xy) > 0.0 {
+            if self.xy().dist_mm(&xy) > 0.0 {
                 self.motion(
-                    [xy[0], xy[1], z],
+                    [xy.x_mm, xy.y_mm, z],
                     0.0,
                     p.travel_speed_mm_s,
                     self.travel_accel,
@@ -310,27 +323,18 @@ fn motion_times(ms: &[Motion], jerk_mm_s: f64) -> Vec<f64> {
         .collect()
 }
 
-/// Write the G-code that prints `parts` with `plan`. All parts must share the plan's layers.
-pub fn emit(parts: &[PlacedPart], plan: &PrintPlan) -> Result<Output> {
-    let p = &plan.printer;
-    let n_layers = parts.first().map_or(0, |q| q.layers.len());
-    if parts.is_empty() || parts.iter().any(|q| q.layers.len() != n_layers) {
-        return Err(Error::invalid(
-            "parts",
-            parts.len(),
-            "one or more parts, all with the same layers",
-        ));
-    }
-    // Every printed point must be on the bed.
+/// Every printed point must be on the bed.
+fn check_on_bed(parts: &[PlacedPart], p: &Printer) -> Result<()> {
     for q in parts {
         for l in &q.layers {
             for s in &l.strokes {
                 for pt in &s.points {
-                    let (x, y) = (pt[0] + q.offset_mm[0], pt[1] + q.offset_mm[1]);
+                    let on_bed = pt.plus(q.offset_mm);
+                    let (x, y) = (on_bed.x_mm, on_bed.y_mm);
                     if !(0.0..=p.bed_x_mm).contains(&x) || !(0.0..=p.bed_y_mm).contains(&y) {
                         return Err(Error::invalid(
                             "print.centre_mm",
-                            format!("[{}, {}]", q.offset_mm[0], q.offset_mm[1]),
+                            format!("[{}, {}]", q.offset_mm.x_mm, q.offset_mm.y_mm),
                             format!(
                                 "part `{}` reaches ({x:.2}, {y:.2}), off the {} x {} mm bed",
                                 q.name, p.bed_x_mm, p.bed_y_mm
@@ -341,41 +345,172 @@ pub fn emit(parts: &[PlacedPart], plan: &PrintPlan) -> Result<Output> {
             }
         }
     }
-    let lift_z = (plan.thickness_mm() + 10.0).min(p.max_z_mm);
-    let values: Vec<(&str, String)> = vec![
-        ("model", p.model.clone()),
-        ("nozzle_diameter_mm", num(p.nozzle_diameter_mm, 3)),
-        ("firmware", p.firmware.clone()),
-        ("limits", limits_block(p)),
-        ("bed_temp_c", num(plan.bed_temp_c, 0)),
-        ("nozzle_temp_c", num(plan.nozzle_temp_c, 0)),
-        ("lift_z_mm", num(lift_z, 3)),
-        (
-            "first_layer_z_mm",
-            num(parts[0].layers.first().map_or(0.2, |l| l.z_mm), 3),
-        ),
-        ("park_x_mm", num(p.park_x_mm, 3)),
-        ("park_y_mm", num(p.park_y_mm, 3)),
-    ];
-    let start = fill(&p.start_gcode, &values, &p.name)?;
-    let end = fill(&p.end_gcode, &values, &p.name)?;
-    // Where the start template leaves the nozzle, and the filament it uses (the purge line).
-    let start_parsed = parse::parse(&start).map_err(|m| Error::Profile {
-        kind: "printer".into(),
-        name: p.name.clone(),
-        message: format!("start_gcode: {m}"),
-    })?;
-    let end_parsed = parse::parse(&end).map_err(|m| Error::Profile {
-        kind: "printer".into(),
-        name: p.name.clone(),
-        message: format!("end_gcode: {m}"),
-    })?;
+    Ok(())
+}
+
+/// The printer's start and end templates filled for this plan, and read back (the start
+/// leaves the nozzle somewhere and both extrude: the purge line, the final retraction).
+struct Templates {
+    start: String,
+    end: String,
+    start_parsed: parse::Gcode,
+    end_parsed: parse::Gcode,
+}
+
+impl Templates {
+    fn fill(parts: &[PlacedPart], plan: &Plan) -> Result<Templates> {
+        let p = &plan.printer;
+        let lift_z = (plan.thickness_mm() + 10.0).min(p.max_z_mm);
+        let values: Vec<(&str, String)> = vec![
+            ("model", p.model.clone()),
+            ("nozzle_diameter_mm", num(p.nozzle_diameter_mm, 3)),
+            ("firmware", p.firmware.clone()),
+            ("limits", limits_block(p)),
+            ("bed_temp_c", num(plan.bed_temp_c, 0)),
+            ("nozzle_temp_c", num(plan.nozzle_temp_c, 0)),
+            ("lift_z_mm", num(lift_z, 3)),
+            (
+                "first_layer_z_mm",
+                num(parts[0].layers.first().map_or(0.2, |l| l.z_mm), 3),
+            ),
+            ("park_x_mm", num(p.park_x_mm, 3)),
+            ("park_y_mm", num(p.park_y_mm, 3)),
+        ];
+        let start = fill(&p.start_gcode, &values, &p.name)?;
+        let end = fill(&p.end_gcode, &values, &p.name)?;
+        let read = |which: &str, text: &str| {
+            parse::parse(text).map_err(|m| Error::Profile {
+                kind: "printer".into(),
+                name: p.name.clone(),
+                message: format!("{which}: {m}"),
+            })
+        };
+        let start_parsed = read("start_gcode", &start)?;
+        let end_parsed = read("end_gcode", &end)?;
+        Ok(Templates {
+            start,
+            end,
+            start_parsed,
+            end_parsed,
+        })
+    }
+
+    /// Time of the templates' own moves, at their feed rates.
+    fn time_s(&self) -> f64 {
+        self.start_parsed
+            .moves
+            .iter()
+            .chain(self.end_parsed.moves.iter())
+            .map(|m| {
+                let d = (m.xy_length_mm().powi(2) + (m.to[2] - m.from[2]).powi(2)).sqrt();
+                let v = m.feed_mm_s.max(1.0);
+                if d > 0.0 {
+                    d / v
+                } else {
+                    m.e_mm.abs() / v
+                }
+            })
+            .sum()
+    }
+
+    /// Filament the templates extrude.
+    fn filament_mm(&self) -> f64 {
+        self.start_parsed.moves.iter().map(|m| m.e_mm).sum::<f64>()
+            + self.end_parsed.moves.iter().map(|m| m.e_mm).sum::<f64>()
+    }
+}
+
+/// Layer `li` of every part, at the layer's own speed; the comments PrusaSlicer's viewer reads
+/// come first, then each part's strokes joined by travels.
+fn write_layer(
+    w: &mut Writer,
+    parts: &[PlacedPart],
+    plan: &Plan,
+    li: usize,
+    fan: u32,
+) -> Result<()> {
+    let p = &plan.printer;
+    let (z, h, role) = {
+        let l0 = &parts[0].layers[li];
+        (l0.z_mm, l0.height_mm, l0.role)
+    };
+    w.text(";LAYER_CHANGE");
+    w.text(format!(";Z:{}", num(z, 3)));
+    w.text(format!(";HEIGHT:{}", num(h, 3)));
+    w.items.push(Item::Progress);
+    if li == 1 && fan > 0 {
+        w.text(format!(
+            "M106 S{} ; fan on from the second layer",
+            (255 * fan + 50) / 100
+        ));
+    }
+    let speed = if li == 0 {
+        plan.first_layer_speed_mm_s
+    } else {
+        plan.print_speed_mm_s
+    };
+    for q in parts {
+        let layer = &q.layers[li];
+        if (layer.z_mm - z).abs() > 1e-9 || layer.role != role {
+            return Err(Error::invalid(
+                "parts",
+                &q.name,
+                "every part must have the same layer heights and roles",
+            ));
+        }
+        write_strokes(w, q, layer, speed, p.filament_diameter_mm);
+    }
+    Ok(())
+}
+
+/// One part's strokes of one layer, placed at the part's offset.
+fn write_strokes(w: &mut Writer, q: &PlacedPart, layer: &Layer, speed: f64, filament_mm: f64) {
+    let (z, h) = (layer.z_mm, layer.height_mm);
+    let off = q.offset_mm;
+    let mut typed = false;
+    let mut width_shown = String::new();
+    for s in &layer.strokes {
+        let at = |k: usize| s.points[k].plus(off);
+        w.travel(at(0), z, q.footprint.as_ref().map(|s| (s, off)));
+        if !typed {
+            w.text(format!(";TYPE:{}", layer.role.gcode_type()));
+            typed = true;
+        }
+        for k in 0..s.spacings_mm.len() {
+            let width = flow::width_from_spacing_mm(s.spacings_mm[k], h);
+            let ws = num(width, 3);
+            if ws != width_shown {
+                w.text(format!(";WIDTH:{ws}"));
+                width_shown = ws;
+            }
+            let b = at(k + 1);
+            let len = w.xy().dist_mm(&b);
+            let e = flow::e_mm(len, width, h, filament_mm);
+            let a = w.print_accel;
+            w.motion([b.x_mm, b.y_mm, z], e, speed, a);
+        }
+    }
+}
+
+/// Write the G-code that prints `parts` with `plan`. All parts must share the plan's layers.
+pub fn emit(parts: &[PlacedPart], plan: &Plan) -> Result<Output> {
+    let p = &plan.printer;
+    let n_layers = parts.first().map_or(0, |q| q.layers.len());
+    if parts.is_empty() || parts.iter().any(|q| q.layers.len() != n_layers) {
+        return Err(Error::invalid(
+            "parts",
+            parts.len(),
+            "one or more parts, all with the same layers",
+        ));
+    }
+    check_on_bed(parts, p)?;
+    let t = Templates::fill(parts, plan)?;
     let l = &p.limits;
     let max_a = l.max_acceleration_x_mm_s2.min(l.max_acceleration_y_mm_s2);
     let mut w = Writer {
         printer: p,
         items: Vec::new(),
-        pos: start_parsed.end_position().unwrap_or([0.0; 3]),
+        pos: t.start_parsed.end_position().unwrap_or([0.0; 3]),
         feed_mm_s: 0.0,
         filament_mm: 0.0,
         retractions: 0,
@@ -385,61 +520,16 @@ pub fn emit(parts: &[PlacedPart], plan: &PrintPlan) -> Result<Output> {
     let fan = plan.material.fan_percent.unwrap_or(100).min(100);
     w.text("M107 ; fan off for the first layer");
     for li in 0..n_layers {
-        let (z, h, role) = {
-            let l0 = &parts[0].layers[li];
-            (l0.z_mm, l0.height_mm, l0.role)
-        };
-        w.text(";LAYER_CHANGE");
-        w.text(format!(";Z:{}", num(z, 3)));
-        w.text(format!(";HEIGHT:{}", num(h, 3)));
-        w.items.push(Item::Progress);
-        if li == 1 && fan > 0 {
-            w.text(format!(
-                "M106 S{} ; fan on from the second layer",
-                (255 * fan + 50) / 100
-            ));
-        }
-        let speed = if li == 0 {
-            plan.first_layer_speed_mm_s
-        } else {
-            plan.print_speed_mm_s
-        };
-        for q in parts {
-            let layer = &q.layers[li];
-            if (layer.z_mm - z).abs() > 1e-9 || layer.role != role {
-                return Err(Error::invalid(
-                    "parts",
-                    &q.name,
-                    "every part must have the same layer heights and roles",
-                ));
-            }
-            let off = q.offset_mm;
-            let mut typed = false;
-            let mut width_shown = String::new();
-            for s in &layer.strokes {
-                let at = |k: usize| [s.points[k][0] + off[0], s.points[k][1] + off[1]];
-                w.travel(at(0), z, q.footprint.as_ref().map(|s| (s, off)));
-                if !typed {
-                    w.text(format!(";TYPE:{}", role.gcode_type()));
-                    typed = true;
-                }
-                for k in 0..s.spacings_mm.len() {
-                    let width = flow::width_from_spacing_mm(s.spacings_mm[k], h);
-                    let ws = num(width, 3);
-                    if ws != width_shown {
-                        w.text(format!(";WIDTH:{ws}"));
-                        width_shown = ws;
-                    }
-                    let b = at(k + 1);
-                    let len = dist([w.pos[0], w.pos[1]], b);
-                    let e = flow::e_mm(len, width, h, p.filament_diameter_mm);
-                    let a = w.print_accel;
-                    w.motion([b[0], b[1], z], e, speed, a);
-                }
-            }
-        }
+        write_layer(&mut w, parts, plan, li, fan)?;
     }
+    Ok(finish(&w, &t, plan, n_layers))
+}
 
+/// The file around the body: header, start template, the body with `M73` progress, end
+/// template and the footer of totals.
+fn finish(w: &Writer, t: &Templates, plan: &Plan, n_layers: usize) -> Output {
+    let p = &plan.printer;
+    let l = &p.limits;
     // Times: the start template's moves count too (heating waits are not estimated).
     let motions: Vec<Motion> = w
         .items
@@ -451,25 +541,10 @@ pub fn emit(parts: &[PlacedPart], plan: &PrintPlan) -> Result<Output> {
         .collect();
     let jerk = l.jerk_x_mm_s.min(l.jerk_y_mm_s);
     let times = motion_times(&motions, jerk);
-    let start_time: f64 = start_parsed
-        .moves
-        .iter()
-        .chain(end_parsed.moves.iter())
-        .map(|m| {
-            let d = (m.xy_length_mm().powi(2) + (m.to[2] - m.from[2]).powi(2)).sqrt();
-            let v = m.feed_mm_s.max(1.0);
-            if d > 0.0 {
-                d / v
-            } else {
-                m.e_mm.abs() / v
-            }
-        })
-        .sum();
+    let start_time = t.time_s();
     let body_time: f64 = times.iter().sum();
     let total = start_time + body_time;
-    let purge_mm: f64 = start_parsed.moves.iter().map(|m| m.e_mm).sum::<f64>()
-        + end_parsed.moves.iter().map(|m| m.e_mm).sum::<f64>();
-    let filament_mm = w.filament_mm + purge_mm;
+    let filament_mm = w.filament_mm + t.filament_mm();
     let area = flow::filament_area_mm2(p.filament_diameter_mm);
     let density = plan.material.density_g_cm3.unwrap_or(1.24);
     let volume_cm3 = filament_mm * area / 1000.0;
@@ -490,11 +565,38 @@ pub fn emit(parts: &[PlacedPart], plan: &PrintPlan) -> Result<Output> {
         num(plan.target_kappa_per_mm, 4),
     ));
     out.push_str(&format!("M73 P0 R{}\n", (total / 60.0).ceil() as u64));
-    out.push_str(&start);
+    out.push_str(&t.start);
     out.push('\n');
+    write_body(&mut out, &w.items, &times, start_time, total);
+    out.push_str("M73 P100 R0\n");
+    out.push_str(&t.end);
+    out.push('\n');
+    out.push_str(&format!("; filament used [mm] = {}\n", num(filament_mm, 2)));
+    out.push_str(&format!("; filament used [cm3] = {}\n", num(volume_cm3, 3)));
+    out.push_str(&format!("; filament used [g] = {}\n", num(grams, 3)));
+    out.push_str(&format!("; total filament used [g] = {}\n", num(grams, 3)));
+    out.push_str(&format!(
+        "; estimated printing time (normal mode) = {}\n",
+        duration(total)
+    ));
+    out.push_str(&format!("; retractions = {}\n", w.retractions));
+    Output {
+        text: out,
+        stats: Stats {
+            filament_mm,
+            filament_g: grams,
+            time_s: total,
+            retractions: w.retractions,
+            layers: n_layers,
+        },
+    }
+}
+
+/// The body lines, each progress mark filled with the time elapsed up to it.
+fn write_body(out: &mut String, items: &[Item], times: &[f64], start_time: f64, total: f64) {
     let mut elapsed = start_time;
     let mut ti = 0usize;
-    for it in &w.items {
+    for it in items {
         match it {
             Item::Text(s) => {
                 out.push_str(s);
@@ -513,26 +615,4 @@ pub fn emit(parts: &[PlacedPart], plan: &PrintPlan) -> Result<Output> {
             }
         }
     }
-    out.push_str("M73 P100 R0\n");
-    out.push_str(&end);
-    out.push('\n');
-    out.push_str(&format!("; filament used [mm] = {}\n", num(filament_mm, 2)));
-    out.push_str(&format!("; filament used [cm3] = {}\n", num(volume_cm3, 3)));
-    out.push_str(&format!("; filament used [g] = {}\n", num(grams, 3)));
-    out.push_str(&format!("; total filament used [g] = {}\n", num(grams, 3)));
-    out.push_str(&format!(
-        "; estimated printing time (normal mode) = {}\n",
-        duration(total)
-    ));
-    out.push_str(&format!("; retractions = {}\n", w.retractions));
-    Ok(Output {
-        text: out,
-        stats: Stats {
-            filament_mm,
-            filament_g: grams,
-            time_s: total,
-            retractions: w.retractions,
-            layers: n_layers,
-        },
-    })
 }

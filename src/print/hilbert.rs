@@ -11,8 +11,9 @@
 //! flow model). When the ratio r_out/r_in is large the sector is cut into radial bands, each with
 //! its own dtheta, so that every cell stays within ~12% of square.
 
-use super::path::{polar_to_xy, Layer, Role, Stroke};
+use super::path::{Layer, Role, Stroke};
 use super::sector::Sector;
+use crate::geom::Point;
 
 /// Largest radius ratio r_b/r_a inside one band: keeps arc-wise cell sizes within
 /// [1/sqrt(1.25), sqrt(1.25)] = [0.89, 1.12] of the band's mean.
@@ -137,7 +138,7 @@ pub fn bands(sector: &Sector, spacing_mm: f64) -> (f64, Vec<Band>) {
 fn centre(sector: &Sector, band: &Band, s: f64, i: i64, j: i64) -> (f64, f64) {
     (
         band.r_a_mm + (j as f64 + 0.5) * s,
-        sector.theta_min_rad() + (i as f64 + 0.5) * band.dtheta_rad,
+        sector.start_rad + (i as f64 + 0.5) * band.dtheta_rad,
     )
 }
 
@@ -179,7 +180,7 @@ pub fn passive_layer(sector: &Sector, spacing_mm: f64, height_mm: f64, z_mm: f64
                             let (i, j) = map(v, cells[0]);
                             centre(sector, band, s, i, j)
                         };
-                        super::path::dist(h, polar_to_xy(r, t))
+                        h.dist_mm(&Point::polar(r, t))
                     })
                 };
                 d(*x).total_cmp(&d(*y))
@@ -192,11 +193,11 @@ pub fn passive_layer(sector: &Sector, spacing_mm: f64, height_mm: f64, z_mm: f64
                 centre(sector, band, s, i, j)
             })
             .collect();
-        let start = polar_to_xy(polar[0].0, polar[0].1);
+        let start = Point::polar(polar[0].0, polar[0].1);
         // Join to the previous band when its end is a neighbouring cell; else a new stroke.
-        let join = cur.as_ref().is_some_and(|c| {
-            super::path::dist(c.last(), start) <= 1.5 * s.max(band.dtheta_rad * polar[0].0)
-        });
+        let join = cur
+            .as_ref()
+            .is_some_and(|c| c.last().dist_mm(&start) <= 1.5 * s.max(band.dtheta_rad * polar[0].0));
         let mut stroke = match cur.take() {
             Some(mut c) if join => {
                 let (r0, _) = polar[0];
@@ -218,7 +219,7 @@ pub fn passive_layer(sector: &Sector, spacing_mm: f64, height_mm: f64, z_mm: f64
         };
         for w in polar.windows(2) {
             stroke.spacings_mm.push(step_spacing(band, s, w[0], w[1]));
-            stroke.points.push(polar_to_xy(w[1].0, w[1].1));
+            stroke.points.push(Point::polar(w[1].0, w[1].1));
         }
         // A ring's band ends next to its start across the seam: close the loop.
         if sector.closed && bands.len() == 1 {
@@ -227,7 +228,7 @@ pub fn passive_layer(sector: &Sector, spacing_mm: f64, height_mm: f64, z_mm: f64
                 ((a.1 - b.1).abs() - (band.cols as f64 - 1.0) * band.dtheta_rad).abs() < 1e-9;
             if (a.0 - b.0).abs() < 1e-9 && across_seam {
                 stroke.spacings_mm.push(s);
-                stroke.points.push(polar_to_xy(b.0, b.1));
+                stroke.points.push(Point::polar(b.0, b.1));
             }
         }
         cur = Some(stroke);

@@ -3,7 +3,7 @@
 //! radial lines that shrink along the line (-0.1 to -0.3) and so program the radial reference
 //! curvature kappa; Prusa MK3S G-code.
 //!
-//! Flow: spec -> [`plan::make`] (profiles, checks, kappa -> layers) -> [`layers`] (toolpaths
+//! Flow: spec -> [`plan()`] (profiles, checks, kappa -> layers) -> [`layers`] (toolpaths
 //! in the part frame: [`hilbert`], [`radial`]) -> [`gcode::emit`] (placed parts on one bed).
 //! [`parse`] reads G-code back; [`inspect`] measures volume and coverage from it.
 
@@ -18,19 +18,23 @@ pub mod radial;
 pub mod sector;
 
 pub use path::{Layer, PlacedPart, Role, Stroke};
-pub use plan::PrintPlan;
+pub use plan::{plan, Plan};
 pub use sector::Sector;
 
 use crate::error::Result;
+use crate::geom::Point;
 use crate::profile::ProfileSet;
 use crate::spec::Spec;
 
 /// The layers of one ribbon, in its own frame: the Hilbert-filled passive layer, then the
 /// active layers, each starting where the previous one ended.
-pub fn layers(sector: &Sector, plan: &PrintPlan) -> Vec<Layer> {
+pub fn layers(sector: &Sector, plan: &Plan) -> Vec<Layer> {
     let h0 = plan.passive_layer_mm;
     let first = hilbert::passive_layer(sector, plan.spacing_mm(h0), h0, h0);
-    let mut pen = first.strokes.last().map_or([0.0, 0.0], |s| s.last());
+    let mut pen = first
+        .strokes
+        .last()
+        .map_or(Point::new(0.0, 0.0), |s| s.last());
     let mut out = vec![first];
     let ha = plan.active_layer_mm;
     for k in 1..=plan.active_layers {
@@ -43,7 +47,7 @@ pub fn layers(sector: &Sector, plan: &PrintPlan) -> Vec<Layer> {
 }
 
 /// The spec's ribbon placed where its plan puts it.
-pub fn part(spec: &Spec, plan: &PrintPlan) -> PlacedPart {
+pub fn part(spec: &Spec, plan: &Plan) -> PlacedPart {
     PlacedPart {
         name: if spec.name.is_empty() {
             "ribbon".into()
@@ -59,15 +63,19 @@ pub fn part(spec: &Spec, plan: &PrintPlan) -> PlacedPart {
 /// A spec turned into G-code.
 #[derive(Debug, Clone)]
 pub struct Printed {
-    pub plan: PrintPlan,
+    /// The plan the G-code follows.
+    pub plan: Plan,
+    /// The ribbon's toolpaths, placed on the bed.
     pub part: PlacedPart,
+    /// The file and its totals.
     pub gcode: gcode::Output,
+    /// What the plan and the bead widths warn about.
     pub warnings: Vec<String>,
 }
 
 /// Plan, lay out and emit one ribbon.
 pub fn generate(spec: &Spec, profiles: &ProfileSet) -> Result<Printed> {
-    let (plan, mut warnings) = plan::make(spec, profiles)?;
+    let (plan, mut warnings) = plan(spec, profiles)?;
     let part = part(spec, &plan);
     // Beads far from the nominal width mean the ribbon is too narrow or short for whole lines.
     let nominal = plan.extrusion_width_mm;

@@ -1,7 +1,10 @@
 //! Toolpath types. A layer is a list of strokes (continuous extrusions); the G-code emitter
 //! joins consecutive strokes with travels and decides where a travel needs a retraction.
-//! Coordinates are in the part's own frame: the centre of curvature at the origin, the
-//! ribbon's midline direction theta = 0 along +y.
+//! Coordinates are in the part's own frame ([`crate::geom`]): the centre of curvature at the
+//! origin, angles from +x.
+
+use super::sector::Sector;
+use crate::geom::Point;
 
 /// What a layer is for; the emitter maps it to a `;TYPE:` name PrusaSlicer's viewer knows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -27,19 +30,23 @@ impl Role {
 /// neighbours (the bead width follows from the flow model).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Stroke {
-    pub points: Vec<[f64; 2]>,
+    /// The bead's centre line, part frame.
+    pub points: Vec<Point>,
+    /// Centre-line spacing of each segment to its neighbours.
     pub spacings_mm: Vec<f64>,
 }
 
 impl Stroke {
     /// Extruded length.
     pub fn length_mm(&self) -> f64 {
-        self.points.windows(2).map(|p| dist(p[0], p[1])).sum()
+        self.points.windows(2).map(|p| p[0].dist_mm(&p[1])).sum()
     }
-    pub fn first(&self) -> [f64; 2] {
+    /// Where the bead starts.
+    pub fn first(&self) -> Point {
         self.points[0]
     }
-    pub fn last(&self) -> [f64; 2] {
+    /// Where the bead ends.
+    pub fn last(&self) -> Point {
         self.points[self.points.len() - 1]
     }
     /// The same bead laid in the other direction.
@@ -60,8 +67,11 @@ impl Stroke {
 pub struct Layer {
     /// Nozzle height of this layer's top.
     pub z_mm: f64,
+    /// Layer height (the bead's thickness).
     pub height_mm: f64,
+    /// What the layer is for.
     pub role: Role,
+    /// The beads, in printing order.
     pub strokes: Vec<Stroke>,
 }
 
@@ -69,28 +79,14 @@ pub struct Layer {
 /// curvature sits). Several placed parts print together, layer by layer, in one file.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlacedPart {
+    /// The ribbon's name, for messages.
     pub name: String,
-    pub offset_mm: [f64; 2],
+    /// Where the part frame's origin sits on the bed.
+    pub offset_mm: Point,
+    /// The part's layers, bottom first.
     pub layers: Vec<Layer>,
     /// The region the part covers (part frame): a travel that stays over it leaves any ooze
     /// on the part, so it needs no retraction (PrusaSlicer's "only retract when crossing
     /// perimeters"), when the printer profile allows that.
-    pub footprint: Option<super::sector::Sector>,
-}
-
-/// Distance between two points.
-pub fn dist_mm(a: [f64; 2], b: [f64; 2]) -> f64 {
-    (a[0] - b[0]).hypot(a[1] - b[1])
-}
-
-pub(crate) use dist_mm as dist;
-
-/// Polar (r, theta) of the ribbon to the part frame: theta = 0 points along +y.
-pub fn polar_to_xy(r_mm: f64, theta_rad: f64) -> [f64; 2] {
-    [-r_mm * theta_rad.sin(), r_mm * theta_rad.cos()]
-}
-
-/// Part frame to polar (r, theta), theta in (-pi, pi].
-pub fn xy_to_polar(p: [f64; 2]) -> (f64, f64) {
-    (p[0].hypot(p[1]), (-p[0]).atan2(p[1]))
+    pub footprint: Option<Sector>,
 }

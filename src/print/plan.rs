@@ -13,9 +13,10 @@
 use super::flow;
 use super::sector::Sector;
 use crate::error::{Error, Result};
+use crate::geom::Point;
 use crate::profile::{Material, Printer, ProfileSet};
-use crate::spec::Spec;
-use crate::theory::{Bilayer, Layer};
+use crate::spec::{PrintSettings, Spec};
+use crate::theory::{Bilayer, Ply};
 
 /// Range searched when `active_layers` is not given.
 pub const AUTO_LAYERS: std::ops::RangeInclusive<u32> = 1..=12;
@@ -28,25 +29,37 @@ const WIDTH_FACTOR_RANGE: (f64, f64) = (1.0, 2.0);
 
 /// Everything the toolpath generators and the G-code emitter need.
 #[derive(Debug, Clone, PartialEq)]
-pub struct PrintPlan {
+pub struct Plan {
+    /// The printer profile.
     pub printer: Printer,
+    /// The filament profile.
     pub material: Material,
+    /// Height of the Hilbert-filled first layer.
     pub passive_layer_mm: f64,
+    /// Height of each radial layer.
     pub active_layer_mm: f64,
+    /// Number of radial layers.
     pub active_layers: u32,
     /// True when `active_layers` was chosen from kappa.
     pub layers_from_kappa: bool,
     /// Nominal bead width (the Hilbert and radial generators adapt it locally).
     pub extrusion_width_mm: f64,
+    /// Nozzle temperature.
     pub nozzle_temp_c: f64,
+    /// Bed temperature.
     pub bed_temp_c: f64,
+    /// Print speed from the second layer on.
     pub print_speed_mm_s: f64,
+    /// Print speed of the first layer.
     pub first_layer_speed_mm_s: f64,
+    /// Isotropic shrink of the passive layer on actuation.
     pub passive_strain: f64,
+    /// Shrink of the radial lines along the line on actuation.
     pub active_strain: f64,
+    /// The spec's kappa.
     pub target_kappa_per_mm: f64,
     /// Where the ribbon's centre of curvature sits on the bed.
-    pub centre_mm: [f64; 2],
+    pub centre_mm: Point,
 }
 
 /// The curvature (1/mm) a PLA bilayer programs: passive layer `passive_mm` with shrink
@@ -59,11 +72,11 @@ pub fn bilayer_kappa_per_mm(
     active_strain: f64,
 ) -> f64 {
     let b = Bilayer {
-        first: Layer {
+        first: Ply {
             thickness_mm: passive_mm,
             young_mpa: 1.0,
         },
-        second: Layer {
+        second: Ply {
             thickness_mm: active_mm,
             young_mpa: 1.0,
         },
@@ -94,7 +107,7 @@ pub fn choose_active_layers(
     range.fold(lo, |best, n| if miss(n) < miss(best) { n } else { best })
 }
 
-impl PrintPlan {
+impl Plan {
     /// The curvature these layers program (what the solver's "print" route uses).
     pub fn kappa_per_mm(&self) -> f64 {
         bilayer_kappa_per_mm(
@@ -136,26 +149,65 @@ fn at_most(key: &str, v: f64, max: f64, unit: &str, why: &str) -> Result<f64> {
 }
 
 /// Make the plan for `spec`, loading its printer and material. Returns warnings beside it.
-pub fn make(spec: &Spec, profiles: &ProfileSet) -> Result<(PrintPlan, Vec<String>)> {
+pub fn plan(spec: &Spec, profiles: &ProfileSet) -> Result<(Plan, Vec<String>)> {
     let p = spec.print.as_ref().ok_or_else(|| Error::Missing {
         key: "print".into(),
         hint: "add a [print] table (printer, material, passive_layer_mm, active_layer_mm)".into(),
     })?;
     let printer = profiles.printer(&p.printer)?;
+    let material = filament(p, profiles)?;
+    let mut warnings = Vec::new();
+    check_layer_heights(p, &printer)?;
+    let width = bead_width(p, &printer)?;
+    let (nozzle_temp, bed_temp) = temperatures(p, &printer, &material)?;
+    let (speed, first_speed) = speeds(p, &printer, &material)?;
+    let (passive_strain, active_strain) = strains(p, &material)?;
+    let (n, from_kappa) = layer_count(
+        spec,
+        p,
+        &printer,
+        passive_strain,
+        active_strain,
+        &mut warnings,
+    )?;
+    let centre = place(spec, p.centre_mm, &printer, width)?;
+    let plan = Plan {
+        printer,
+        material,
+        passive_layer_mm: p.passive_layer_mm,
+        active_layer_mm: p.active_layer_mm,
+        active_layers: n,
+        layers_from_kappa: from_kappa,
+        extrusion_width_mm: width,
+        nozzle_temp_c: nozzle_temp,
+        bed_temp_c: bed_temp,
+        print_speed_mm_s: speed,
+        first_layer_speed_mm_s: first_speed,
+        passive_strain,
+        active_strain,
+        target_kappa_per_mm: spec.ribbon.kappa_per_mm,
+        centre_mm: centre,
+    };
+    Ok((plan, warnings))
+}
+
+/// The `[print]` material, which must be a filament.
+fn filament(p: &PrintSettings, profiles: &ProfileSet) -> Result<Material> {
     let material = profiles.material(&p.material)?;
-    let mname = p.material.as_str();
     if material.kind != "filament" {
         return Err(Error::invalid(
             "print.material",
-            format!("{mname:?}"),
+            format!("{:?}", p.material),
             format!(
                 "a filament (this profile is a {}: it is for `ribbonfab cut`)",
                 material.kind
             ),
         ));
     }
-    let mut warnings = Vec::new();
+    Ok(material)
+}
 
+fn check_layer_heights(p: &PrintSettings, printer: &Printer) -> Result<()> {
     for (key, h) in [
         ("print.passive_layer_mm", p.passive_layer_mm),
         ("print.active_layer_mm", p.active_layer_mm),
@@ -171,7 +223,11 @@ pub fn make(spec: &Spec, profiles: &ProfileSet) -> Result<(PrintPlan, Vec<String
             ));
         }
     }
+    Ok(())
+}
 
+/// The nominal bead width: the spec's, the printer's, or 1.125 nozzle diameters.
+fn bead_width(p: &PrintSettings, printer: &Printer) -> Result<f64> {
     let nozzle = printer.nozzle_diameter_mm;
     let width = p
         .extrusion_width_mm
@@ -193,7 +249,12 @@ pub fn make(spec: &Spec, profiles: &ProfileSet) -> Result<(PrintPlan, Vec<String
             format!("less than the extrusion width {width} mm"),
         ));
     }
+    Ok(width)
+}
 
+/// Nozzle and bed temperatures, within the material's and the printer's limits.
+fn temperatures(p: &PrintSettings, printer: &Printer, material: &Material) -> Result<(f64, f64)> {
+    let mname = p.material.as_str();
     let max_nozzle = material
         .max_nozzle_temp_c
         .unwrap_or(f64::INFINITY)
@@ -231,6 +292,13 @@ pub fn make(spec: &Spec, profiles: &ProfileSet) -> Result<(PrintPlan, Vec<String
         " C",
         "the lower of the material's and the printer's limits",
     )?;
+    Ok((nozzle_temp, bed_temp))
+}
+
+/// Print and first-layer speeds, within the printer's feed-rate limits; the profile's own
+/// travel, z and retraction speeds must respect them too.
+fn speeds(p: &PrintSettings, printer: &Printer, material: &Material) -> Result<(f64, f64)> {
+    let mname = p.material.as_str();
     let max_feed = printer
         .limits
         .max_feedrate_x_mm_s
@@ -265,7 +333,12 @@ pub fn make(spec: &Spec, profiles: &ProfileSet) -> Result<(PrintPlan, Vec<String
             message: "travel, z or retraction speed exceeds the profile's own M203 limits".into(),
         });
     }
+    Ok((speed, first_speed))
+}
 
+/// The passive and active shrink strains; the active lines must shrink more.
+fn strains(p: &PrintSettings, material: &Material) -> Result<(f64, f64)> {
+    let mname = p.material.as_str();
     let passive_strain = match p.passive_strain {
         Some(v) => v,
         None => material_value(mname, "passive_strain", material.passive_strain)?,
@@ -283,7 +356,19 @@ pub fn make(spec: &Spec, profiles: &ProfileSet) -> Result<(PrintPlan, Vec<String
             ),
         ));
     }
+    Ok((passive_strain, active_strain))
+}
 
+/// The number of active layers (given, or chosen from kappa) and whether it was chosen;
+/// warns when the thickness or the printed kappa disagree with the spec.
+fn layer_count(
+    spec: &Spec,
+    p: &PrintSettings,
+    printer: &Printer,
+    passive_strain: f64,
+    active_strain: f64,
+    warnings: &mut Vec<String>,
+) -> Result<(u32, bool)> {
     let target = spec.ribbon.kappa_per_mm;
     let (n, from_kappa) = match p.active_layers {
         Some(n) => (n, false),
@@ -318,7 +403,6 @@ pub fn make(spec: &Spec, profiles: &ProfileSet) -> Result<(PrintPlan, Vec<String
             ));
         }
     }
-
     let printed_kappa = bilayer_kappa_per_mm(
         p.passive_layer_mm,
         passive_strain,
@@ -341,36 +425,12 @@ pub fn make(spec: &Spec, profiles: &ProfileSet) -> Result<(PrintPlan, Vec<String
             100.0 * miss
         ));
     }
-
-    let centre = place(spec, p.centre_mm, &printer, width)?;
-    let plan = PrintPlan {
-        printer,
-        material,
-        passive_layer_mm: p.passive_layer_mm,
-        active_layer_mm: p.active_layer_mm,
-        active_layers: n,
-        layers_from_kappa: from_kappa,
-        extrusion_width_mm: width,
-        nozzle_temp_c: nozzle_temp,
-        bed_temp_c: bed_temp,
-        print_speed_mm_s: speed,
-        first_layer_speed_mm_s: first_speed,
-        passive_strain,
-        active_strain,
-        target_kappa_per_mm: target,
-        centre_mm: centre,
-    };
-    Ok((plan, warnings))
+    Ok((n, from_kappa))
 }
 
 /// Where the centre of curvature goes: the spec's `centre_mm`, or the point that centres the
 /// ribbon's footprint on the bed. Either way the footprint plus a bead width must fit.
-fn place(
-    spec: &Spec,
-    centre: Option<[f64; 2]>,
-    printer: &Printer,
-    width_mm: f64,
-) -> Result<[f64; 2]> {
+fn place(spec: &Spec, centre: Option<[f64; 2]>, printer: &Printer, width_mm: f64) -> Result<Point> {
     let b = Sector::of(&spec.ribbon).bounds_mm();
     // Beads reach a little past the ribbon's edge; keep a full bead width of margin.
     let m = width_mm;
@@ -389,7 +449,7 @@ fn place(
     let (xlo, xhi) = (m - b[0], bx - m - b[2]);
     let (ylo, yhi) = (m - b[1], by - m - b[3]);
     match centre {
-        None => Ok([0.5 * (xlo + xhi), 0.5 * (ylo + yhi)]),
+        None => Ok(Point::new(0.5 * (xlo + xhi), 0.5 * (ylo + yhi))),
         Some(c) => {
             if c[0] < xlo || c[0] > xhi || c[1] < ylo || c[1] > yhi {
                 return Err(Error::invalid(
@@ -400,7 +460,7 @@ fn place(
                     ),
                 ));
             }
-            Ok(c)
+            Ok(Point::new(c[0], c[1]))
         }
     }
 }

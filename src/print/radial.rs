@@ -10,8 +10,9 @@
 //! crossing that radius, theta0 r / s, reaches N0 + k - 1/2 — splitting gaps in bit-reversed
 //! order so that the added lines spread evenly over the arc.
 
-use super::path::{dist, polar_to_xy, Layer, Role, Stroke};
+use super::path::{Layer, Role, Stroke};
 use super::sector::Sector;
+use crate::geom::Point;
 
 /// Largest relative pitch deviation of a single fan, +-(w / 2R).
 const MAX_FAN_DEVIATION: f64 = 0.12;
@@ -48,7 +49,7 @@ fn spread_order(n: usize) -> Vec<usize> {
 pub fn radial_lines(sector: &Sector, s: f64) -> Vec<RadialLine> {
     let (r_in, r_out, r_mid) = (sector.r_in_mm, sector.r_out_mm, sector.mid_radius_mm());
     let theta0 = sector.opening_rad;
-    let t_min = sector.theta_min_rad();
+    let t_min = sector.start_rad;
     if sector.width_mm() / (2.0 * r_mid) <= MAX_FAN_DEVIATION {
         let n = ((theta0 * r_mid / s).round() as usize).max(1);
         let dt = theta0 / n as f64;
@@ -113,18 +114,18 @@ pub fn active_layer(
     s: f64,
     height_mm: f64,
     z_mm: f64,
-    start_near: [f64; 2],
+    start_near: Point,
 ) -> Layer {
     let mut lines = radial_lines(sector, s);
     let ends = |l: &RadialLine| {
         (
-            polar_to_xy(l.r_start_mm, l.theta_rad),
-            polar_to_xy(sector.r_out_mm, l.theta_rad),
+            Point::polar(l.r_start_mm, l.theta_rad),
+            Point::polar(sector.r_out_mm, l.theta_rad),
         )
     };
     let near = |l: &RadialLine| {
         let (a, b) = ends(l);
-        dist(a, start_near).min(dist(b, start_near))
+        a.dist_mm(&start_near).min(b.dist_mm(&start_near))
     };
     if let (Some(f), Some(l)) = (lines.first(), lines.last()) {
         if near(l) < near(f) {
@@ -136,7 +137,7 @@ pub fn active_layer(
         .iter()
         .map(|l| {
             let (a, b) = ends(l);
-            let (p, q) = if dist(a, pen) <= dist(b, pen) {
+            let (p, q) = if a.dist_mm(&pen) <= b.dist_mm(&pen) {
                 (a, b)
             } else {
                 (b, a)

@@ -1,60 +1,82 @@
 //! The flat ribbon as a plane region: the annular sector `r_in <= r <= r_out`,
-//! `|theta| <= theta0/2` (eq. abbb's domain, `r = R + u`), or the full annulus of a ring.
+//! `start <= theta <= start + theta0` (eq. abbb's domain, `r = R + u`, theta from +x as in
+//! [`crate::geom`]), or the full annulus of a ring. An arc's middle points along
+//! [`ARC_MID_ANGLE_RAD`], as the laser route's does.
 
-use super::path::{polar_to_xy, xy_to_polar};
+use crate::geom::{segment_distance_mm, Point, ARC_MID_ANGLE_RAD};
 use crate::spec::{Ribbon, Span};
-use std::f64::consts::PI;
+use std::f64::consts::{PI, TAU};
 
-/// An annular sector centred on theta = 0 (+y), or a full annulus.
+/// An annular sector, or a full annulus.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Sector {
+    /// Inner edge radius R - w/2.
     pub r_in_mm: f64,
+    /// Outer edge radius R + w/2.
     pub r_out_mm: f64,
     /// theta0; 2 pi for a ring.
     pub opening_rad: f64,
+    /// Where the sector starts (its clockwise end; a ring's seam).
+    pub start_rad: f64,
+    /// A full ring.
     pub closed: bool,
 }
 
 impl Sector {
+    /// The flat ribbon of `ribbon`, its middle at [`ARC_MID_ANGLE_RAD`].
     pub fn of(ribbon: &Ribbon) -> Sector {
+        let opening_rad = ribbon.span.angle_rad();
         Sector {
             r_in_mm: ribbon.inner_radius_mm(),
             r_out_mm: ribbon.outer_radius_mm(),
-            opening_rad: ribbon.span.angle_rad(),
+            opening_rad,
+            start_rad: ARC_MID_ANGLE_RAD - 0.5 * opening_rad,
             closed: matches!(ribbon.span, Span::Closed),
         }
     }
 
+    /// w.
     pub fn width_mm(&self) -> f64 {
         self.r_out_mm - self.r_in_mm
     }
+    /// R.
     pub fn mid_radius_mm(&self) -> f64 {
         0.5 * (self.r_in_mm + self.r_out_mm)
     }
-    /// Lowest theta: -theta0/2 (-pi for a ring).
-    pub fn theta_min_rad(&self) -> f64 {
-        -0.5 * self.opening_rad
+    /// Direction of the sector's middle.
+    pub fn mid_rad(&self) -> f64 {
+        self.start_rad + 0.5 * self.opening_rad
     }
+    /// The angle of `p` from the sector's middle, in (-pi, pi].
+    pub fn angle_from_mid_rad(&self, p: Point) -> f64 {
+        let t = (p.angle_rad() - self.mid_rad()).rem_euclid(TAU);
+        if t > PI {
+            t - TAU
+        } else {
+            t
+        }
+    }
+    /// Flat area.
     pub fn area_mm2(&self) -> f64 {
         0.5 * self.opening_rad * (self.r_out_mm.powi(2) - self.r_in_mm.powi(2))
     }
 
     /// Distance from `p` (part frame) to the region; 0 inside.
-    pub fn outside_distance_mm(&self, p: [f64; 2]) -> f64 {
-        let (r, theta) = xy_to_polar(p);
+    pub fn outside_distance_mm(&self, p: Point) -> f64 {
+        let r = p.radius_mm();
+        let theta = self.angle_from_mid_rad(p);
         if self.closed || theta.abs() <= 0.5 * self.opening_rad {
             return (self.r_in_mm - r).max(r - self.r_out_mm).max(0.0);
         }
         // Beyond an end: the nearest point is on that end's radial edge segment.
-        let end = 0.5 * self.opening_rad * theta.signum();
-        let a = polar_to_xy(self.r_in_mm, end);
-        let b = polar_to_xy(self.r_out_mm, end);
-        let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-        let t = (((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / (dx * dx + dy * dy)).clamp(0.0, 1.0);
-        (p[0] - a[0] - t * dx).hypot(p[1] - a[1] - t * dy)
+        let end = self.mid_rad() + 0.5 * self.opening_rad * theta.signum();
+        let a = Point::polar(self.r_in_mm, end);
+        let b = Point::polar(self.r_out_mm, end);
+        segment_distance_mm(p, a, b)
     }
 
-    pub fn contains(&self, p: [f64; 2]) -> bool {
+    /// Whether `p` (part frame) is on the ribbon.
+    pub fn contains(&self, p: Point) -> bool {
         self.outside_distance_mm(p) == 0.0
     }
 
@@ -64,18 +86,18 @@ impl Sector {
             let r = self.r_out_mm;
             return [-r, -r, r, r];
         }
-        let h = 0.5 * self.opening_rad;
+        let (lo, hi) = (self.start_rad, self.start_rad + self.opening_rad);
         let mut pts = vec![
-            polar_to_xy(self.r_in_mm, -h),
-            polar_to_xy(self.r_in_mm, h),
-            polar_to_xy(self.r_out_mm, -h),
-            polar_to_xy(self.r_out_mm, h),
+            Point::polar(self.r_in_mm, lo),
+            Point::polar(self.r_in_mm, hi),
+            Point::polar(self.r_out_mm, lo),
+            Point::polar(self.r_out_mm, hi),
         ];
         // Extreme directions of the outer arc that the sector contains.
-        for k in -2..=2 {
+        for k in -4..=4 {
             let t = 0.5 * PI * k as f64;
-            if t.abs() <= h {
-                pts.push(polar_to_xy(self.r_out_mm, t));
+            if (lo..=hi).contains(&t) {
+                pts.push(Point::polar(self.r_out_mm, t));
             }
         }
         let mut b = [
@@ -85,10 +107,10 @@ impl Sector {
             f64::NEG_INFINITY,
         ];
         for p in pts {
-            b[0] = b[0].min(p[0]);
-            b[1] = b[1].min(p[1]);
-            b[2] = b[2].max(p[0]);
-            b[3] = b[3].max(p[1]);
+            b[0] = b[0].min(p.x_mm);
+            b[1] = b[1].min(p.y_mm);
+            b[2] = b[2].max(p.x_mm);
+            b[3] = b[3].max(p.y_mm);
         }
         b
     }

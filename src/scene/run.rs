@@ -141,9 +141,9 @@ fn gcode(
     profiles: &dyn Fn(&Spec) -> crate::profile::ProfileSet,
     rep: &mut SceneReport,
 ) -> Result<()> {
-    let mut parts: Vec<(PlacedPart, print::PrintPlan, &Spec)> = Vec::new();
+    let mut parts: Vec<(PlacedPart, print::Plan, &Spec)> = Vec::new();
     for s in scene.ribbons.iter().filter(|s| s.print.is_some()) {
-        let (plan, w) = print::plan::make(s, &profiles(s))?;
+        let (plan, w) = print::plan(s, &profiles(s))?;
         rep.warnings
             .extend(w.into_iter().map(|w| format!("{}: {w}", s.name)));
         parts.push((print::part(s, &plan), plan, s));
@@ -192,7 +192,7 @@ fn gcode(
     Ok(())
 }
 
-fn same_print_settings(a: &print::PrintPlan, b: &print::PrintPlan) -> bool {
+fn same_print_settings(a: &print::Plan, b: &print::Plan) -> bool {
     a.printer == b.printer
         && a.material == b.material
         && a.passive_layer_mm == b.passive_layer_mm
@@ -202,7 +202,7 @@ fn same_print_settings(a: &print::PrintPlan, b: &print::PrintPlan) -> bool {
 
 /// Shelf packing of the parts' bounding boxes on the bed, 5 mm apart, centred as a block.
 /// None when they do not fit.
-pub fn layout(parts: &[PlacedPart], plan: &print::PrintPlan) -> Option<Vec<PlacedPart>> {
+pub fn layout(parts: &[PlacedPart], plan: &print::Plan) -> Option<Vec<PlacedPart>> {
     let gap = 5.0;
     let (bx, by) = (plan.printer.bed_x_mm, plan.printer.bed_y_mm);
     let boxes: Vec<[f64; 4]> = parts.iter().map(bbox).collect();
@@ -228,7 +228,7 @@ pub fn layout(parts: &[PlacedPart], plan: &print::PrintPlan) -> Option<Vec<Place
         placed
             .into_iter()
             .map(|(mut p, o)| {
-                p.offset_mm = [o[0] + ox, o[1] + oy];
+                p.offset_mm = crate::geom::Point::new(o[0] + ox, o[1] + oy);
                 p
             })
             .collect(),
@@ -246,10 +246,10 @@ fn bbox(p: &PlacedPart) -> [f64; 4] {
     for l in &p.layers {
         for s in &l.strokes {
             for q in &s.points {
-                b[0] = b[0].min(q[0]);
-                b[1] = b[1].min(q[1]);
-                b[2] = b[2].max(q[0]);
-                b[3] = b[3].max(q[1]);
+                b[0] = b[0].min(q.x_mm);
+                b[1] = b[1].min(q.y_mm);
+                b[2] = b[2].max(q.x_mm);
+                b[3] = b[3].max(q.y_mm);
             }
         }
     }

@@ -10,4 +10,4 @@ pub mod transitions;
 
 pub use facets::{facet_angle_rad, predicted_sides};
 pub use overcurvature::{overcurvature, overcurvature_at_thickness};
-pub use timoshenko::{Bilayer, Layer};
+pub use timoshenko::{Bilayer, Ply};

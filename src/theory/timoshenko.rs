@@ -6,18 +6,23 @@
 //! `n = E1/E2` the modulus ratio and `h = t1 + t2`. The formula is symmetric under swapping
 //! the layers (m -> 1/m, n -> 1/n), and linear in `de`, so inverting it for `de` is exact.
 
-/// One layer of a bilayer.
+/// One ply of a bilayer: a bonded sheet or a stack of printed layers, as thick and as stiff
+/// as the formula needs it.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Layer {
+pub struct Ply {
+    /// t1 or t2.
     pub thickness_mm: f64,
+    /// E1 or E2; only the ratio n enters kappa.
     pub young_mpa: f64,
 }
 
 /// Two bonded layers.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Bilayer {
-    pub first: Layer,
-    pub second: Layer,
+    /// The ply of thickness t1 and modulus E1.
+    pub first: Ply,
+    /// The ply of thickness t2 and modulus E2.
+    pub second: Ply,
 }
 
 impl Bilayer {
