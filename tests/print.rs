@@ -112,7 +112,7 @@ fn coverage(g: &Gcode, layer: usize, s: &Sector, c: [f64; 2]) -> (f64, f64) {
     )
 }
 
-/// Every check of the issue on one spec; returns the measured numbers.
+/// Every fabrication check on one spec; returns the measured numbers.
 fn check(name: &str, spec: &Spec) -> Measured {
     let profiles = ProfileSet::bundled();
     let printed = print::generate(spec, &profiles).unwrap_or_else(|e| panic!("{name}: {e}"));

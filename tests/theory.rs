@@ -13,7 +13,7 @@ fn overcurvature_matches_the_paper() {
     let x: f64 = 1.0001e-2;
     let closed = (4.0 * (0.5 * x).sin() - 2.0 * x * (0.5 * x).cos()) / (x - x.sin());
     assert!((overcurvature(x) - closed).abs() < 1e-7);
-    // kappa w = pi/2: the issue quotes 1.0634 for the formula.
+    // kappa w = pi/2: eq. (lambda) evaluated by hand gives 1.0634.
     assert!((overcurvature(PI / 2.0) - 1.0634).abs() < 5e-4);
 }
 
@@ -190,8 +190,8 @@ mod revolution {
     };
     use std::f64::consts::PI;
 
-    /// The issue's half-ring: R = 100, w = 10, t = 0.5, nu = 0.5.
-    fn issue(mid_radius_mm: f64) -> Ribbon {
+    /// The reference half-ring at mid radius R: w = 10, t = 0.5, nu = 0.5.
+    fn half_ring(mid_radius_mm: f64) -> Ribbon {
         Ribbon {
             mid_radius_mm,
             width_mm: 10.0,
@@ -206,7 +206,7 @@ mod revolution {
         // so no term vanishes by symmetry.
         let ribbon = Ribbon {
             poisson: 0.3,
-            ..issue(20.0)
+            ..half_ring(20.0)
         };
         let kappa = |u: f64| 0.3 + 0.02 * u;
         let (g, g_fd, h, h_fd) =
@@ -234,7 +234,7 @@ mod revolution {
         // R/w = 1000: the finite-R terms are 1e-3 smaller than the bending correction.
         for kw in [PI / 2.0, PI, 5.0] {
             let k = kw / 10.0;
-            let r = toroidal_state(&issue(1e4), &|_| k);
+            let r = toroidal_state(&half_ring(1e4), &|_| k);
             assert!(r.converged);
             let limit = overcurvature_at_thickness(kw, 0.5 * k);
             assert!(
@@ -252,27 +252,27 @@ mod revolution {
     #[test]
     fn converges_at_second_order_in_the_interval_size() {
         let k = PI / 10.0;
-        let l = |n| toroidal_state_on(&issue(100.0), &|_| k, n, None).overcurvature;
+        let l = |n| toroidal_state_on(&half_ring(100.0), &|_| k, n, None).overcurvature;
         let (a, b, c) = (l(32), l(64), l(128));
         let order = ((a - b) / (b - c)).log2();
         assert!((order - 2.0).abs() < 0.1, "order {order}");
         // One solve on 128 intervals is 4e-5 off; toroidal_state extrapolates from 64 and 128.
         let extrapolated = c + (c - b) / 3.0;
         assert!((c / extrapolated - 1.0).abs() < 4e-5);
-        let x = toroidal_state(&issue(100.0), &|_| k).overcurvature;
+        let x = toroidal_state(&half_ring(100.0), &|_| k).overcurvature;
         assert!((x / extrapolated - 1.0).abs() < 1e-12);
         // At kappa w = 5 one solve is 1e-4 off, the extrapolation under 1e-5 (against 512).
         let k = 0.5;
-        let l = |n| toroidal_state_on(&issue(100.0), &|_| k, n, None).overcurvature;
+        let l = |n| toroidal_state_on(&half_ring(100.0), &|_| k, n, None).overcurvature;
         let fine = l(512);
-        let x = toroidal_state(&issue(100.0), &|_| k).overcurvature;
+        let x = toroidal_state(&half_ring(100.0), &|_| k).overcurvature;
         assert!((l(128) / fine - 1.0).abs() > 5e-5);
         assert!((x / fine - 1.0).abs() < 1e-5, "{x} vs {fine}");
     }
 
     #[test]
     fn a_flat_arc_is_the_zero_energy_state() {
-        let r = toroidal_state(&issue(100.0), &|_| 0.0);
+        let r = toroidal_state(&half_ring(100.0), &|_| 0.0);
         assert!(r.converged, "{r:?}");
         assert!(r.stretching + r.bending < 1e-24);
         assert!((r.overcurvature - 1.0).abs() < 1e-12);
@@ -281,11 +281,11 @@ mod revolution {
     #[test]
     fn holding_lambda_away_from_the_minimum_costs_energy() {
         let k = PI / 10.0;
-        let best = toroidal_state(&issue(100.0), &|_| k);
+        let best = toroidal_state(&half_ring(100.0), &|_| k);
         let total = |r: &ribbonfab::theory::revolution::Revolution| r.stretching + r.bending;
         for dl in [-0.02, 0.02] {
             let held = toroidal_state_on(
-                &issue(100.0),
+                &half_ring(100.0),
                 &|_| k,
                 ribbonfab::theory::revolution::INTERVALS,
                 Some(best.overcurvature + dl),

@@ -38,7 +38,7 @@ impl Arc {
         self.centre.plus(Point::polar(self.radius_mm, self.end_rad))
     }
     /// Angle swept.
-    pub fn sweep_rad(&self) -> f64 {
+    pub(crate) fn sweep_rad(&self) -> f64 {
         self.end_rad - self.start_rad
     }
 }
@@ -55,6 +55,7 @@ pub struct Circle {
 /// One element of a closed outline, traversed in order.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Edge {
+    /// A straight edge.
     Line(Line),
     /// An arc, traversed counter-clockwise (`reversed = false`) or clockwise.
     Arc {
@@ -123,7 +124,7 @@ impl Operation {
         }
     }
     /// AutoCAD colour index of the layer: 1 red for cuts, 5 blue for scores.
-    pub fn aci(&self) -> i32 {
+    pub(crate) fn aci(&self) -> i32 {
         match self {
             Operation::Score => 5,
             Operation::Cut => 1,

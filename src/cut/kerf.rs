@@ -6,7 +6,7 @@
 
 /// Radius of the cut path for an edge of radius `edge_mm`, moved `kerf/2` away from the
 /// part: outward for an outer edge, inward for an inner one.
-pub fn offset_radius_mm(edge_mm: f64, kerf_mm: f64, outer: bool) -> f64 {
+pub(crate) fn offset_radius_mm(edge_mm: f64, kerf_mm: f64, outer: bool) -> f64 {
     if outer {
         edge_mm + 0.5 * kerf_mm
     } else {
@@ -18,6 +18,6 @@ pub fn offset_radius_mm(edge_mm: f64, kerf_mm: f64, outer: bool) -> f64 {
 /// away from the part, meets the circle of radius `radius_mm`: the angle
 /// `end_rad + side asin(kerf / (2 radius))`, with `side = +1` for the counter-clockwise
 /// end and `-1` for the clockwise one.
-pub fn end_angle_rad(end_rad: f64, radius_mm: f64, kerf_mm: f64, side: f64) -> f64 {
+pub(crate) fn end_angle_rad(end_rad: f64, radius_mm: f64, kerf_mm: f64, side: f64) -> f64 {
     end_rad + side * (0.5 * kerf_mm / radius_mm).asin()
 }

@@ -7,12 +7,12 @@ use super::geom::{Circle, Line, Point, Shape};
 use super::plan::Plan;
 
 /// Half-length of the crosshair's arms, at most.
-pub const CROSS_ARM_MM: f64 = 5.0;
+pub(crate) const CROSS_ARM_MM: f64 = 5.0;
 /// The flag's radial tick runs from `frame - FLAG_INSET_MM` to `frame - FLAG_GAP_MM`.
-pub const FLAG_INSET_MM: f64 = 8.0;
-pub const FLAG_GAP_MM: f64 = 2.0;
+pub(crate) const FLAG_INSET_MM: f64 = 8.0;
+pub(crate) const FLAG_GAP_MM: f64 = 2.0;
 /// Length of the flag's counter-clockwise foot.
-pub const FLAG_FOOT_MM: f64 = 3.0;
+pub(crate) const FLAG_FOOT_MM: f64 = 3.0;
 
 /// The marks, in cutting order.
 pub fn registration(plan: &Plan) -> Vec<Shape> {

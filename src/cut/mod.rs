@@ -12,6 +12,8 @@
 //! [`Plan::curvature`] is the curvature profile kappa(r) the released ribbon takes, for the
 //! shell solver.
 
+#![warn(missing_docs)]
+
 pub mod dxf;
 pub mod geom;
 pub mod kerf;
@@ -42,24 +44,18 @@ pub(crate) fn num(v: f64) -> String {
 }
 
 /// The first job: registration marks and the radial slits, on the active sheet.
-pub fn strips_drawing(plan: &Plan) -> Drawing {
-    Drawing {
-        size_mm: plan.sheet_size_mm,
-        groups: vec![
-            Group {
-                operation: Operation::Score,
-                shapes: marks::registration(plan),
-            },
-            Group {
-                operation: Operation::Cut,
-                shapes: strips::slits(plan),
-            },
-        ],
-    }
+pub(crate) fn strips_drawing(plan: &Plan) -> Drawing {
+    job(plan, strips::slits(plan))
 }
 
 /// The second job: the same marks and the kerf-compensated ribbon, on the cured bilayer.
-pub fn ribbon_drawing(plan: &Plan) -> Drawing {
+pub(crate) fn ribbon_drawing(plan: &Plan) -> Drawing {
+    job(plan, outline::ribbon(plan))
+}
+
+/// A job on the plan's sheet: the registration marks scored first (the sheet has not moved
+/// yet), then `cuts`.
+fn job(plan: &Plan, cuts: Vec<geom::Shape>) -> Drawing {
     Drawing {
         size_mm: plan.sheet_size_mm,
         groups: vec![
@@ -69,7 +65,7 @@ pub fn ribbon_drawing(plan: &Plan) -> Drawing {
             },
             Group {
                 operation: Operation::Cut,
-                shapes: outline::ribbon(plan),
+                shapes: cuts,
             },
         ],
     }

@@ -19,12 +19,12 @@ use crate::theory::timoshenko::{Bilayer, Ply};
 use std::f64::consts::TAU;
 
 /// Clear sheet outside the frame circle, on every side of the drawing.
-pub const SHEET_MARGIN_MM: f64 = 5.0;
+pub(crate) const SHEET_MARGIN_MM: f64 = 5.0;
 /// Room between the stretched strips' outer end and the frame, for the clamp and the
 /// theta = 0 registration flag.
-pub const FRAME_CLEARANCE_MM: f64 = 10.0;
+pub(crate) const FRAME_CLEARANCE_MM: f64 = 10.0;
 /// Curvature variation across the ribbon above which the plan warns.
-pub const KAPPA_VARIATION_WARN: f64 = 0.05;
+pub(crate) const KAPPA_VARIATION_WARN: f64 = 0.05;
 
 /// Everything the strip and ribbon files are made from.
 #[derive(Debug, Clone, PartialEq)]
@@ -126,7 +126,7 @@ impl Plan {
     }
 
     /// The angles of the slits, in cutting order (counter-clockwise).
-    pub fn slit_angles_rad(&self) -> Vec<f64> {
+    pub(crate) fn slit_angles_rad(&self) -> Vec<f64> {
         if self.slits_closed {
             (0..self.slit_count)
                 .map(|i| i as f64 * self.pitch_rad)

@@ -16,7 +16,7 @@ pub fn section_mm2(width_mm: f64, height_mm: f64) -> f64 {
 }
 
 /// Centre-line spacing at which beads of this width and height just touch.
-pub fn spacing_from_width_mm(width_mm: f64, height_mm: f64) -> f64 {
+pub(crate) fn spacing_from_width_mm(width_mm: f64, height_mm: f64) -> f64 {
     width_mm - rounding_mm(height_mm)
 }
 
@@ -26,7 +26,7 @@ pub fn width_from_spacing_mm(spacing_mm: f64, height_mm: f64) -> f64 {
 }
 
 /// Filament cross-section (mm^2).
-pub fn filament_area_mm2(filament_diameter_mm: f64) -> f64 {
+pub(crate) fn filament_area_mm2(filament_diameter_mm: f64) -> f64 {
     0.25 * PI * filament_diameter_mm * filament_diameter_mm
 }
 

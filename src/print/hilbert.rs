@@ -86,9 +86,13 @@ fn recurse(out: &mut Vec<(i64, i64)>, p: (i64, i64), a: (i64, i64), b: (i64, i64
 /// A radial band of the sector: cell rows `r_a + (j + 1/2) s` for `j < rows`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Band {
+    /// Inner radius of the band.
     pub r_a_mm: f64,
+    /// Cells across the band, radially.
     pub rows: usize,
+    /// Cells along the arc (even, so the curve takes unit steps).
     pub cols: usize,
+    /// Angle of one cell.
     pub dtheta_rad: f64,
 }
 
@@ -157,7 +161,7 @@ fn step_spacing(band: &Band, s: f64, a: (f64, f64), b: (f64, f64)) -> f64 {
 
 /// The passive layer at height `z_mm`: Hilbert curves over the sector's bands, joined into
 /// as few strokes as possible (one for a single band).
-pub fn passive_layer(sector: &Sector, spacing_mm: f64, height_mm: f64, z_mm: f64) -> Layer {
+pub(crate) fn passive_layer(sector: &Sector, spacing_mm: f64, height_mm: f64, z_mm: f64) -> Layer {
     let (s, bands) = bands(sector, spacing_mm);
     let mut strokes: Vec<Stroke> = Vec::new();
     let mut cur: Option<Stroke> = None;

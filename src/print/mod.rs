@@ -7,6 +7,8 @@
 //! in the part frame: [`hilbert`], [`radial`]) -> [`gcode::emit`] (placed parts on one bed).
 //! [`parse`] reads G-code back; [`inspect`] measures volume and coverage from it.
 
+#![warn(missing_docs)]
+
 pub mod flow;
 pub mod gcode;
 pub mod hilbert;

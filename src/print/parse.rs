@@ -8,7 +8,9 @@ use std::collections::BTreeMap;
 /// One G0/G1 line.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Move {
+    /// Where the nozzle was (X, Y, Z).
     pub from: [f64; 3],
+    /// Where it goes.
     pub to: [f64; 3],
     /// Filament pushed (mm); negative for a retraction.
     pub e_mm: f64,
@@ -16,13 +18,16 @@ pub struct Move {
     pub feed_mm_s: f64,
     /// Index into [`Gcode::layers`] (None before the first `;LAYER_CHANGE`).
     pub layer: Option<usize>,
+    /// The last `;TYPE:` seen.
     pub role: Option<String>,
+    /// The last `;WIDTH:` seen.
     pub width_mm: Option<f64>,
     /// 1-based line number.
     pub line: usize,
 }
 
 impl Move {
+    /// Length in the bed plane.
     pub fn xy_length_mm(&self) -> f64 {
         (self.to[0] - self.from[0]).hypot(self.to[1] - self.from[1])
     }
@@ -31,7 +36,7 @@ impl Move {
         self.e_mm > 0.0 && self.xy_length_mm() > 0.0
     }
     /// Pulls filament back without moving.
-    pub fn is_retraction(&self) -> bool {
+    pub(crate) fn is_retraction(&self) -> bool {
         self.e_mm < 0.0 && self.xy_length_mm() == 0.0
     }
 }
@@ -39,24 +44,33 @@ impl Move {
 /// A `;LAYER_CHANGE` block's declared height.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LayerMark {
+    /// The `;Z:` value.
     pub z_mm: f64,
+    /// The `;HEIGHT:` value.
     pub height_mm: f64,
+    /// 1-based line of `;LAYER_CHANGE`.
     pub line: usize,
 }
 
 /// A heater command: `M104`/`M140` set, `M109`/`M190` set and wait.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Heater {
+    /// `M104`, `M109`, `M140` or `M190`.
     pub code: String,
+    /// The `S` temperature.
     pub temp_c: f64,
+    /// 1-based line number.
     pub line: usize,
 }
 
 /// A parsed file.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Gcode {
+    /// Every G0/G1, in order.
     pub moves: Vec<Move>,
+    /// Every `;LAYER_CHANGE` block.
     pub layers: Vec<LayerMark>,
+    /// Every heater command.
     pub heaters: Vec<Heater>,
     /// Every command word in order with its line (`G28`, `M84`, ...).
     pub commands: Vec<(String, usize)>,
@@ -65,9 +79,11 @@ pub struct Gcode {
 }
 
 impl Gcode {
+    /// Retractions (E pulled back without moving).
     pub fn retractions(&self) -> usize {
         self.moves.iter().filter(|m| m.is_retraction()).count()
     }
+    /// Line of the first bead.
     pub fn first_extrusion_line(&self) -> Option<usize> {
         self.moves.iter().find(|m| m.is_extrusion()).map(|m| m.line)
     }
@@ -79,7 +95,7 @@ impl Gcode {
             .map(|(_, l)| *l)
     }
     /// The position after the last move.
-    pub fn end_position(&self) -> Option<[f64; 3]> {
+    pub(crate) fn end_position(&self) -> Option<[f64; 3]> {
         self.moves.last().map(|m| m.to)
     }
 }
@@ -94,15 +110,17 @@ fn number(word: &str, line: usize) -> Result<f64, String> {
 /// Parse G-code text. Unknown commands are recorded but otherwise ignored; malformed numbers
 /// are errors naming the line.
 pub fn parse(text: &str) -> Result<Gcode, String> {
-    let mut g = Gcode::default();
-    let mut pos = [0.0f64; 3];
-    let mut abs_xyz = true;
-    let mut abs_e = true;
-    let mut e_pos = 0.0f64;
-    let mut feed = 0.0f64;
-    let mut role: Option<String> = None;
-    let mut width: Option<f64> = None;
-    let mut pending: Option<(Option<f64>, Option<f64>, usize)> = None;
+    let mut r = Reader {
+        g: Gcode::default(),
+        pos: [0.0; 3],
+        abs_xyz: true,
+        abs_e: true,
+        e_pos: 0.0,
+        feed: 0.0,
+        role: None,
+        width: None,
+        pending: None,
+    };
     for (i, raw) in text.lines().enumerate() {
         let line = i + 1;
         let (code, comment) = match raw.find(';') {
@@ -110,111 +128,142 @@ pub fn parse(text: &str) -> Result<Gcode, String> {
             None => (raw, None),
         };
         if let Some(c) = comment {
-            if code.trim().is_empty() {
-                if c == "LAYER_CHANGE" {
-                    pending = Some((None, None, line));
-                } else if let Some(v) = c.strip_prefix("Z:") {
-                    if let Some(p) = pending.as_mut() {
-                        p.0 = Some(number(v, line)?);
-                    }
-                } else if let Some(v) = c.strip_prefix("HEIGHT:") {
-                    if let Some(p) = pending.as_mut() {
-                        p.1 = Some(number(v, line)?);
-                    }
-                } else if let Some(v) = c.strip_prefix("TYPE:") {
-                    role = Some(v.to_string());
-                } else if let Some(v) = c.strip_prefix("WIDTH:") {
-                    width = Some(number(v, line)?);
-                } else if let Some((k, v)) = c.split_once(" = ") {
-                    g.footer.insert(k.trim().to_string(), v.trim().to_string());
-                }
-            }
-            if let Some((Some(z), Some(h), l)) = pending {
-                g.layers.push(LayerMark {
-                    z_mm: z,
-                    height_mm: h,
-                    line: l,
-                });
-                pending = None;
-            }
+            r.comment(c, code.trim().is_empty(), line)?;
         }
         let mut words = code.split_whitespace();
         let Some(cmd) = words.next() else { continue };
         let cmd = cmd.to_ascii_uppercase();
-        g.commands.push((cmd.clone(), line));
+        r.g.commands.push((cmd.clone(), line));
         let mut args: BTreeMap<char, f64> = BTreeMap::new();
-        let rest: Vec<&str> = words.collect();
         let numeric_args = matches!(
             cmd.as_str(),
             "G0" | "G1" | "G92" | "M104" | "M109" | "M140" | "M190"
         );
         if numeric_args {
-            for w in rest {
+            for w in words {
                 let mut ch = w.chars();
                 let Some(letter) = ch.next() else { continue };
                 args.insert(letter.to_ascii_uppercase(), number(ch.as_str(), line)?);
             }
         }
-        match cmd.as_str() {
-            "G90" => abs_xyz = true,
-            "G91" => abs_xyz = false,
-            "M82" => abs_e = true,
-            "M83" => abs_e = false,
+        r.command(&cmd, &args, line);
+    }
+    Ok(r.g)
+}
+
+/// The parser's state between lines: the modal settings and the annotations in force.
+struct Reader {
+    g: Gcode,
+    pos: [f64; 3],
+    abs_xyz: bool,
+    abs_e: bool,
+    e_pos: f64,
+    feed: f64,
+    role: Option<String>,
+    width: Option<f64>,
+    /// A `;LAYER_CHANGE` waiting for its `;Z:` and `;HEIGHT:`, with its line.
+    pending: Option<(Option<f64>, Option<f64>, usize)>,
+}
+
+impl Reader {
+    /// A comment; `alone` when the line holds nothing else (only those annotate).
+    fn comment(&mut self, c: &str, alone: bool, line: usize) -> Result<(), String> {
+        if alone {
+            if c == "LAYER_CHANGE" {
+                self.pending = Some((None, None, line));
+            } else if let Some(v) = c.strip_prefix("Z:") {
+                if let Some(p) = self.pending.as_mut() {
+                    p.0 = Some(number(v, line)?);
+                }
+            } else if let Some(v) = c.strip_prefix("HEIGHT:") {
+                if let Some(p) = self.pending.as_mut() {
+                    p.1 = Some(number(v, line)?);
+                }
+            } else if let Some(v) = c.strip_prefix("TYPE:") {
+                self.role = Some(v.to_string());
+            } else if let Some(v) = c.strip_prefix("WIDTH:") {
+                self.width = Some(number(v, line)?);
+            } else if let Some((k, v)) = c.split_once(" = ") {
+                self.g
+                    .footer
+                    .insert(k.trim().to_string(), v.trim().to_string());
+            }
+        }
+        if let Some((Some(z), Some(h), l)) = self.pending {
+            self.g.layers.push(LayerMark {
+                z_mm: z,
+                height_mm: h,
+                line: l,
+            });
+            self.pending = None;
+        }
+        Ok(())
+    }
+
+    /// One command with its numeric arguments.
+    fn command(&mut self, cmd: &str, args: &BTreeMap<char, f64>, line: usize) {
+        match cmd {
+            "G90" => self.abs_xyz = true,
+            "G91" => self.abs_xyz = false,
+            "M82" => self.abs_e = true,
+            "M83" => self.abs_e = false,
             "G92" => {
                 if let Some(e) = args.get(&'E') {
-                    e_pos = *e;
+                    self.e_pos = *e;
                 }
                 for (k, a) in ['X', 'Y', 'Z'].iter().enumerate() {
                     if let Some(v) = args.get(a) {
-                        pos[k] = *v;
+                        self.pos[k] = *v;
                     }
                 }
             }
             "M104" | "M109" | "M140" | "M190" => {
                 if let Some(s) = args.get(&'S') {
-                    g.heaters.push(Heater {
-                        code: cmd.clone(),
+                    self.g.heaters.push(Heater {
+                        code: cmd.to_string(),
                         temp_c: *s,
                         line,
                     });
                 }
             }
-            "G0" | "G1" => {
-                if let Some(f) = args.get(&'F') {
-                    feed = f / 60.0;
-                }
-                let mut to = pos;
-                for (k, a) in ['X', 'Y', 'Z'].iter().enumerate() {
-                    if let Some(v) = args.get(a) {
-                        to[k] = if abs_xyz { *v } else { pos[k] + v };
-                    }
-                }
-                let de = match args.get(&'E') {
-                    None => 0.0,
-                    Some(e) if abs_e => {
-                        let d = e - e_pos;
-                        e_pos = *e;
-                        d
-                    }
-                    Some(e) => *e,
-                };
-                let moved = to != pos || de != 0.0;
-                if moved {
-                    g.moves.push(Move {
-                        from: pos,
-                        to,
-                        e_mm: de,
-                        feed_mm_s: feed,
-                        layer: g.layers.len().checked_sub(1),
-                        role: role.clone(),
-                        width_mm: width,
-                        line,
-                    });
-                }
-                pos = to;
-            }
+            "G0" | "G1" => self.motion(args, line),
             _ => {}
         }
     }
-    Ok(g)
+
+    /// A G0/G1: the move it makes, if any.
+    fn motion(&mut self, args: &BTreeMap<char, f64>, line: usize) {
+        let pos = self.pos;
+        if let Some(f) = args.get(&'F') {
+            self.feed = f / 60.0;
+        }
+        let mut to = pos;
+        for (k, a) in ['X', 'Y', 'Z'].iter().enumerate() {
+            if let Some(v) = args.get(a) {
+                to[k] = if self.abs_xyz { *v } else { pos[k] + v };
+            }
+        }
+        let de = match args.get(&'E') {
+            None => 0.0,
+            Some(e) if self.abs_e => {
+                let d = e - self.e_pos;
+                self.e_pos = *e;
+                d
+            }
+            Some(e) => *e,
+        };
+        if to != pos || de != 0.0 {
+            self.g.moves.push(Move {
+                from: pos,
+                to,
+                e_mm: de,
+                feed_mm_s: self.feed,
+                layer: self.g.layers.len().checked_sub(1),
+                role: self.role.clone(),
+                width_mm: self.width,
+                line,
+            });
+        }
+        self.pos = to;
+    }
 }

@@ -17,7 +17,7 @@ pub enum Role {
 
 impl Role {
     /// PrusaSlicer's role name for `;TYPE:`.
-    pub fn gcode_type(self) -> &'static str {
+    pub(crate) fn gcode_type(self) -> &'static str {
         match self {
             Role::Passive => "Solid infill",
             Role::Active => "Internal infill",

@@ -20,8 +20,11 @@ const MAX_FAN_DEVIATION: f64 = 0.12;
 /// One radial line: angle, and radial extent (the bead runs from `r_start` to the outer edge).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RadialLine {
+    /// Its angle, from +x.
     pub theta_rad: f64,
+    /// Where the bead starts (the inner edge, or further out for an added line).
     pub r_start_mm: f64,
+    /// Its centre-line spacing to the neighbours.
     pub spacing_mm: f64,
 }
 
@@ -109,7 +112,7 @@ pub fn radial_lines(sector: &Sector, s: f64) -> Vec<RadialLine> {
 
 /// One active layer: every line once, consecutive lines in alternating direction. The layer
 /// starts at whichever end of the fan is nearer `start_near` (where the nozzle is).
-pub fn active_layer(
+pub(crate) fn active_layer(
     sector: &Sector,
     s: f64,
     height_mm: f64,

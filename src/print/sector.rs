@@ -44,7 +44,7 @@ impl Sector {
         0.5 * (self.r_in_mm + self.r_out_mm)
     }
     /// Direction of the sector's middle.
-    pub fn mid_rad(&self) -> f64 {
+    pub(crate) fn mid_rad(&self) -> f64 {
         self.start_rad + 0.5 * self.opening_rad
     }
     /// The angle of `p` from the sector's middle, in (-pi, pi].

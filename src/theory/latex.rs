@@ -14,7 +14,9 @@ use super::timoshenko::Bilayer;
 /// The radial strip band and its average strain.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StrainProfile {
+    /// Inner end of the strips.
     pub r_min_mm: f64,
+    /// Outer end of the strips.
     pub r_max_mm: f64,
     /// eps0, the average imposed strain.
     pub eps0: f64,
@@ -32,7 +34,7 @@ impl StrainProfile {
     }
 
     /// The eps0 that gives strain `eps_at_r` at radius `r_mm`.
-    pub fn eps0_for(r_min_mm: f64, r_max_mm: f64, r_mm: f64, eps_at_r: f64) -> f64 {
+    pub(crate) fn eps0_for(r_min_mm: f64, r_max_mm: f64, r_mm: f64, eps_at_r: f64) -> f64 {
         eps_at_r * r_mm * (r_max_mm / r_min_mm).ln() / (r_max_mm - r_min_mm)
     }
 }
@@ -41,7 +43,9 @@ impl StrainProfile {
 /// ribbon's reference curvature.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LatexCurvature {
+    /// eps(r) of the stretched strips.
     pub profile: StrainProfile,
+    /// The two sheets, whose Timoshenko gain turns eps into kappa.
     pub bilayer: Bilayer,
 }
 

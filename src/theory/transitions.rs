@@ -37,10 +37,10 @@ pub struct Calibration {
 
 /// `f(Y) / Y^4` as `Y -> 0`: the Gram determinant of `u` and `-u^3/6` over the unit width,
 /// divided by `<u^2> = 1/12`.
-pub const SMALL_KW_STRETCHING: f64 = 1.0 / 100_800.0;
+pub(crate) const SMALL_KW_STRETCHING: f64 = 1.0 / 100_800.0;
 
 /// `f(Y)` as `Y -> infinity` on average: `<u^2> = 1/12` over the unit width.
-pub const LARGE_KW_STRETCHING: f64 = 1.0 / 12.0;
+pub(crate) const LARGE_KW_STRETCHING: f64 = 1.0 / 12.0;
 
 impl Calibration {
     /// eq. trans1's prefactor implied by `k`: `w1 = c1 (t R / kappa)^(1/3)`.
@@ -58,8 +58,11 @@ impl Calibration {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Regime {
+    /// Bending-dominated: a torus-like surface of revolution (eq. lambda).
     Toroidal,
+    /// Between the two, beside the boundary.
     Intermediate,
+    /// Stretching-dominated: developable facets (eq. theta).
     Faceted,
 }
 
