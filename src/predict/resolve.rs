@@ -67,7 +67,7 @@ fn route_curvature(
                 key: "print".into(),
                 hint: "solver.route = \"print\" needs a [print] table".into(),
             })?;
-            let (plan, _) = crate::print::plan::make(spec, profiles)?;
+            let (plan, _) = crate::print::plan(spec, profiles)?;
             let mat = profiles.material(&print.material)?;
             (
                 Kappa::Constant(plan.kappa_per_mm()),

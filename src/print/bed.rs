@@ -1,14 +1,14 @@
 //! Several parts on one bed: which plans can share a print, and a shelf packing of the
 //! parts' bounding boxes that places them.
 
-use super::{PlacedPart, PrintPlan};
+use super::{PlacedPart, Plan};
 
 /// Space left between parts and around the block, in mm.
 const GAP_MM: f64 = 5.0;
 
 /// Whether two plans can print in one job: same printer, material and layer stack (a bed
 /// runs one G-code program, one temperature and one layer height at a time).
-pub(crate) fn same_print_settings(a: &PrintPlan, b: &PrintPlan) -> bool {
+pub(crate) fn same_print_settings(a: &Plan, b: &Plan) -> bool {
     a.printer == b.printer
         && a.material == b.material
         && a.passive_layer_mm == b.passive_layer_mm
@@ -18,7 +18,7 @@ pub(crate) fn same_print_settings(a: &PrintPlan, b: &PrintPlan) -> bool {
 
 /// Shelf packing of the parts' bounding boxes on the bed, [`GAP_MM`] apart, centred as a
 /// block. None when they do not fit.
-pub(crate) fn layout(parts: &[PlacedPart], plan: &PrintPlan) -> Option<Vec<PlacedPart>> {
+pub(crate) fn layout(parts: &[PlacedPart], plan: &Plan) -> Option<Vec<PlacedPart>> {
     let gap = GAP_MM;
     let (bx, by) = (plan.printer.bed_x_mm, plan.printer.bed_y_mm);
     let mut placed = Vec::new();
@@ -44,7 +44,7 @@ pub(crate) fn layout(parts: &[PlacedPart], plan: &PrintPlan) -> Option<Vec<Place
         placed
             .into_iter()
             .map(|(mut p, o)| {
-                p.offset_mm = [o[0] + ox, o[1] + oy];
+                p.offset_mm = crate::geom::Point::new(o[0] + ox, o[1] + oy);
                 p
             })
             .collect(),
@@ -65,10 +65,10 @@ fn bbox(p: &PlacedPart) -> [f64; 4] {
         .flat_map(|l| &l.strokes)
         .flat_map(|s| &s.points)
     {
-        b[0] = b[0].min(q[0]);
-        b[1] = b[1].min(q[1]);
-        b[2] = b[2].max(q[0]);
-        b[3] = b[3].max(q[1]);
+        b[0] = b[0].min(q.x_mm);
+        b[1] = b[1].min(q.y_mm);
+        b[2] = b[2].max(q.x_mm);
+        b[3] = b[3].max(q.y_mm);
     }
     b
 }

@@ -207,9 +207,9 @@ fn gcode(
     profiles: &dyn Fn(&Spec) -> ProfileSet,
     rep: &mut SceneReport,
 ) -> Result<()> {
-    let mut parts: Vec<(PlacedPart, print::PrintPlan, &Spec)> = Vec::new();
+    let mut parts: Vec<(PlacedPart, print::Plan, &Spec)> = Vec::new();
     for s in scene.ribbons.iter().filter(|s| s.print.is_some()) {
-        let (plan, w) = print::plan::make(s, &profiles(s))?;
+        let (plan, w) = print::plan(s, &profiles(s))?;
         rep.warnings
             .extend(w.into_iter().map(|w| format!("{}: {w}", s.name)));
         parts.push((print::part(s, &plan), plan, s));
@@ -253,7 +253,7 @@ fn one_bed(
     scene: &Scene,
     dir: &Path,
     placed: &[PlacedPart],
-    plan: &print::PrintPlan,
+    plan: &print::Plan,
     rep: &mut SceneReport,
 ) -> Result<()> {
     let out = print::gcode::emit(placed, plan)?;
