@@ -50,6 +50,10 @@ pub enum Error {
     /// The solver could not produce a result (bad mesh, non-finite state, ...).
     #[error("solver: {0}")]
     Solver(String),
+
+    /// The user asked the command to stop (Ctrl-C or SIGTERM).
+    #[error("interrupted: no file was left half-written; run the same command again to finish (finished work is kept)")]
+    Interrupted,
 }
 
 impl Error {

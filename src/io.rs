@@ -65,3 +65,91 @@ pub fn write_all_atomic(files: &[(std::path::PathBuf, Vec<u8>)]) -> Result<()> {
     }
     Ok(())
 }
+
+/// The one rule for a name that comes from input and becomes part of an output path (a spec's
+/// or scene ribbon's `name`, a sweep's `name`): letters, digits, `-` and `_`, at most 100 of
+/// them. No separator, no `..`, no leading dot, so the name can never leave the folder it is
+/// joined to; `key` is the input key the error names.
+pub fn check_name(key: &str, name: &str) -> Result<()> {
+    let ok = !name.is_empty()
+        && name.len() <= 100
+        && name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_');
+    if ok {
+        Ok(())
+    } else {
+        Err(Error::invalid(
+            key,
+            format!("{name:?}"),
+            "1 to 100 letters, digits, '-' and '_' (it names an output file or folder)",
+        ))
+    }
+}
+
+/// `root.join(rel)`, refused unless the result stays inside `root` once symbolic links are
+/// followed: `rel` must be relative with no `..`, and no folder of it that already exists may
+/// be a link that leads out of `root` (a file that is itself a link is replaced by the rename
+/// in [`write_atomic`], never written through). `root` is created if it is absent.
+pub fn inside(root: &Path, rel: &Path) -> Result<std::path::PathBuf> {
+    use std::path::Component;
+    let refuse = |why: String| {
+        Error::invalid(
+            "output",
+            root.join(rel).display(),
+            format!("every output stays inside the folder named on the command line: {why}"),
+        )
+    };
+    if rel
+        .components()
+        .any(|c| !matches!(c, Component::Normal(_)))
+    {
+        return Err(refuse("the path is absolute or has `..`".into()));
+    }
+    std::fs::create_dir_all(root).map_err(|e| Error::io(root, e))?;
+    let top = root.canonicalize().map_err(|e| Error::io(root, e))?;
+    let path = root.join(rel);
+    let mut dir = path.parent().unwrap_or(root).to_path_buf();
+    while !dir.exists() {
+        match dir.parent() {
+            Some(p) => dir = p.to_path_buf(),
+            None => break,
+        }
+    }
+    let real = dir.canonicalize().map_err(|e| Error::io(&dir, e))?;
+    if !real.starts_with(&top) {
+        return Err(refuse(format!(
+            "`{}` leads to `{}`",
+            dir.display(),
+            real.display()
+        )));
+    }
+    Ok(path)
+}
+
+/// Remove the temporary files that a killed run of ribbonfab left in `dir` (names
+/// `.<file>.<pid>.tmp` whose process is gone). Only where `/proc` tells which processes
+/// live; elsewhere the files stay, hidden and harmless.
+pub fn remove_stale_temps(dir: &Path) {
+    if !Path::new("/proc/self").exists() {
+        return;
+    }
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for e in entries.flatten() {
+        let name = e.file_name().to_string_lossy().to_string();
+        let Some(stem) = name
+            .strip_prefix('.')
+            .and_then(|n| n.strip_suffix(".tmp"))
+        else {
+            continue;
+        };
+        let Some(pid) = stem.rsplit('.').next().and_then(|p| p.parse::<u32>().ok()) else {
+            continue;
+        };
+        if pid != std::process::id() && !Path::new(&format!("/proc/{pid}")).exists() {
+            let _ = std::fs::remove_file(e.path());
+        }
+    }
+}

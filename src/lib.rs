@@ -13,6 +13,7 @@ pub mod bench;
 pub mod commands;
 pub mod cut;
 pub mod error;
+pub mod interrupt;
 pub mod io;
 pub mod predict;
 pub mod print;

@@ -5,6 +5,8 @@ mod accuracy;
 mod classify;
 mod common;
 mod cut;
+mod interrupt;
+mod io;
 mod predict;
 mod print;
 mod props;
