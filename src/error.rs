@@ -63,6 +63,10 @@ pub enum Error {
     /// A prediction was asked for with no initial state to solve from.
     #[error("`solver.initial`: no initial state to solve from; name one, e.g. initial = \"flat\"")]
     NoInitialState,
+
+    /// The user asked the command to stop (Ctrl-C or SIGTERM).
+    #[error("interrupted: no file was left half-written; run the same command again to finish (finished work is kept)")]
+    Interrupted,
 }
 
 impl Error {

@@ -14,6 +14,7 @@ pub mod commands;
 pub mod cut;
 pub mod error;
 pub mod geom;
+pub mod interrupt;
 pub mod io;
 pub mod numeric;
 pub mod predict;
