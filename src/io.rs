@@ -87,6 +87,31 @@ pub fn check_name(key: &str, name: &str) -> Result<()> {
     }
 }
 
+/// A name for outputs from a file's stem, when the file names none: the characters
+/// [`check_name`] allows are kept, any other becomes `_`, and an empty stem is `fallback`.
+pub fn name_from_stem(path: &Path, fallback: &str) -> String {
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().to_string())
+        .unwrap_or_default();
+    let name: String = stem
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .take(100)
+        .collect();
+    if name.is_empty() {
+        fallback.to_string()
+    } else {
+        name
+    }
+}
+
 /// `root.join(rel)`, refused unless the result stays inside `root` once symbolic links are
 /// followed: `rel` must be relative with no `..`, and no folder of it that already exists may
 /// be a link that leads out of `root` (a file that is itself a link is replaced by the rename
@@ -100,10 +125,7 @@ pub fn inside(root: &Path, rel: &Path) -> Result<std::path::PathBuf> {
             format!("every output stays inside the folder named on the command line: {why}"),
         )
     };
-    if rel
-        .components()
-        .any(|c| !matches!(c, Component::Normal(_)))
-    {
+    if rel.components().any(|c| !matches!(c, Component::Normal(_))) {
         return Err(refuse("the path is absolute or has `..`".into()));
     }
     std::fs::create_dir_all(root).map_err(|e| Error::io(root, e))?;
@@ -139,10 +161,7 @@ pub fn remove_stale_temps(dir: &Path) {
     };
     for e in entries.flatten() {
         let name = e.file_name().to_string_lossy().to_string();
-        let Some(stem) = name
-            .strip_prefix('.')
-            .and_then(|n| n.strip_suffix(".tmp"))
-        else {
+        let Some(stem) = name.strip_prefix('.').and_then(|n| n.strip_suffix(".tmp")) else {
             continue;
         };
         let Some(pid) = stem.rsplit('.').next().and_then(|p| p.parse::<u32>().ok()) else {

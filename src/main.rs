@@ -180,6 +180,7 @@ fn show(outcome: Outcome) {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    ribbonfab::interrupt::install();
     let ctx = Context {
         profiles_dir: cli.profiles,
         quiet: cli.quiet,

@@ -28,21 +28,23 @@ pub fn run_with(
         warnings: super::lines(warnings),
         summary: Vec::new(),
     };
+    // Where the meshes go is settled before the solve, so a refused path costs no solve.
+    let mesh_paths = out
+        .map(|dir| -> Result<_> {
+            crate::io::remove_stale_temps(dir);
+            let file =
+                |ext: &str| crate::io::inside(dir, Path::new(&format!("{}.{ext}", spec.name)));
+            Ok((file("ply")?, file("obj")?))
+        })
+        .transpose()?;
     let (inputs, w) = predict::inputs(&spec, &ctx.profiles(spec_path))?;
     outcome.warnings.extend(w);
     let p = super::progress::solve_with_bar(&inputs, ctx)?;
-    if let Some(dir) = out {
-        let files = vec![
-            (
-                dir.join(format!("{}.ply", spec.name)),
-                record::ply(&p).into_bytes(),
-            ),
-            (
-                dir.join(format!("{}.obj", spec.name)),
-                record::obj(&p).into_bytes(),
-            ),
-        ];
-        crate::io::write_all_atomic(&files)?;
+    if let Some((ply, obj)) = mesh_paths {
+        crate::io::write_all_atomic(&[
+            (ply, record::ply(&p).into_bytes()),
+            (obj, record::obj(&p).into_bytes()),
+        ])?;
     }
     let r = &p.record;
     outcome.warnings.extend(solve_warnings(&spec, r));

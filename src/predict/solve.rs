@@ -67,11 +67,14 @@ pub fn predict(i: &Inputs, progress: Option<ProgressFn>) -> Result<Prediction> {
     let start = std::time::Instant::now();
     let mut tried = Tried::default();
     tried.solve(i, &i.candidates, progress);
+    // A stop the user asked for ends the prediction; it is not one start's failure.
+    crate::interrupt::check()?;
     if let Some(f) = i
         .fallback
         .filter(|_| !tried.best.as_ref().is_some_and(|b| b.0.converged))
     {
         tried.solve(i, &[f], progress);
+        crate::interrupt::check()?;
     }
     let (sol, cls) = match tried.best {
         Some(b) => b,

@@ -73,6 +73,18 @@ pub struct SceneReport {
 /// Execute `scene`, writing into `dir`.
 pub fn execute(scene: &Scene, dir: &Path, opts: &Options) -> Result<SceneReport> {
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    // Every folder the scene writes into is checked before any work: a ribbon's folder or the
+    // cache that is a link out of `dir` is refused, not written through.
+    for sub in scene
+        .ribbons
+        .iter()
+        .map(|s| s.name.as_str())
+        .chain([".cache"])
+    {
+        crate::io::inside(dir, &Path::new(sub).join("-"))?;
+        crate::io::remove_stale_temps(&dir.join(sub));
+    }
+    crate::io::remove_stale_temps(dir);
     let mut rep = SceneReport {
         warnings: scene.warnings.clone(),
         ..Default::default()

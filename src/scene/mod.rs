@@ -124,11 +124,13 @@ impl Scene {
             }
             ribbons.push(s);
         }
-        let name = raw.name.unwrap_or_else(|| {
-            path.file_stem()
-                .map(|s| s.to_string_lossy().to_string())
-                .unwrap_or_else(|| "scene".into())
-        });
+        let name = match raw.name {
+            Some(n) => {
+                crate::io::check_name("name", &n)?;
+                n
+            }
+            None => crate::io::name_from_stem(path, "scene"),
+        };
         let scene = Scene {
             name,
             outputs,
@@ -227,16 +229,6 @@ fn ribbon(path: &Path, i: usize, r: SceneRibbonToml, warnings: &mut Vec<String>)
     if s.name.is_empty() {
         s.name = format!("ribbon-{}", i + 1);
     }
-    if !s
-        .name
-        .chars()
-        .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
-    {
-        return Err(Error::invalid(
-            &format!("{key}.name"),
-            format!("{:?}", s.name),
-            "letters, digits, '-' and '_' (it names the output folder)",
-        ));
-    }
+    crate::io::check_name(&format!("{key}.name"), &s.name)?;
     Ok(s)
 }

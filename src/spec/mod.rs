@@ -233,10 +233,7 @@ impl Spec {
         let (mut spec, w) = Self::from_str_with_warnings(&text, &path.display().to_string())?;
         spec.source = Some(path.to_path_buf());
         if spec.name.is_empty() {
-            spec.name = path
-                .file_stem()
-                .map(|s| s.to_string_lossy().to_string())
-                .unwrap_or_else(|| "ribbon".into());
+            spec.name = crate::io::name_from_stem(path, "ribbon");
         }
         Ok((spec, w))
     }

@@ -84,7 +84,13 @@ pub(crate) fn validate(raw: &raw::SpecFile, origin: &str) -> Result<(Spec, Vec<W
         .collect();
     Ok((
         Spec {
-            name: raw.name.clone().unwrap_or_default(),
+            name: match &raw.name {
+                Some(n) => {
+                    crate::io::check_name("name", n)?;
+                    n.clone()
+                }
+                None => String::new(),
+            },
             ribbon,
             print,
             cut,

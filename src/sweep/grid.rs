@@ -165,6 +165,9 @@ impl Sweep {
         };
         let kws = raw.grid.kappa_w.values("grid.kappa_w")?;
         let xs = raw.grid.rtk2.values("grid.rtk2")?;
+        if let Some(n) = &raw.name {
+            crate::io::check_name("name", n)?;
+        }
         Ok(Sweep {
             name: raw.name.unwrap_or_else(|| "sweep".into()),
             points: b.points(span, &kws, &xs),

@@ -38,6 +38,7 @@ pub fn run(
     solve: &(dyn Fn(&SweepPoint) -> Result<Row> + Sync),
 ) -> Result<RunSummary> {
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    crate::io::remove_stale_temps(dir);
     let csv = csv_path(dir, sweep, shard);
     let done: Vec<Row> = std::fs::read_to_string(&csv)
         .map(|t| row::read_rows(&t))
@@ -62,6 +63,8 @@ pub fn run(
             let _ = writeln!(f, "{}", r.to_csv());
             let _ = f.flush();
         }
+        // A point cut short by a stop request is not a failure: the rerun solves it.
+        Err(_) if crate::interrupt::requested() => {}
         Err(e) => failed
             .lock()
             .unwrap_or_else(|e| e.into_inner())
@@ -72,6 +75,7 @@ pub fn run(
     // Leave the file sorted by index so that reruns and merges are byte-stable.
     let rows = row::read_rows(&std::fs::read_to_string(&csv).map_err(|e| Error::io(&csv, e))?);
     crate::io::write_atomic(&csv, row::write_rows(&rows).as_bytes())?;
+    crate::interrupt::check()?;
     Ok(RunSummary {
         csv,
         ran: todo.len() - failed.len(),

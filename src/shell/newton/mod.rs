@@ -133,6 +133,7 @@ pub fn minimize(
     };
     let mut run = Run::start(q0, &total, sys.n())?;
     for it in 0..=settings.max_iterations {
+        crate::interrupt::check()?;
         let exact = run.rel < settings.exact_below;
         if run.measure(&mut sys, it, exact, settings, &clocks, progress)? {
             let _c = clock(&clocks.checks);
