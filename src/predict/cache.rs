@@ -103,8 +103,16 @@ fn path_for(dir: &Path, key: &str) -> PathBuf {
 /// A cached prediction, if present and readable under this code's format (an unreadable or
 /// older file is simply solved again and overwritten).
 pub(crate) fn load(dir: &Path, key: &str) -> Option<Prediction> {
-    let text = std::fs::read_to_string(path_for(dir, key)).ok()?;
-    serde_json::from_str(&text).ok()
+    parse(&std::fs::read_to_string(path_for(dir, key)).ok()?)
+}
+
+/// A cache file's text as a prediction, or None when it is not one this code wrote: not
+/// JSON of this format, or a mesh whose arrays disagree (a corrupted or hand-edited file
+/// must be solved again, never drawn from).
+pub fn parse(text: &str) -> Option<Prediction> {
+    serde_json::from_str::<Prediction>(text)
+        .ok()
+        .filter(|p| p.mesh.is_consistent())
 }
 
 /// Store a prediction atomically.

@@ -6,7 +6,7 @@
 
 pub mod accuracy;
 pub mod analytic;
-pub(crate) mod cache;
+pub mod cache;
 pub mod classify;
 pub mod record;
 pub mod resolve;

@@ -97,8 +97,14 @@ impl Scene {
     /// Read and validate a scene file.
     pub fn load(path: &Path) -> Result<Scene> {
         let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        Self::parse(&text, path)
+    }
+
+    /// Validate a scene's text as if read from `path` (which names it in errors and anchors
+    /// the specs it refers to).
+    pub fn parse(text: &str, path: &Path) -> Result<Scene> {
         let origin = path.display().to_string();
-        let raw: SceneToml = toml::from_str(&text).map_err(|e| Error::Parse {
+        let raw: SceneToml = toml::from_str(text).map_err(|e| Error::Parse {
             path: origin.clone(),
             message: e.message().to_string(),
         })?;

@@ -71,3 +71,23 @@ pub struct Solution {
     /// Where the Newton solve's time went.
     pub timings: Timings,
 }
+
+impl ActuatedMesh {
+    /// Whether the arrays agree (every face names existing vertices, one density of each kind
+    /// per face, one (u, theta) per vertex) and every number is finite: what the mesh
+    /// writers and the pictures rely on, checked on a mesh read back from a file.
+    pub fn is_consistent(&self) -> bool {
+        let n = self.positions.len();
+        self.coords.len() == n
+            && self.stretching_density.len() == self.faces.len()
+            && self.bending_density.len() == self.faces.len()
+            && self.faces.iter().flatten().all(|&v| v < n)
+            && self.positions.iter().flatten().all(|x| x.is_finite())
+            && self.coords.iter().flatten().all(|x| x.is_finite())
+            && self
+                .stretching_density
+                .iter()
+                .chain(&self.bending_density)
+                .all(|x| x.is_finite())
+    }
+}

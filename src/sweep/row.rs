@@ -156,7 +156,7 @@ impl Row {
     }
 
     /// This row on the phase diagram.
-    pub(crate) fn phase_sample(&self) -> PhaseSample {
+    pub fn phase_sample(&self) -> PhaseSample {
         PhaseSample {
             kappa_w: self.kappa_w,
             rtk2: self.rtk2,
