@@ -14,6 +14,7 @@ mod report;
 mod scene;
 mod shell;
 mod spec;
+mod states;
 mod stress;
 mod sweep;
 mod theory;

@@ -1,17 +1,23 @@
-//! Predictions users act on: resolve a spec into a shell problem ([`resolve`]), solve it from
-//! the initial states that can matter ([`solve`]), classify the regime of the result
-//! ([`classify`]) beside the paper's analytic model ([`analytic`]), and report it
-//! ([`record`]). Predictions are cached by a content hash of their inputs ([`cache`]).
+//! Predictions users act on: resolve a spec into a shell problem ([`resolve`]; a mesh too
+//! coarse for the ribbon is refused, [`coarse`]), solve it from
+//! the initial states that can matter ([`solve`]), further out where the lowest state sits at
+//! the edge of the seeds ([`edge`]), classify the regime of each result ([`classify`]) beside
+//! the paper's analytic model ([`analytic`]), list the distinct states ([`states`]) and report
+//! them ([`record`]). Predictions are cached by a content hash of their inputs ([`cache`]).
 #![warn(missing_docs)]
 
 pub mod accuracy;
 pub mod analytic;
 pub(crate) mod cache;
 pub mod classify;
+pub(crate) mod coarse;
+pub(crate) mod edge;
 pub mod record;
 pub mod resolve;
 pub mod solve;
+pub mod states;
 
 pub use record::{Attempt, KappaRecord, Prediction, Record};
 pub use resolve::{inputs, nucleation_candidates, Inputs};
 pub use solve::predict;
+pub use states::State;

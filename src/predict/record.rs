@@ -4,6 +4,7 @@
 //! and the route are the spec's types, spelled in JSON as the spec spells them.
 
 use super::analytic::Analytic;
+use super::states::State;
 use crate::shell::{self, ActuatedMesh, Energy, StopReason};
 use crate::spec::{Initial, Route};
 use crate::theory::transitions::Regime;
@@ -85,6 +86,10 @@ pub struct Record {
     pub analytic: Analytic,
     /// Every start tried, in order.
     pub attempts: Vec<Attempt>,
+    /// Every distinct converged state found, lowest energy first (the top-level keys
+    /// describe the first when it converged).
+    #[serde(default)]
+    pub states: Vec<State>,
 }
 
 /// A finished prediction.
@@ -148,6 +153,26 @@ mod initial_text {
         let text = String::deserialize(d)?;
         super::parse_initial(&text)
             .ok_or_else(|| serde::de::Error::custom(format!("unknown initial state {text:?}")))
+    }
+}
+
+/// A list of starts, each spelled as [`initial_name`] spells it.
+pub(crate) mod initial_text_list {
+    use crate::spec::Initial;
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub(crate) fn serialize<S: Serializer>(v: &[Initial], s: S) -> Result<S::Ok, S::Error> {
+        s.collect_seq(v.iter().map(super::initial_name))
+    }
+
+    pub(crate) fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<Initial>, D::Error> {
+        Vec::<String>::deserialize(d)?
+            .iter()
+            .map(|t| {
+                super::parse_initial(t)
+                    .ok_or_else(|| serde::de::Error::custom(format!("unknown initial state {t:?}")))
+            })
+            .collect()
     }
 }
 

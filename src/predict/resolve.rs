@@ -143,6 +143,7 @@ pub fn inputs(spec: &Spec, profiles: &ProfileSet) -> Result<(Inputs, Vec<String>
         _ => None,
     };
     let an = analytic(&problem);
+    super::coarse::check(&problem, &options, &an)?;
     let (candidates, fallback) = if spec.solver.auto_initial {
         nucleation_candidates(&an, r.span)
     } else {

@@ -1,9 +1,12 @@
-//! One prediction, end to end: solve every initial state of the [`Inputs`] in parallel, keep
-//! the lowest energy, classify it, and set it beside the analytic model.
+//! One prediction, end to end: solve every initial state of the [`Inputs`] in parallel (and
+//! further out where the lowest sits at the edge), keep the lowest energy, classify it, list
+//! every distinct converged state, and set them beside the analytic model.
 
 use super::classify::{classify, Classification, FaceSample};
+use super::edge::{further_out, FURTHER_OUT_MAX};
 use super::record::{Attempt, KappaRecord, Prediction, Record};
 use super::resolve::Inputs;
+use super::states::{distinct, Found};
 use crate::error::{Error, Result};
 use crate::numeric::{cross3 as cross, sub3 as sub};
 use crate::shell::{self, Solution};
@@ -62,7 +65,8 @@ pub(crate) fn classify_solution(
 }
 
 /// Solve every candidate (in parallel), keep the lowest total energy; when none converged
-/// and the inputs name a fallback start, solve that too.
+/// and the inputs name a fallback start, solve that too. Where the lowest converged state
+/// sits at the edge of the polygon seeds, solve one more seed beyond it ([`super::edge`]).
 pub fn predict(i: &Inputs, progress: Option<ProgressFn>) -> Result<Prediction> {
     let start = std::time::Instant::now();
     let mut tried = Tried::default();
@@ -73,22 +77,43 @@ pub fn predict(i: &Inputs, progress: Option<ProgressFn>) -> Result<Prediction> {
     {
         tried.solve(i, &[f], progress);
     }
+    tried.further_out(i, progress);
+    let states = distinct(&tried.found, &i.analytic);
     let (sol, cls) = match tried.best {
         Some(b) => b,
         None => return Err(tried.first_err.unwrap_or(Error::NoInitialState)),
     };
-    Ok(finish(i, sol, cls, tried.attempts, start))
+    let mut p = finish(i, sol, cls, tried.attempts, start);
+    p.record.states = states;
+    Ok(p)
 }
 
 /// The starts solved so far.
 #[derive(Default)]
 struct Tried {
     attempts: Vec<Attempt>,
+    /// The converged ones, for the state list.
+    found: Vec<Found>,
     best: Option<(Solution, Classification)>,
     first_err: Option<Error>,
 }
 
 impl Tried {
+    /// Seeds beyond the edge, one at a time, while the lowest converged state sits there.
+    fn further_out(&mut self, i: &Inputs, progress: Option<ProgressFn>) {
+        for _ in 0..FURTHER_OUT_MAX {
+            let lowest = match &self.best {
+                Some((b, c)) if b.converged => c.facets,
+                _ => return,
+            };
+            let tried: Vec<Initial> = self.attempts.iter().map(|a| a.initial).collect();
+            match further_out(&tried, lowest, i.problem.span.is_closed()) {
+                Some(seed) => self.solve(i, &[seed], progress),
+                None => return,
+            }
+        }
+    }
+
     /// Solve `candidates` in parallel and fold them in: converged first, then the lower
     /// energy (ties: first tried).
     fn solve(&mut self, i: &Inputs, candidates: &[Initial], progress: Option<ProgressFn>) {
@@ -122,6 +147,16 @@ impl Tried {
             energy_total: sol.energy.total,
             facets: cls.facets,
         });
+        if sol.converged {
+            self.found.push(Found {
+                initial,
+                facets: cls.facets,
+                regime: cls.regime,
+                energy: sol.energy,
+                overcurvature: sol.overcurvature,
+                stable: sol.stable,
+            });
+        }
         let better = match &self.best {
             None => true,
             Some((b, _)) => {
@@ -176,6 +211,7 @@ fn finish(
         },
         analytic: i.analytic.clone(),
         attempts,
+        states: Vec::new(),
     };
     Prediction {
         record,

@@ -1,7 +1,8 @@
 //! The prediction table: the solved ribbon beside the paper's analytic model, one (quantity,
-//! value) row each. `plan` puts it in `report.html`; `predict` prints it.
+//! value) row each, then one row per distinct converged state. `plan` puts it in
+//! `report.html`; `predict` prints it.
 
-use crate::predict::Record;
+use crate::predict::{Record, State};
 use crate::spec::Ribbon;
 
 /// "converged", or why the solve stopped.
@@ -90,7 +91,75 @@ pub(crate) fn prediction_rows(ribbon: &Ribbon, r: &Record) -> Vec<(String, Strin
             ),
         ),
         row("initial states tried", attempts(r)),
+        row("converged states: lowest / paper's rule", state_choice(r)),
     ]
+    .into_iter()
+    .chain(state_rows(r))
+    .collect()
+}
+
+/// One state's facets (or regime when unfaceted).
+fn shape(s: &State) -> String {
+    match s.facets {
+        Some(n) => format!("{n} facets"),
+        None => s.regime.to_string(),
+    }
+}
+
+/// Which state is lowest and which the paper's rule (eq. theta) predicts.
+fn state_choice(r: &Record) -> String {
+    let rule = match crate::predict::states::paper_facets(&r.analytic) {
+        Some(n) => format!("{n} facets (eq. theta)"),
+        None => "unfaceted (not in the faceted regime)".into(),
+    };
+    let found = r.states.iter().position(|s| s.paper_rule);
+    let where_rule = match found {
+        Some(0) => ", the lowest".to_string(),
+        Some(k) => format!(
+            ", state {} (+{:.2}% above the lowest)",
+            k + 1,
+            100.0 * r.states[k].relative_gap
+        ),
+        None => ", not among the converged states".into(),
+    };
+    let lowest = r.states.first().map_or("none converged".into(), shape);
+    format!("{lowest} / {rule}{where_rule}; {} distinct", r.states.len())
+}
+
+/// One row per distinct converged state, lowest energy first.
+fn state_rows(r: &Record) -> Vec<(String, String)> {
+    r.states
+        .iter()
+        .enumerate()
+        .map(|(k, s)| {
+            let lambda = s
+                .overcurvature
+                .map_or(String::new(), |l| format!(", lambda {l:.4}"));
+            let stable = match s.stable {
+                Some(true) => ", stable",
+                Some(false) => ", saddle",
+                None => "",
+            };
+            let starts: Vec<String> = s
+                .initials
+                .iter()
+                .map(crate::predict::record::initial_name)
+                .collect();
+            (
+                format!("state {}", k + 1),
+                format!(
+                    "{}: U = {:.4e} (stretching {:.4e}, bending {:.4e}), +{:.2}% ({:+.3e}){lambda}{stable}; from {}",
+                    shape(s),
+                    s.energy.total,
+                    s.energy.stretching,
+                    s.energy.bending,
+                    100.0 * s.relative_gap,
+                    s.gap_to_lowest,
+                    starts.join(", ")
+                ),
+            )
+        })
+        .collect()
 }
 
 /// Facets beside eq. (theta); a shape with corners but no facets says how many.

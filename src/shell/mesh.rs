@@ -173,3 +173,16 @@ pub fn resolution(
     }
     (across, along)
 }
+
+/// The cell sides (across the width, along the midline) in mm of the grid [`resolution`]
+/// builds for these settings.
+pub fn cell_size_mm(
+    width_mm: f64,
+    length_mm: f64,
+    target_triangles: usize,
+    mesh_size_mm: Option<f64>,
+    closed: bool,
+) -> (f64, f64) {
+    let (across, along) = resolution(width_mm, length_mm, target_triangles, mesh_size_mm, closed);
+    (width_mm / across as f64, length_mm / along as f64)
+}

@@ -1,0 +1,192 @@
+//! Every distinct converged state a prediction found, not only the lowest: the faceted and
+//! intermediate regimes have several local minima (polygons with different numbers of sides,
+//! eq. theta), and which one a ribbon takes depends on how it nucleates. The user is shown
+//! them all, sorted by energy, beside the one the paper's rule (eq. theta) predicts.
+
+use super::analytic::Analytic;
+use super::record::initial_text_list;
+use crate::shell::Energy;
+use crate::spec::Initial;
+use crate::theory::transitions::Regime;
+use serde::{Deserialize, Serialize};
+
+/// Two converged states with the same facets and regime whose total energies differ by less
+/// than this fraction are one state. Newton stops at |g|/|g0| below its tolerance, so U is
+/// converged far closer than this (U's error is quadratic in the gradient's), while distinct
+/// polygons of a ring differ by several percent; rotated copies of one polygon agree to
+/// round-off.
+pub const SAME_STATE_RELATIVE: f64 = 1e-6;
+
+/// One distinct converged state.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct State {
+    /// The starts that converged to it, in the order they were tried.
+    #[serde(with = "initial_text_list")]
+    pub initials: Vec<Initial>,
+    /// Tubular sections as the classifier counts them (None when not faceted).
+    pub facets: Option<usize>,
+    /// The classified regime of the state.
+    pub regime: Regime,
+    /// U and its stretching and bending parts (of the first start that reached it).
+    pub energy: Energy,
+    /// U minus the lowest state's U (0 for the lowest).
+    pub gap_to_lowest: f64,
+    /// `gap_to_lowest` over the lowest state's U.
+    pub relative_gap: f64,
+    /// lambda (eq. lambda); null for rings.
+    pub overcurvature: Option<f64>,
+    /// A strict local minimum (positive definite true Hessian); null when not tested.
+    pub stable: Option<bool>,
+    /// The lowest-energy state (the one the top-level keys describe when it converged).
+    pub lowest: bool,
+    /// The state the paper's rule predicts: in the faceted regime the polygon with the
+    /// rounded number of sides of eq. theta, elsewhere the unfaceted shape.
+    pub paper_rule: bool,
+}
+
+/// A converged solve as the state list needs it.
+#[derive(Debug, Clone)]
+pub(crate) struct Found {
+    pub(crate) initial: Initial,
+    pub(crate) facets: Option<usize>,
+    pub(crate) regime: Regime,
+    pub(crate) energy: Energy,
+    pub(crate) overcurvature: Option<f64>,
+    pub(crate) stable: Option<bool>,
+}
+
+/// The facets the paper's rule predicts: the rounded eq. theta count where the calibrated
+/// model says faceted, none elsewhere.
+pub fn paper_facets(a: &Analytic) -> Option<usize> {
+    (a.regime == Regime::Faceted).then(|| a.sides.round().max(1.0) as usize)
+}
+
+fn same(a: &Found, b: &State) -> bool {
+    let scale = a.energy.total.abs().max(b.energy.total.abs());
+    a.facets == b.facets
+        && a.regime == b.regime
+        && (a.energy.total - b.energy.total).abs() <= SAME_STATE_RELATIVE * scale
+}
+
+/// The distinct states of `found` (converged solves, in the order tried), sorted by energy
+/// (ties: fewer facets first), with their gaps to the lowest.
+pub(crate) fn distinct(found: &[Found], analytic: &Analytic) -> Vec<State> {
+    let rule = paper_facets(analytic);
+    let mut states: Vec<State> = Vec::new();
+    for f in found {
+        if let Some(s) = states.iter_mut().find(|s| same(f, s)) {
+            s.initials.push(f.initial);
+            continue;
+        }
+        states.push(State {
+            initials: vec![f.initial],
+            facets: f.facets,
+            regime: f.regime,
+            energy: f.energy,
+            gap_to_lowest: 0.0,
+            relative_gap: 0.0,
+            overcurvature: f.overcurvature,
+            stable: f.stable,
+            lowest: false,
+            paper_rule: f.facets == rule,
+        });
+    }
+    states.sort_by(|a, b| {
+        a.energy
+            .total
+            .total_cmp(&b.energy.total)
+            .then(a.facets.cmp(&b.facets))
+    });
+    let u0 = states.first().map_or(0.0, |s| s.energy.total);
+    for (k, s) in states.iter_mut().enumerate() {
+        s.lowest = k == 0;
+        s.gap_to_lowest = s.energy.total - u0;
+        s.relative_gap = if u0 != 0.0 {
+            s.gap_to_lowest / u0.abs()
+        } else {
+            0.0
+        };
+    }
+    states
+}
+
+#[cfg(test)]
+mod test {
+    use super::*;
+
+    fn found(initial: Initial, facets: Option<usize>, total: f64) -> Found {
+        Found {
+            initial,
+            facets,
+            regime: if facets.is_some() {
+                Regime::Faceted
+            } else {
+                Regime::Toroidal
+            },
+            energy: Energy {
+                stretching: 0.1 * total,
+                bending: 0.9 * total,
+                total,
+            },
+            overcurvature: None,
+            stable: Some(true),
+        }
+    }
+
+    fn analytic(sides: f64, regime: Regime) -> Analytic {
+        Analytic {
+            kappa_w: 1.0,
+            rtk2: 1.0,
+            lambda: 1.0,
+            lambda_revolution: None,
+            theta_c_rad: 1.0,
+            theta_c_deg: 57.3,
+            sides,
+            transition_width_small_mm: 1.0,
+            transition_width_large_mm: 1.0,
+            regime,
+            faceted_below_rtk2: 1.0,
+            faceted_below_thickness_mm: 1.0,
+            toroidal_above_thickness_mm: 1.0,
+        }
+    }
+
+    #[test]
+    fn equal_energies_within_the_tolerance_merge_and_others_sort_by_energy() {
+        let p = |sides| Initial::Polygon { sides };
+        let f = [
+            found(p(6), Some(6), 6.86e-6),
+            found(p(7), Some(7), 6.20e-6),
+            found(Initial::Flat, Some(7), 6.20e-6 * (1.0 + 1e-9)),
+            found(p(8), Some(8), 5.74e-6),
+            // Same energy, other facets: a different state.
+            found(p(9), Some(9), 5.74e-6),
+        ];
+        let s = distinct(&f, &analytic(7.13, Regime::Faceted));
+        assert_eq!(s.len(), 4);
+        let facets: Vec<_> = s.iter().map(|s| s.facets.unwrap()).collect();
+        assert_eq!(facets, [8, 9, 7, 6]);
+        assert_eq!(s[2].initials, vec![p(7), Initial::Flat]);
+        assert!(s[0].lowest && s.iter().skip(1).all(|s| !s.lowest));
+        assert!(s[2].paper_rule && s.iter().filter(|s| s.paper_rule).count() == 1);
+        assert!((s[3].gap_to_lowest - 1.12e-6).abs() < 1e-15);
+        assert!((s[3].relative_gap - 1.12 / 5.74).abs() < 1e-12);
+        // A relative difference above the tolerance keeps two states.
+        let g = [
+            found(p(7), Some(7), 1.0),
+            found(p(7), Some(7), 1.0 + 3.0 * SAME_STATE_RELATIVE),
+        ];
+        assert_eq!(distinct(&g, &analytic(7.0, Regime::Faceted)).len(), 2);
+    }
+
+    #[test]
+    fn outside_the_faceted_regime_the_rule_predicts_the_unfaceted_state() {
+        let f = [
+            found(Initial::Toroidal, None, 2.0),
+            found(Initial::Polygon { sides: 3 }, Some(3), 1.0),
+        ];
+        let s = distinct(&f, &analytic(3.2, Regime::Toroidal));
+        assert_eq!(s[0].facets, Some(3));
+        assert!(!s[0].paper_rule && s[1].paper_rule);
+    }
+}

@@ -1,0 +1,339 @@
+//! Every state, not one number: a prediction lists each distinct converged state it found,
+//! lowest energy first, seeds further out where the lowest sits at the edge of those tried,
+//! and a mesh too coarse for the ribbon's facets is refused before any solve.
+
+use ribbonfab::commands::{self, Context};
+use ribbonfab::predict::{inputs, predict};
+use ribbonfab::profile::ProfileSet;
+use ribbonfab::spec::{Initial, Spec};
+use serde_json::Value;
+use std::f64::consts::PI;
+
+/// A thin closed ring, t/w = 0.005 and kappa w = pi at w = 10 mm (the paper's faceted rings).
+fn thin_ring(r_over_w: f64, triangles: usize) -> String {
+    format!(
+        "name = \"ring\"\n[ribbon]\nmid_radius_mm = {:?}\nwidth_mm = 10.0\nclosed = true\nthickness_mm = 0.05\nkappa_w = {PI:?}\npoisson = 0.5\n[solver]\ntarget_triangles = {triangles}\nmax_iterations = 400\n",
+        10.0 * r_over_w
+    )
+}
+
+fn ctx() -> Context {
+    Context {
+        profiles_dir: None,
+        quiet: true,
+    }
+}
+
+/// `predict --json` of a spec text, parsed back.
+fn predict_json(tag: &str, text: &str) -> Value {
+    let dir = crate::common::tempdir(tag);
+    let path = dir.join("spec.toml");
+    std::fs::write(&path, text).unwrap();
+    let out = commands::predict::run_with(&path, None, true, &ctx()).unwrap();
+    let _ = std::fs::remove_dir_all(&dir);
+    serde_json::from_str(&out.summary[0]).unwrap()
+}
+
+fn f(v: &Value) -> f64 {
+    v.as_f64().unwrap_or_else(|| panic!("{v} is not a number"))
+}
+
+#[test]
+fn a_faceted_ring_lists_each_distinct_converged_state_lowest_first() {
+    let r = predict_json("states-ring5", &thin_ring(5.0, 900));
+    let states = r["states"].as_array().expect("states is an array");
+    assert!(!states.is_empty());
+    let total = |s: &Value| f(&s["energy"]["total"]);
+    let u0 = total(&states[0]);
+    // The top-level keys describe the lowest state.
+    assert!(r["converged"].as_bool().unwrap());
+    assert_eq!(f(&r["energy"]["total"]), u0);
+    assert_eq!(r["facets"], states[0]["facets"]);
+    assert_eq!(r["regime"], states[0]["regime"]);
+    for (k, s) in states.iter().enumerate() {
+        let e = &s["energy"];
+        let parts = f(&e["stretching"]) + f(&e["bending"]);
+        assert!((parts / total(s) - 1.0).abs() < 1e-12, "{s}");
+        assert!((f(&s["gap_to_lowest"]) - (total(s) - u0)).abs() <= 1e-15 * u0);
+        assert!((f(&s["relative_gap"]) - (total(s) - u0) / u0).abs() < 1e-12);
+        assert_eq!(s["lowest"].as_bool().unwrap(), k == 0);
+        if k > 0 {
+            assert!(total(s) >= total(&states[k - 1]), "not sorted: {states:?}");
+        }
+        // Distinct: another state with the same facets lies further than the merge tolerance.
+        for t in &states[..k] {
+            let same_shape = t["facets"] == s["facets"] && t["regime"] == s["regime"];
+            assert!(
+                !same_shape || (total(s) - total(t)) > 1e-6 * u0,
+                "{t} and {s} are one state"
+            );
+        }
+    }
+    // Every converged start is in exactly one state, with that state's facets and energy.
+    let attempts = r["attempts"].as_array().unwrap();
+    let converged: Vec<&Value> = attempts.iter().filter(|a| a["converged"] == true).collect();
+    let listed: usize = states
+        .iter()
+        .map(|s| s["initials"].as_array().unwrap().len())
+        .sum();
+    assert_eq!(listed, converged.len());
+    for a in converged {
+        let holder: Vec<&Value> = states
+            .iter()
+            .filter(|s| s["initials"].as_array().unwrap().contains(&a["initial"]))
+            .collect();
+        assert_eq!(holder.len(), 1, "{a} in {holder:?}");
+        assert_eq!(holder[0]["facets"], a["facets"]);
+        let rel = (f(&a["energy_total"]) / total(holder[0]) - 1.0).abs();
+        assert!(rel <= 1e-6, "{a} vs {}", holder[0]);
+    }
+    // The paper's rule (eq. theta): the rounded side count, where the model says faceted.
+    let a = &r["analytic"];
+    assert_eq!(a["regime"], "faceted");
+    let rule = f(&a["sides"]).round();
+    for s in states {
+        let is_rule = s["facets"].as_f64() == Some(rule);
+        assert_eq!(s["paper_rule"].as_bool().unwrap(), is_rule, "{s}");
+    }
+}
+
+/// The human summary (and the plan report's table, built from the same rows) names the
+/// lowest state and the paper's rule's, and lists each state on its own line.
+#[test]
+fn the_summary_lists_the_states_and_names_the_lowest_and_the_rule() {
+    let dir = crate::common::tempdir("states-summary");
+    let path = dir.join("spec.toml");
+    let text = "name = \"arc\"\n[ribbon]\nmid_radius_mm = 100.0\nwidth_mm = 10.0\nopening_deg = 180.0\nthickness_mm = 0.5\nkappa_w = 1.5707963267948966\npoisson = 0.5\n[solver]\ntarget_triangles = 300\n";
+    std::fs::write(&path, text).unwrap();
+    let out = commands::predict::run_with(&path, None, false, &ctx()).unwrap();
+    let json = commands::predict::run_with(&path, None, true, &ctx()).unwrap();
+    let _ = std::fs::remove_dir_all(&dir);
+    let r: Value = serde_json::from_str(&json.summary[0]).unwrap();
+    let states = r["states"].as_array().unwrap();
+    let rows: Vec<&String> = out
+        .summary
+        .iter()
+        .filter(|l| l.starts_with("state "))
+        .collect();
+    assert_eq!(rows.len(), states.len());
+    // Deep in the toroidal regime: one state, unfaceted, which is also the rule's.
+    assert_eq!(states.len(), 1);
+    assert!(
+        rows[0].starts_with("state 1: toroidal: U = "),
+        "{}",
+        rows[0]
+    );
+    let u: f64 = rows[0]["state 1: toroidal: U = ".len()..]
+        .split_whitespace()
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!((u / f(&states[0]["energy"]["total"]) - 1.0).abs() < 1e-4);
+    let choice = out
+        .summary
+        .iter()
+        .find(|l| l.starts_with("converged states: lowest / paper's rule: "))
+        .expect("a line names the lowest state and the rule's");
+    assert!(
+        choice.contains("toroidal / unfaceted") && choice.contains("the lowest"),
+        "{choice}"
+    );
+}
+
+/// The first refusal's suggestion, `solver.target_triangles = N`, and `mesh_size_mm = h`.
+fn suggestions(message: &str) -> (usize, f64) {
+    let after = |key: &str| -> String {
+        let rest = message.rsplit_once(key).expect(key).1;
+        rest.split(|c: char| !(c.is_ascii_digit() || c == '.'))
+            .next()
+            .unwrap()
+            .trim_end_matches('.')
+            .to_string()
+    };
+    (
+        after("solver.target_triangles = ").parse().unwrap(),
+        after("solver.mesh_size_mm = ").parse().unwrap(),
+    )
+}
+
+/// The stress corners that stop unconverged from flat on 200 triangles: thin (t/w = 1e-3),
+/// strongly frustrated (kappa w >= pi), R/w = 1000 rings and 359-degree arcs, whose cells
+/// are 250 times longer than wide. They are refused before the solve, naming the setting and
+/// a value that passes; both suggested values pass.
+#[test]
+fn a_mesh_coarser_than_the_facets_is_refused_with_a_setting_that_works() {
+    for kw in [PI, 4.0 * PI] {
+        for span in ["closed = true", "opening_deg = 359.0"] {
+            let text = format!(
+                "name = \"c\"\n[ribbon]\nmid_radius_mm = 10000.0\nwidth_mm = 10.0\n{span}\nkappa_w = {kw:?}\nthickness_mm = 0.01\npoisson = 0.5\n[solver]\ntarget_triangles = 200\n"
+            );
+            let e = inputs(&Spec::parse(&text).unwrap(), &ProfileSet::bundled())
+                .err()
+                .unwrap_or_else(|| panic!("{span}, kappa w = {kw}: not refused"));
+            let m = e.to_string();
+            assert!(
+                m.starts_with("`solver.target_triangles` = 200 is not allowed"),
+                "{m}"
+            );
+            let (n, h) = suggestions(&m);
+            assert!(n > 200);
+            let by_n = text.replace("target_triangles = 200", &format!("target_triangles = {n}"));
+            let (i, _) = inputs(&Spec::parse(&by_n).unwrap(), &ProfileSet::bundled())
+                .unwrap_or_else(|e| panic!("the suggested {n} triangles: {e}"));
+            // The suggestion is the fewest that pass, to a tenth.
+            let fewer = text.replace(
+                "target_triangles = 200",
+                &format!("target_triangles = {}", n * 9 / 10),
+            );
+            assert!(inputs(&Spec::parse(&fewer).unwrap(), &ProfileSet::bundled()).is_err());
+            // Measure the grid the solve builds: cells at most 100 times longer than wide.
+            let m = ribbonfab::shell::build_model(&i.problem, &i.options).unwrap();
+            let along = if span.starts_with("closed") {
+                m.mesh.nt
+            } else {
+                m.mesh.nt - 1
+            };
+            let cell = 1e4 * i.problem.span.angle_rad() / along as f64;
+            let across = 10.0 / (m.mesh.nu - 1) as f64;
+            assert!(cell <= 100.0 * across, "{cell} x {across} mm cells");
+            let by_h = text.replace("target_triangles = 200", &format!("mesh_size_mm = {h}"));
+            inputs(&Spec::parse(&by_h).unwrap(), &ProfileSet::bundled())
+                .unwrap_or_else(|e| panic!("the suggested mesh size {h}: {e}"));
+            // A mesh size that is too coarse names that setting.
+            let coarse = text.replace("target_triangles = 200", "mesh_size_mm = 5000.0");
+            let e = inputs(&Spec::parse(&coarse).unwrap(), &ProfileSet::bundled()).unwrap_err();
+            assert!(
+                e.to_string().starts_with("`solver.mesh_size_mm` = 5000"),
+                "{e}"
+            );
+        }
+    }
+}
+
+/// A thin ring that can facet, meshed with cells of ordinary shape but longer than half a
+/// facet R theta_c (eq. theta), is refused; a ribbon that cannot facet (toroidal beyond the
+/// intermediate band) is not, with the same cells: a surface of revolution is smooth along
+/// the ribbon.
+#[test]
+fn cells_longer_than_half_a_facet_are_refused_only_where_the_ribbon_can_facet() {
+    let ring = |t: f64| {
+        format!("name = \"c\"\n[ribbon]\nmid_radius_mm = 50.0\nwidth_mm = 10.0\nclosed = true\nkappa_w = {PI:?}\nthickness_mm = {t:?}\npoisson = 0.5\n[solver]\nmesh_size_mm = 40.0\n")
+    };
+    let e = inputs(&Spec::parse(&ring(0.05)).unwrap(), &ProfileSet::bundled()).unwrap_err();
+    let m = e.to_string();
+    assert!(
+        m.starts_with("`solver.mesh_size_mm` = 40 is not allowed") && m.contains("eq. theta"),
+        "{m}"
+    );
+    let (n, h) = suggestions(&m);
+    for fix in [
+        format!("target_triangles = {n}"),
+        format!("mesh_size_mm = {h}"),
+    ] {
+        let t = ring(0.05).replace("mesh_size_mm = 40.0", &fix);
+        inputs(&Spec::parse(&t).unwrap(), &ProfileSet::bundled())
+            .unwrap_or_else(|e| panic!("{fix}: {e}"));
+    }
+    let (i, _) = inputs(&Spec::parse(&ring(5.0)).unwrap(), &ProfileSet::bundled()).unwrap();
+    assert_eq!(
+        i.analytic.regime,
+        ribbonfab::theory::transitions::Regime::Toroidal
+    );
+}
+
+/// No bundled example spec, scene ribbon or sweep point is refused.
+#[test]
+fn no_bundled_example_is_refused_as_too_coarse() {
+    let root = crate::common::root().join("examples");
+    let profiles = ProfileSet::bundled();
+    let mut checked = 0;
+    for entry in std::fs::read_dir(&root).unwrap() {
+        let p = entry.unwrap().path();
+        if p.extension().is_some_and(|e| e == "toml") {
+            let (spec, _) = Spec::load(&p).unwrap();
+            inputs(&spec, &profiles).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+            checked += 1;
+        }
+    }
+    for entry in std::fs::read_dir(root.join("scenes")).unwrap() {
+        let p = entry.unwrap().path();
+        for spec in ribbonfab::scene::Scene::load(&p).unwrap().ribbons {
+            inputs(&spec, &profiles).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+            checked += 1;
+        }
+    }
+    for entry in std::fs::read_dir(root.join("sweeps")).unwrap() {
+        let p = entry.unwrap().path();
+        let text = std::fs::read_to_string(&p).unwrap();
+        let sweep = ribbonfab::sweep::Sweep::parse(&text, &p.display().to_string()).unwrap();
+        for pt in &sweep.points {
+            let spec = Spec {
+                name: "point".into(),
+                ribbon: ribbonfab::spec::Ribbon {
+                    mid_radius_mm: pt.mid_radius_mm,
+                    width_mm: pt.width_mm,
+                    span: pt.span,
+                    thickness_mm: Some(pt.thickness_mm),
+                    kappa_per_mm: pt.kappa_per_mm,
+                    poisson: Some(pt.poisson),
+                    young_mpa: None,
+                },
+                print: None,
+                cut: None,
+                solver: sweep.solver.clone(),
+                source: None,
+            };
+            inputs(&spec, &profiles)
+                .unwrap_or_else(|e| panic!("{} point {}: {e}", p.display(), pt.index));
+            checked += 1;
+        }
+    }
+    assert!(checked > 100, "{checked} specs checked");
+}
+
+/// A thin closed ring at R/w = 10 (eq. theta: 7.1 sides, seeds of 6, 7 and 8 sides): its
+/// energy keeps falling with more sides, so the lowest state sits at the most-sided seed and
+/// the prediction seeds further out until the lowest is inside the seeds tried (or the bound
+/// is reached); the top-level keys describe that lowest state.
+#[test]
+fn a_ring_whose_lowest_state_is_at_the_edge_is_seeded_further_out() {
+    let spec = Spec::parse(&thin_ring(10.0, EDGE_RING_TRIANGLES)).unwrap();
+    let (i, _) = inputs(&spec, &ProfileSet::bundled()).unwrap();
+    let seeds = |v: &[Initial]| -> Vec<u32> {
+        v.iter()
+            .filter_map(|s| match s {
+                Initial::Polygon { sides } => Some(*sides),
+                _ => None,
+            })
+            .collect()
+    };
+    assert_eq!(seeds(&i.candidates), [6, 7, 8]);
+    let p = predict(&i, None).unwrap();
+    let r = &p.record;
+    let tried: Vec<Initial> = r.attempts.iter().map(|a| a.initial).collect();
+    let all = seeds(&tried);
+    let further = all.len() - 3;
+    assert!(
+        all.contains(&9),
+        "no seed beyond the edge: {:?}",
+        r.attempts
+    );
+    let lowest = &r.states[0];
+    let most = *all.iter().max().unwrap() as usize;
+    assert!(
+        lowest.facets.unwrap() < most || further == 4,
+        "lowest {:?} at the edge {most} of {all:?}",
+        lowest.facets
+    );
+    // The seeds beyond the first three go one side at a time.
+    assert_eq!(all[3..], (9..9 + further as u32).collect::<Vec<_>>()[..]);
+    assert_eq!(r.facets, lowest.facets);
+    assert_eq!(r.energy.total, lowest.energy.total);
+    for a in r.attempts.iter().filter(|a| a.converged) {
+        assert!(a.energy_total >= lowest.energy.total, "{a:?}");
+    }
+}
+
+/// A small mesh on which the R/w = 10 ring's lowest state sits at the most-sided seed.
+const EDGE_RING_TRIANGLES: usize = 1200;
