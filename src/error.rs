@@ -64,6 +64,22 @@ pub enum Error {
     #[error("`solver.initial`: no initial state to solve from; name one, e.g. initial = \"flat\"")]
     NoInitialState,
 
+    /// A solve would not fit in the memory available; refused before any heavy allocation.
+    #[error(
+        "`{key}`: a mesh of {triangles} triangles needs about {} MiB at its peak (estimated) \
+         but {} MiB is available (a share of MemAvailable, or RIBBONFAB_MEMORY_LIMIT_MB); set \
+         {key} = {fits} (the largest mesh that fits) or fewer, or free memory",
+        .estimated_bytes / 1_048_576,
+        .available_bytes / 1_048_576
+    )]
+    Memory {
+        key: String,
+        triangles: usize,
+        estimated_bytes: u64,
+        available_bytes: u64,
+        fits: usize,
+    },
+
     /// The user asked the command to stop (Ctrl-C or SIGTERM).
     #[error("interrupted: no file was left half-written; run the same command again to finish (finished work is kept)")]
     Interrupted,

@@ -7,6 +7,7 @@ mod common;
 mod cut;
 mod interrupt;
 mod io;
+mod memory;
 mod predict;
 mod print;
 mod props;

@@ -4,6 +4,7 @@
 //! and the route are the spec's types, spelled in JSON as the spec spells them.
 
 use super::analytic::Analytic;
+use super::memory::MemoryRecord;
 use crate::shell::{self, ActuatedMesh, Energy, StopReason};
 use crate::spec::{Initial, Route};
 use crate::theory::transitions::Regime;
@@ -85,6 +86,9 @@ pub struct Record {
     pub analytic: Analytic,
     /// Every start tried, in order.
     pub attempts: Vec<Attempt>,
+    /// The estimated peak memory and time beside the measured peak.
+    #[serde(default)]
+    pub memory: MemoryRecord,
 }
 
 /// A finished prediction.

@@ -1,6 +1,7 @@
 //! One prediction, end to end: solve every initial state of the [`Inputs`] in parallel, keep
 //! the lowest energy, classify it, and set it beside the analytic model.
 
+use super::memory;
 use super::classify::{classify, Classification, FaceSample};
 use super::record::{Attempt, KappaRecord, Prediction, Record};
 use super::resolve::Inputs;
@@ -62,9 +63,11 @@ pub(crate) fn classify_solution(
 }
 
 /// Solve every candidate (in parallel), keep the lowest total energy; when none converged
-/// and the inputs name a fallback start, solve that too.
+/// and the inputs name a fallback start, solve that too. Refused before any solve when its
+/// estimated peak memory does not fit ([`memory::check`]).
 pub fn predict(i: &Inputs, progress: Option<ProgressFn>) -> Result<Prediction> {
     let start = std::time::Instant::now();
+    let cost = memory::check(i, memory::limit_bytes()?)?;
     let mut tried = Tried::default();
     tried.solve(i, &i.candidates, progress);
     if let Some(f) = i
@@ -77,7 +80,9 @@ pub fn predict(i: &Inputs, progress: Option<ProgressFn>) -> Result<Prediction> {
         Some(b) => b,
         None => return Err(tried.first_err.unwrap_or(Error::NoInitialState)),
     };
-    Ok(finish(i, sol, cls, tried.attempts, start))
+    let mut p = finish(i, sol, cls, tried.attempts, start);
+    p.record.memory = memory::record(&cost);
+    Ok(p)
 }
 
 /// The starts solved so far.
@@ -176,6 +181,7 @@ fn finish(
         },
         analytic: i.analytic.clone(),
         attempts,
+        memory: Default::default(),
     };
     Prediction {
         record,

@@ -7,13 +7,15 @@
 //! lengths, DOF layout) -> [`element`] (constant-strain membrane + mid-edge bending with one
 //! director angle per edge, [`hinge`] angles, [`crate::numeric`] derivatives) -> [`newton`]
 //! (Newton with a sparse Cholesky) -> [`measure`] (lambda, cross-section curvature, facets)
-//! -> [`export`] (PLY, OBJ).
+//! -> [`export`] (PLY, OBJ). [`budget`] estimates a solve's peak memory and time before it
+//! runs.
 //!
 //! The shell has its own types for what it is given ([`Problem`], [`SolveOptions`],
 //! [`Initial`], [`Span`]); the spec converts into them, so the solver never reads a spec.
 
 #![warn(missing_docs)]
 
+pub mod budget;
 pub mod descent;
 pub mod element;
 pub mod export;

@@ -24,16 +24,21 @@ pub(crate) struct Cholesky {
     shifted: Vec<f64>,
 }
 
+/// The symbolic analysis the solve uses (AMD ordering, forced supernodal) of `pattern`
+/// (upper triangle): shared with the cost estimate, so the fill it counts is the solve's.
+pub(crate) fn analyse(pattern: SymbolicSparseColMatRef<'_, usize>) -> Result<SymbolicCholesky<usize>> {
+    let params = CholeskySymbolicParams {
+        supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
+        ..Default::default()
+    };
+    factorize_symbolic_cholesky(pattern, Side::Upper, SymmetricOrdering::Amd, params)
+        .map_err(|e| Error::Solver(format!("symbolic Cholesky failed: {e:?}")))
+}
+
 impl Cholesky {
     /// The symbolic analysis of `pattern` (upper triangle).
     pub(crate) fn new(pattern: SymbolicSparseColMatRef<'_, usize>) -> Result<Cholesky> {
-        let params = CholeskySymbolicParams {
-            supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
-            ..Default::default()
-        };
-        let symbolic =
-            factorize_symbolic_cholesky(pattern, Side::Upper, SymmetricOrdering::Amd, params)
-                .map_err(|e| Error::Solver(format!("symbolic Cholesky failed: {e:?}")))?;
+        let symbolic = analyse(pattern)?;
         let factor_mem = MemBuffer::new(
             symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()),
         );

@@ -21,7 +21,9 @@ mod saddle;
 mod system;
 mod timings;
 
+pub(crate) use cholesky::analyse as analyse_pattern;
 pub use converge::StopReason;
+pub(crate) use pattern::columns as upper_columns;
 pub use timings::Timings;
 
 use super::element::HessianKind;
