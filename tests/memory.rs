@@ -35,16 +35,27 @@ fn the_estimate_grows_with_the_mesh_and_the_closed_form_follows_it() {
         let i = inputs_of(t);
         let e = budget::estimate(&i.problem, &i.options).unwrap();
         let c = budget::closed_form(&i.problem, &i.options);
-        assert_eq!(c.triangles, e.triangles, "both count the mesh the solve builds");
+        assert_eq!(
+            c.triangles, e.triangles,
+            "both count the mesh the solve builds"
+        );
         let ratio = c.peak_bytes as f64 / e.peak_bytes as f64;
-        assert!((0.5..2.0).contains(&ratio), "{t}: closed form / estimate = {ratio}");
+        assert!(
+            (0.5..2.0).contains(&ratio),
+            "{t}: closed form / estimate = {ratio}"
+        );
         if let Some(p) = last {
             assert!(e.triangles > p.triangles);
             assert!(e.peak_bytes > p.peak_bytes, "{t}: {e:?} after {p:?}");
             assert!(e.factor_entries > p.factor_entries && e.iteration_s > p.iteration_s);
             // Bytes per triangle do not fall: the factor fills faster than the mesh grows.
             let per = |x: &budget::Estimate| x.peak_bytes as f64 / x.triangles as f64;
-            assert!(per(&e) >= 0.95 * per(&p), "{t}: {} then {}", per(&p), per(&e));
+            assert!(
+                per(&e) >= 0.95 * per(&p),
+                "{t}: {} then {}",
+                per(&p),
+                per(&e)
+            );
         }
         last = Some(e);
     }
@@ -66,7 +77,9 @@ fn the_estimate_brackets_the_measured_peak_of_a_mid_size_solve() {
     let json: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let m = &json["memory"];
     let est = m["estimated_peak_bytes"].as_f64().unwrap();
-    let measured = m["measured_peak_bytes"].as_f64().expect("Linux reports VmHWM");
+    let measured = m["measured_peak_bytes"]
+        .as_f64()
+        .expect("Linux reports VmHWM");
     let ratio = measured / est;
     assert!(
         (1.0 / STATED_FACTOR..=STATED_FACTOR).contains(&ratio),
@@ -78,7 +91,10 @@ fn the_estimate_brackets_the_measured_peak_of_a_mid_size_solve() {
 
 /// The number after `{key} = ` in an error message.
 fn suggested(stderr: &str, key: &str) -> usize {
-    let at = stderr.find(&format!("{key} = ")).expect("the error suggests a value") + key.len();
+    let at = stderr
+        .find(&format!("{key} = "))
+        .expect("the error suggests a value")
+        + key.len();
     stderr[at + 3..]
         .chars()
         .take_while(|c| c.is_ascii_digit())
@@ -96,20 +112,31 @@ fn a_solve_that_does_not_fit_is_refused_with_a_mesh_that_does_and_writes_nothing
     std::fs::write(&spec, half_ring(400_000)).unwrap();
     let out = dir.join("out");
     let o = Command::new(bin())
-        .args(["predict", spec.to_str().unwrap(), "-o", out.to_str().unwrap()])
+        .args([
+            "predict",
+            spec.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+        ])
         .env(memory::LIMIT_ENV, "120")
         .output()
         .unwrap();
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert!(!o.status.success(), "refused: {stderr}");
     assert!(stderr.contains("solver.target_triangles"), "{stderr}");
-    assert!(stderr.contains("120 MiB"), "names the memory available: {stderr}");
+    assert!(
+        stderr.contains("120 MiB"),
+        "names the memory available: {stderr}"
+    );
     assert!(!out.exists(), "nothing written");
     let fits = suggested(&stderr, "solver.target_triangles");
     let limit = 120 * 1024 * 1024;
     let at = |t: usize| memory::estimate(&inputs_of(t)).unwrap().peak_bytes;
     assert!(at(fits) <= limit, "the suggested {fits} fits: {}", at(fits));
-    assert!(at(2 * fits) > limit, "and is near the largest that fits ({fits})");
+    assert!(
+        at(2 * fits) > limit,
+        "and is near the largest that fits ({fits})"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -1,8 +1,8 @@
 //! One prediction, end to end: solve every initial state of the [`Inputs`] in parallel, keep
 //! the lowest energy, classify it, and set it beside the analytic model.
 
-use super::memory;
 use super::classify::{classify, Classification, FaceSample};
+use super::memory;
 use super::record::{Attempt, KappaRecord, Prediction, Record};
 use super::resolve::Inputs;
 use crate::error::{Error, Result};

@@ -25,15 +25,16 @@ use faer::Par;
 use std::mem::size_of;
 
 /// Resident bytes per byte of the solve's data structures (calibrated on the ladder).
-pub const OVERHEAD: f64 = 1.15;
+pub const OVERHEAD: f64 = 1.0;
 
 /// Seconds per assembled face per Newton iteration (gradient and Hessian, on one core).
 const ASSEMBLY_S_PER_FACE: f64 = 2.0e-6;
 /// Seconds per floating-point operation of the supernodal factorisation.
-const FACTOR_S_PER_FLOP: f64 = 1.0e-9;
-/// Newton iterations of a typical solve (Gauss-Newton then true Hessian); solves that
-/// buckle or leave saddles take several times more, which makes the time a rough guide.
-pub const TYPICAL_ITERATIONS: f64 = 30.0;
+const FACTOR_S_PER_FLOP: f64 = 3.5e-10;
+/// Factorisations of a typical solve: its Newton iterations (Gauss-Newton then true
+/// Hessian) and the stability test at the end. Solves that buckle, leave saddles or shift
+/// an indefinite Hessian take several times more, which makes the time a rough guide.
+pub const TYPICAL_ITERATIONS: f64 = 8.0;
 /// Fill of the factor per free DOF and per log2 of the DOF count, for the closed form
 /// (the structured meshes' AMD fill grows like n log n).
 const FILL_PER_DOF_LOG: f64 = 9.0;
@@ -129,12 +130,7 @@ pub fn estimate_model(model: &Model) -> Result<Estimate> {
             .solve_in_place_scratch::<f64>(1, Par::Seq)
             .unaligned_bytes_required();
     let (flops, structure) = supernodal_cost(&symbolic);
-    let bytes = mesh_bytes(v, e, f)
-        + pattern_bytes(n, p, f)
-        + 8 * l
-        + scratch
-        + structure
-        + 16 * n;
+    let bytes = mesh_bytes(v, e, f) + pattern_bytes(n, p, f) + 8 * l + scratch + structure + 16 * n;
     Ok(finish(f, n, p, l, flops, bytes as f64))
 }
 
@@ -158,7 +154,10 @@ fn supernodal_cost(symbolic: &SymbolicCholesky<usize>) -> (f64, usize) {
         }
         SymbolicCholeskyRaw::Simplicial(s) => {
             let l = s.len_val() as f64;
-            (l * l / s.nrows().max(1) as f64, 8 * (s.len_val() + 2 * s.nrows()))
+            (
+                l * l / s.nrows().max(1) as f64,
+                8 * (s.len_val() + 2 * s.nrows()),
+            )
         }
     }
 }
@@ -190,7 +189,6 @@ fn finish(f: usize, n: usize, p: usize, l: usize, flops: f64, bytes: f64) -> Est
         factor_flops: flops,
         peak_bytes: (OVERHEAD * bytes) as u64,
         // Two triangular solves read the factor twice.
-        iteration_s: ASSEMBLY_S_PER_FACE * f as f64
-            + FACTOR_S_PER_FLOP * (flops + 4.0 * l as f64),
+        iteration_s: ASSEMBLY_S_PER_FACE * f as f64 + FACTOR_S_PER_FLOP * (flops + 4.0 * l as f64),
     }
 }

@@ -26,7 +26,9 @@ pub(crate) struct Cholesky {
 
 /// The symbolic analysis the solve uses (AMD ordering, forced supernodal) of `pattern`
 /// (upper triangle): shared with the cost estimate, so the fill it counts is the solve's.
-pub(crate) fn analyse(pattern: SymbolicSparseColMatRef<'_, usize>) -> Result<SymbolicCholesky<usize>> {
+pub(crate) fn analyse(
+    pattern: SymbolicSparseColMatRef<'_, usize>,
+) -> Result<SymbolicCholesky<usize>> {
     let params = CholeskySymbolicParams {
         supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
         ..Default::default()

@@ -139,7 +139,11 @@ impl Pattern {
 /// The upper-triangle rows of each column (CSC `col_ptr`, `row_idx`), sorted and
 /// deduplicated per column: many small sorts are much cheaper than one sort of every face
 /// pair.
-pub(crate) fn columns(face_dofs: &[[usize; NDOF]], free_of: &[usize], n: usize) -> (Vec<usize>, Vec<usize>) {
+pub(crate) fn columns(
+    face_dofs: &[[usize; NDOF]],
+    free_of: &[usize],
+    n: usize,
+) -> (Vec<usize>, Vec<usize>) {
     let mut cols: Vec<Vec<usize>> = (0..n).map(|i| vec![i]).collect();
     for dofs in face_dofs {
         let fr: Vec<usize> = dofs
