@@ -5,6 +5,7 @@
 
 use super::analytic::Analytic;
 use super::states::State;
+use super::memory::MemoryRecord;
 use crate::shell::{self, ActuatedMesh, Energy, StopReason};
 use crate::spec::{Initial, Route};
 use crate::theory::transitions::Regime;
@@ -90,6 +91,9 @@ pub struct Record {
     /// describe the first when it converged).
     #[serde(default)]
     pub states: Vec<State>,
+    /// The estimated peak memory and time beside the measured peak.
+    #[serde(default)]
+    pub memory: MemoryRecord,
 }
 
 /// A finished prediction.

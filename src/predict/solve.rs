@@ -4,6 +4,7 @@
 
 use super::classify::{classify, Classification, FaceSample};
 use super::edge::{further_out, FURTHER_OUT_MAX};
+use super::memory;
 use super::record::{Attempt, KappaRecord, Prediction, Record};
 use super::resolve::Inputs;
 use super::states::{distinct, Found};
@@ -67,8 +68,10 @@ pub(crate) fn classify_solution(
 /// Solve every candidate (in parallel), keep the lowest total energy; when none converged
 /// and the inputs name a fallback start, solve that too. Where the lowest converged state
 /// sits at the edge of the polygon seeds, solve one more seed beyond it ([`super::edge`]).
+/// Refused before any solve when its estimated peak memory does not fit ([`memory::check`]).
 pub fn predict(i: &Inputs, progress: Option<ProgressFn>) -> Result<Prediction> {
     let start = std::time::Instant::now();
+    let cost = memory::check(i, memory::limit_bytes()?)?;
     let mut tried = Tried::default();
     tried.solve(i, &i.candidates, progress);
     // A stop the user asked for ends the prediction; it is not one start's failure.
@@ -88,6 +91,7 @@ pub fn predict(i: &Inputs, progress: Option<ProgressFn>) -> Result<Prediction> {
     };
     let mut p = finish(i, sol, cls, tried.attempts, start);
     p.record.states = states;
+    p.record.memory = memory::record(&cost);
     Ok(p)
 }
 
@@ -215,6 +219,7 @@ fn finish(
         analytic: i.analytic.clone(),
         attempts,
         states: Vec::new(),
+        memory: Default::default(),
     };
     Prediction {
         record,
