@@ -168,10 +168,16 @@ fn check(name: &str, spec: &Spec) -> Measured {
         assert_eq!(ws.temp_c, t);
     }
     for code in [
-        "M862.3", "M862.1", "M115", "G28", "G80", "M83", "M201", "M203", "M204", "M205", "M84",
+        "M862.3", "M862.1", "M115", "G28", "G80", "M83", "M201", "M204", "M205", "M84",
     ] {
         assert!(g.first(code).is_some(), "{name}: no {code}");
     }
+    // M203 only where the profile asks for it (a viewer may read it in mm/min).
+    assert_eq!(
+        g.first("M203").is_some(),
+        pr.write_max_feedrates.unwrap_or(true),
+        "{name}: M203"
+    );
     assert!(g.first("M83").unwrap() < first && g.first("G80").unwrap() < first);
     assert!(!printed.gcode.text.contains("PrusaSlicer"));
 

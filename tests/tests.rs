@@ -5,6 +5,7 @@ mod accuracy;
 mod classify;
 mod common;
 mod cut;
+mod firmware;
 mod interrupt;
 mod io;
 mod predict;

@@ -7,6 +7,7 @@
 //! Between strokes the nozzle travels; it retracts and lifts only when the travel is longer
 //! than the printer's `retract_before_travel_mm`.
 
+use super::firmware::{self, Progress};
 use super::flow;
 use super::parse;
 use super::path::{Layer, PlacedPart};
@@ -25,7 +26,8 @@ pub struct Stats {
     pub filament_g: f64,
     /// Estimated printing time (heating waits not counted).
     pub time_s: f64,
-    /// Retract-and-lift travels.
+    /// Retractions in place: before each long travel, and at the end unless the printer
+    /// wipes (a wipe retracts while it moves).
     pub retractions: usize,
     /// `;LAYER_CHANGE` layers.
     pub layers: usize,
@@ -93,6 +95,10 @@ struct Writer<'a> {
     retractions: usize,
     print_accel: f64,
     travel_accel: f64,
+    /// Fan percentage in force.
+    fan: u32,
+    /// Flow percentage in force (none written yet).
+    flow: Option<f64>,
 }
 
 impl Writer<'_> {
@@ -131,6 +137,56 @@ impl Writer<'_> {
         self.items.push(Item::Motion { text: s, m });
     }
 
+    /// Pull `length_mm` of filament back without moving.
+    fn retract_in_place(&mut self, length_mm: f64) {
+        self.retractions += 1;
+        let (v, a) = (self.printer.retract_speed_mm_s, self.travel_accel);
+        self.motion(self.pos, -length_mm, v, a);
+    }
+
+    /// The retraction after the last bead: while moving back along `path` (the last
+    /// stroke, bed frame, ending where the nozzle is) when the printer wipes, as PrusaSlicer
+    /// wipes: at 0.8 x the travel speed, for as long as the retraction takes at its own speed.
+    fn final_retraction(&mut self, path: &[Point]) {
+        let p = self.printer;
+        let length = p.retract_length_mm;
+        if length <= 0.0 {
+            return;
+        }
+        let mut left = length;
+        if p.wipe.unwrap_or(false) {
+            let speed = 0.8 * p.travel_speed_mm_s;
+            let dist = length / p.retract_speed_mm_s * speed;
+            let mut walked = 0.0;
+            self.text(";WIPE_START");
+            for q in path.iter().rev().skip(1) {
+                if walked >= dist - 1e-9 || left <= 1e-9 {
+                    break;
+                }
+                let here = self.xy();
+                let seg = here.dist_mm(q);
+                if seg <= 0.0 {
+                    continue;
+                }
+                let step = seg.min(dist - walked);
+                let t = step / seg;
+                let to = Point::new(
+                    here.x_mm + t * (q.x_mm - here.x_mm),
+                    here.y_mm + t * (q.y_mm - here.y_mm),
+                );
+                let e = (length * step / dist).min(left);
+                let a = self.travel_accel;
+                self.motion([to.x_mm, to.y_mm, self.pos[2]], -e, speed, a);
+                walked += step;
+                left -= e;
+            }
+            self.text(";WIPE_END");
+        }
+        if left > 1e-9 {
+            self.retract_in_place(left);
+        }
+    }
+
     /// Travel to `xy` at height `z`, retracting and lifting when the travel is long and
     /// (if the printer allows) leaves the part's `footprint` (bed frame via `offset`).
     fn travel(&mut self, xy: Point, z: f64, footprint: Option<(&Sector, Point)>) {
@@ -151,9 +207,8 @@ impl Writer<'_> {
             });
         let far = len > p.retract_before_travel_mm && !over_part;
         if far {
-            self.retractions += 1;
             let a = self.travel_accel;
-            self.motion(self.pos, -p.retract_length_mm, p.retract_speed_mm_s, a);
+            self.retract_in_place(p.retract_length_mm);
             let lift = [self.pos[0], self.pos[1], self.pos[2].max(z) + p.z_hop_mm];
             self.motion(lift, 0.0, p.z_speed_mm_s, a);
             self.motion([xy.x_mm, xy.y_mm, lift[2]], 0.0, p.travel_speed_mm_s, a);
@@ -216,20 +271,26 @@ fn fill(template: &str, values: &[(&str, String)], printer: &str) -> Result<Stri
 
 fn limits_block(p: &Printer) -> String {
     let l = &p.limits;
-    format!(
-        "M201 X{} Y{} Z{} E{} ; sets maximum accelerations, mm/sec^2\n\
-         M203 X{} Y{} Z{} E{} ; sets maximum feedrates, mm/sec\n\
-         M204 P{} R{} T{} ; sets acceleration (P, T) and retract acceleration (R), mm/sec^2\n\
-         M205 X{} Y{} Z{} E{} ; sets the jerk limits, mm/sec\n\
-         M205 S0 T0 ; sets the minimum extruding and travel feed rate, mm/sec",
+    let mut out = format!(
+        "M201 X{} Y{} Z{} E{} ; sets maximum accelerations, mm/sec^2\n",
         num(l.max_acceleration_x_mm_s2, 0),
         num(l.max_acceleration_y_mm_s2, 0),
         num(l.max_acceleration_z_mm_s2, 0),
         num(l.max_acceleration_e_mm_s2, 0),
-        num(l.max_feedrate_x_mm_s, 0),
-        num(l.max_feedrate_y_mm_s, 0),
-        num(l.max_feedrate_z_mm_s, 0),
-        num(l.max_feedrate_e_mm_s, 0),
+    );
+    if p.write_max_feedrates.unwrap_or(true) {
+        out.push_str(&format!(
+            "M203 X{} Y{} Z{} E{} ; sets maximum feedrates, mm/sec\n",
+            num(l.max_feedrate_x_mm_s, 0),
+            num(l.max_feedrate_y_mm_s, 0),
+            num(l.max_feedrate_z_mm_s, 0),
+            num(l.max_feedrate_e_mm_s, 0),
+        ));
+    }
+    out.push_str(&format!(
+        "M204 P{} R{} T{} ; sets acceleration (P, T) and retract acceleration (R), mm/sec^2\n\
+         M205 X{} Y{} Z{} E{} ; sets the jerk limits, mm/sec\n\
+         M205 S0 T0 ; sets the minimum extruding and travel feed rate, mm/sec",
         num(l.acceleration_print_mm_s2, 0),
         num(l.acceleration_retract_mm_s2, 0),
         num(l.acceleration_travel_mm_s2, 0),
@@ -237,7 +298,8 @@ fn limits_block(p: &Printer) -> String {
         num(l.jerk_y_mm_s, 2),
         num(l.jerk_z_mm_s, 2),
         num(l.jerk_e_mm_s, 2),
-    )
+    ));
+    out
 }
 
 /// "1h 2m 3s" as PrusaSlicer prints times.
@@ -422,13 +484,7 @@ impl Templates {
 
 /// Layer `li` of every part, at the layer's own speed; the comments PrusaSlicer's viewer reads
 /// come first, then each part's strokes joined by travels.
-fn write_layer(
-    w: &mut Writer,
-    parts: &[PlacedPart],
-    plan: &Plan,
-    li: usize,
-    fan: u32,
-) -> Result<()> {
+fn write_layer(w: &mut Writer, parts: &[PlacedPart], plan: &Plan, li: usize) -> Result<()> {
     let p = &plan.printer;
     let (z, h, role) = {
         let l0 = &parts[0].layers[li];
@@ -438,12 +494,7 @@ fn write_layer(
     w.text(format!(";Z:{}", num(z, 3)));
     w.text(format!(";HEIGHT:{}", num(h, 3)));
     w.items.push(Item::Progress);
-    if li == 1 && fan > 0 {
-        w.text(format!(
-            "M106 S{} ; fan on from the second layer",
-            (255 * fan + 50) / 100
-        ));
-    }
+    layer_settings(w, plan, li, h);
     let speed = if li == 0 {
         plan.first_layer_speed_mm_s
     } else {
@@ -461,6 +512,33 @@ fn write_layer(
         write_strokes(w, q, layer, speed, p.filament_diameter_mm);
     }
     Ok(())
+}
+
+/// The layer's fan, flow and print acceleration, each written when it changes.
+fn layer_settings(w: &mut Writer, plan: &Plan, li: usize, height_mm: f64) {
+    let p = &plan.printer;
+    let fan = firmware::fan_percent(&plan.material, li);
+    if fan != w.fan {
+        w.text(firmware::fan_line(fan));
+        w.fan = fan;
+    }
+    let flow = firmware::flow_percent(p, height_mm);
+    if w.flow != Some(flow) {
+        w.text(format!(
+            "M221 S{} ; flow for {} mm layers",
+            num(flow, 1),
+            num(height_mm, 3)
+        ));
+        w.flow = Some(flow);
+    }
+    let l = &p.limits;
+    let max_a = l.max_acceleration_x_mm_s2.min(l.max_acceleration_y_mm_s2);
+    let accel = firmware::print_acceleration(p, li);
+    let set = accel.min(max_a);
+    if p.first_layer_acceleration_mm_s2.is_some() && (set != w.print_accel || li == 0) {
+        w.text(format!("M204 P{} ; print acceleration", num(accel, 0)));
+    }
+    w.print_accel = set;
 }
 
 /// One part's strokes of one layer, placed at the part's offset.
@@ -516,11 +594,28 @@ pub fn emit(parts: &[PlacedPart], plan: &Plan) -> Result<Output> {
         retractions: 0,
         print_accel: l.acceleration_print_mm_s2.min(max_a),
         travel_accel: l.acceleration_travel_mm_s2.min(max_a),
+        fan: 0,
+        flow: None,
     };
-    let fan = plan.material.fan_percent.unwrap_or(100).min(100);
+    for line in firmware::start_lines(p, &plan.material) {
+        w.text(line);
+    }
     w.text("M107 ; fan off for the first layer");
     for li in 0..n_layers {
-        write_layer(&mut w, parts, plan, li, fan)?;
+        write_layer(&mut w, parts, plan, li)?;
+    }
+    let last = parts.iter().rev().find_map(|q| {
+        let s = q.layers.last()?.strokes.last()?;
+        Some(
+            s.points
+                .iter()
+                .map(|pt| pt.plus(q.offset_mm))
+                .collect::<Vec<_>>(),
+        )
+    });
+    w.final_retraction(last.as_deref().unwrap_or(&[]));
+    for line in firmware::end_lines(p) {
+        w.text(line);
     }
     Ok(finish(&w, &t, plan, n_layers))
 }
@@ -539,11 +634,13 @@ fn finish(w: &Writer, t: &Templates, plan: &Plan, n_layers: usize) -> Output {
             _ => None,
         })
         .collect();
-    let jerk = l.jerk_x_mm_s.min(l.jerk_y_mm_s);
-    let times = motion_times(&motions, jerk);
+    let times = mode_times(&motions, l);
+    let silent_times = p.silent_limits.as_ref().map(|sl| mode_times(&motions, sl));
     let start_time = t.time_s();
     let body_time: f64 = times.iter().sum();
     let total = start_time + body_time;
+    let silent_total = start_time + silent_times.as_ref().map_or(body_time, |v| v.iter().sum());
+    let mut progress = Progress::new([total, silent_total], silent_times.is_some());
     let filament_mm = w.filament_mm + t.filament_mm();
     let area = flow::filament_area_mm2(p.filament_diameter_mm);
     let density = plan.material.density_g_cm3.unwrap_or(1.24);
@@ -564,11 +661,12 @@ fn finish(w: &Writer, t: &Templates, plan: &Plan, n_layers: usize) -> Output {
         num(plan.kappa_per_mm(), 4),
         num(plan.target_kappa_per_mm, 4),
     ));
-    out.push_str(&format!("M73 P0 R{}\n", (total / 60.0).ceil() as u64));
+    progress.edge(&mut out, false);
     out.push_str(&t.start);
     out.push('\n');
-    write_body(&mut out, &w.items, &times, start_time, total);
-    out.push_str("M73 P100 R0\n");
+    let both = [&times[..], silent_times.as_deref().unwrap_or(&times)];
+    write_body(&mut out, &w.items, both, start_time, &mut progress);
+    progress.edge(&mut out, true);
     out.push_str(&t.end);
     out.push('\n');
     out.push_str(&format!("; filament used [mm] = {}\n", num(filament_mm, 2)));
@@ -579,6 +677,12 @@ fn finish(w: &Writer, t: &Templates, plan: &Plan, n_layers: usize) -> Output {
         "; estimated printing time (normal mode) = {}\n",
         duration(total)
     ));
+    if progress.silent {
+        out.push_str(&format!(
+            "; estimated printing time (silent mode) = {}\n",
+            duration(silent_total)
+        ));
+    }
     out.push_str(&format!("; retractions = {}\n", w.retractions));
     Output {
         text: out,
@@ -592,9 +696,33 @@ fn finish(w: &Writer, t: &Templates, plan: &Plan, n_layers: usize) -> Output {
     }
 }
 
-/// The body lines, each progress mark filled with the time elapsed up to it.
-fn write_body(out: &mut String, items: &[Item], times: &[f64], start_time: f64, total: f64) {
-    let mut elapsed = start_time;
+/// Each motion's time under `limits` (feed and acceleration capped to them).
+fn mode_times(ms: &[Motion], l: &crate::profile::MachineLimits) -> Vec<f64> {
+    let capped: Vec<Motion> = ms
+        .iter()
+        .map(|m| {
+            let d = [0, 1, 2].map(|k| m.to[k] - m.from[k]);
+            let (v, a) = firmware::capped(d, m.e_mm, m.feed_mm_s, m.accel_mm_s2, l);
+            Motion {
+                feed_mm_s: v,
+                accel_mm_s2: a,
+                ..*m
+            }
+        })
+        .collect();
+    motion_times(&capped, l.jerk_x_mm_s.min(l.jerk_y_mm_s))
+}
+
+/// The body lines, with a progress mark at each layer change and whenever the normal or
+/// the stealth percentage moves (so at least one per percent).
+fn write_body(
+    out: &mut String,
+    items: &[Item],
+    times: [&[f64]; 2],
+    start_time: f64,
+    progress: &mut Progress,
+) {
+    let mut elapsed = [start_time; 2];
     let mut ti = 0usize;
     for it in items {
         match it {
@@ -603,16 +731,14 @@ fn write_body(out: &mut String, items: &[Item], times: &[f64], start_time: f64, 
                 out.push('\n');
             }
             Item::Motion { text, .. } => {
-                elapsed += times[ti];
+                elapsed[0] += times[0][ti];
+                elapsed[1] += times[1][ti];
                 ti += 1;
                 out.push_str(text);
                 out.push('\n');
+                progress.mark(out, elapsed, false);
             }
-            Item::Progress => {
-                let pct = (100.0 * elapsed / total).floor().min(99.0) as u64;
-                let rem = ((total - elapsed) / 60.0).ceil().max(0.0) as u64;
-                out.push_str(&format!("M73 P{pct} R{rem}\n"));
-            }
+            Item::Progress => progress.mark(out, elapsed, true),
         }
     }
 }

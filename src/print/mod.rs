@@ -10,6 +10,7 @@
 #![warn(missing_docs)]
 
 pub mod bed;
+mod firmware;
 pub mod flow;
 pub mod gcode;
 pub mod hilbert;

@@ -67,6 +67,24 @@ pub struct Printer {
     pub only_retract_when_crossing_edges: Option<bool>,
     /// Firmware machine limits, written into `{limits}`.
     pub limits: MachineLimits,
+    /// The firmware's stealth-mode limits: when given, `M73 Q.. S..` progress for that mode
+    /// is written beside `M73 P.. R..`.
+    pub silent_limits: Option<MachineLimits>,
+    /// Write `M203` into `{limits}` (default true). A viewer that cannot tell the firmware
+    /// flavour may read its values in other units.
+    pub write_max_feedrates: Option<bool>,
+    /// Flow multiplier (`M221 S`) for layers at least `flow_min_layer_mm` thick (default 100).
+    pub flow_percent: Option<f64>,
+    /// Thinner layers print at 100% flow (default 0: every layer at `flow_percent`).
+    pub flow_min_layer_mm: Option<f64>,
+    /// Print acceleration (`M204 P`) of the first layer (default: the print acceleration).
+    pub first_layer_acceleration_mm_s2: Option<f64>,
+    /// Extruder motor current (`M907 E`) while printing; needs `extruder_current_reset`.
+    pub extruder_current: Option<u32>,
+    /// Extruder motor current restored at the end.
+    pub extruder_current_reset: Option<u32>,
+    /// Wipe: at the end, move back along the last bead while retracting (default false).
+    pub wipe: Option<bool>,
     /// Start template; `{name}` placeholders are filled from the plan.
     pub start_gcode: String,
     /// End template, filled likewise.
@@ -138,6 +156,16 @@ pub struct Material {
     pub first_layer_speed_mm_s: Option<f64>,
     /// Part-cooling fan.
     pub fan_percent: Option<u32>,
+    /// Layers printed with the fan off (default 1: the first layer).
+    pub fan_off_layers: Option<u32>,
+    /// 1-based layer from which the fan runs at `fan_percent`; it ramps up linearly from
+    /// `fan_off_layers` to this layer (default: full at once after `fan_off_layers`).
+    pub fan_full_layer: Option<u32>,
+    /// Linear advance K for firmware with linear advance 1.5 (`M900 K`).
+    pub linear_advance_k: Option<f64>,
+    /// K for firmware with linear advance 1.0, written after the 1.5 value (firmware that
+    /// took the first one ignores the second).
+    pub linear_advance_k_la10: Option<f64>,
     /// Bath temperature that actuates the print.
     pub activation_temp_c: Option<f64>,
     /// Isotropic shrink strain of the passive layer (negative).
