@@ -100,10 +100,7 @@ pub fn inside(root: &Path, rel: &Path) -> Result<std::path::PathBuf> {
             format!("every output stays inside the folder named on the command line: {why}"),
         )
     };
-    if rel
-        .components()
-        .any(|c| !matches!(c, Component::Normal(_)))
-    {
+    if rel.components().any(|c| !matches!(c, Component::Normal(_))) {
         return Err(refuse("the path is absolute or has `..`".into()));
     }
     std::fs::create_dir_all(root).map_err(|e| Error::io(root, e))?;
@@ -139,10 +136,7 @@ pub fn remove_stale_temps(dir: &Path) {
     };
     for e in entries.flatten() {
         let name = e.file_name().to_string_lossy().to_string();
-        let Some(stem) = name
-            .strip_prefix('.')
-            .and_then(|n| n.strip_suffix(".tmp"))
-        else {
+        let Some(stem) = name.strip_prefix('.').and_then(|n| n.strip_suffix(".tmp")) else {
             continue;
         };
         let Some(pid) = stem.rsplit('.').next().and_then(|p| p.parse::<u32>().ok()) else {

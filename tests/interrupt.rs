@@ -76,18 +76,33 @@ fn files(dir: &Path) -> Vec<(PathBuf, Vec<u8>)> {
 fn assert_whole(dir: &Path, context: &str) {
     for (p, bytes) in files(dir) {
         let name = p.to_string_lossy().to_string();
-        assert!(!name.ends_with(".tmp"), "{context}: temporary file {name} left behind");
+        assert!(
+            !name.ends_with(".tmp"),
+            "{context}: temporary file {name} left behind"
+        );
         let text = String::from_utf8_lossy(&bytes);
         match p.extension().and_then(|e| e.to_str()) {
             Some("json") => assert!(
                 serde_json::from_str::<serde_json::Value>(&text).is_ok(),
                 "{context}: {name} is not whole JSON"
             ),
-            Some("svg") => assert!(text.trim_end().ends_with("</svg>"), "{context}: {name} is cut"),
-            Some("html") => assert!(text.trim_end().ends_with("</html>"), "{context}: {name} is cut"),
-            Some("gcode") => assert!(text.contains("M84"), "{context}: {name} has no end sequence"),
+            Some("svg") => assert!(
+                text.trim_end().ends_with("</svg>"),
+                "{context}: {name} is cut"
+            ),
+            Some("html") => assert!(
+                text.trim_end().ends_with("</html>"),
+                "{context}: {name} is cut"
+            ),
+            Some("gcode") => assert!(
+                text.contains("M84"),
+                "{context}: {name} has no end sequence"
+            ),
             Some("csv") | Some("md") | Some("obj") | Some("ply") => {
-                assert!(text.is_empty() || text.ends_with('\n'), "{context}: {name} is cut")
+                assert!(
+                    text.is_empty() || text.ends_with('\n'),
+                    "{context}: {name} is cut"
+                )
             }
             _ => {}
         }
@@ -114,13 +129,21 @@ fn ctrl_c(args: &[&str], out: &Path, after: Duration, within: Duration) {
         return;
     }
     let lines: Vec<&str> = stderr.lines().filter(|l| !l.trim().is_empty()).collect();
-    assert_eq!(lines.len(), 1, "{args:?}: one line on Ctrl-C, got {stderr:?}");
+    assert_eq!(
+        lines.len(),
+        1,
+        "{args:?}: one line on Ctrl-C, got {stderr:?}"
+    );
     assert!(lines[0].contains("interrupted"), "{args:?}: {stderr:?}");
     assert_whole(out, &format!("{args:?} after Ctrl-C"));
 }
 
 fn run_to_end(args: &[&str]) {
-    let o = Command::new(bin()).args(args).arg("--quiet").output().unwrap();
+    let o = Command::new(bin())
+        .args(args)
+        .arg("--quiet")
+        .output()
+        .unwrap();
     assert!(
         o.status.success(),
         "{args:?}: {}",
@@ -163,13 +186,20 @@ fn ctrl_c_stops_a_long_predict_promptly_and_writes_no_mesh() {
     let spec = write(&dir, "slow.toml", SLOW_SPEC);
     let out = dir.join("out");
     ctrl_c(
-        &["predict", spec.to_str().unwrap(), "-o", out.to_str().unwrap()],
+        &[
+            "predict",
+            spec.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+        ],
         &out,
         Duration::from_millis(1500),
         Duration::from_secs(10),
     );
     assert!(
-        files(&out).iter().all(|(p, _)| p.extension().is_none_or(|e| e != "ply")),
+        files(&out)
+            .iter()
+            .all(|(p, _)| p.extension().is_none_or(|e| e != "ply")),
         "an interrupted solve writes no mesh"
     );
 }
@@ -231,7 +261,12 @@ fn killed_then_rerun(tag: &str, file: &str, text: &str, cmd: &str) {
     let dir = tempdir(tag);
     let input = write(&dir, file, text);
     let reference = dir.join("reference");
-    run_to_end(&[cmd, input.to_str().unwrap(), "-o", reference.to_str().unwrap()]);
+    run_to_end(&[
+        cmd,
+        input.to_str().unwrap(),
+        "-o",
+        reference.to_str().unwrap(),
+    ]);
     let (seed, delays) = delays(3, 2.0);
     for (k, delay) in delays.into_iter().enumerate() {
         let out = dir.join(format!("killed-{k}"));
@@ -252,13 +287,25 @@ fn killed_then_rerun(tag: &str, file: &str, text: &str, cmd: &str) {
         run_to_end(&args);
         assert_whole(&out, &context);
         assert_eq!(
-            results(&out).iter().map(|(p, _)| p.clone()).collect::<Vec<_>>(),
-            results(&reference).iter().map(|(p, _)| p.clone()).collect::<Vec<_>>(),
+            results(&out)
+                .iter()
+                .map(|(p, _)| p.clone())
+                .collect::<Vec<_>>(),
+            results(&reference)
+                .iter()
+                .map(|(p, _)| p.clone())
+                .collect::<Vec<_>>(),
             "{context}: the rerun writes the same files"
         );
         for ((p, a), (_, b)) in results(&out).iter().zip(results(&reference).iter()) {
-            if p.extension().is_some_and(|e| e == "csv" || e == "ply" || e == "obj") {
-                assert!(a == b, "{context}: {} differs from the uninterrupted run", p.display());
+            if p.extension()
+                .is_some_and(|e| e == "csv" || e == "ply" || e == "obj")
+            {
+                assert!(
+                    a == b,
+                    "{context}: {} differs from the uninterrupted run",
+                    p.display()
+                );
             }
         }
     }
@@ -279,8 +326,18 @@ fn ctrl_c_stops_a_sweep_and_keeps_its_finished_rows() {
     let dir = tempdir("int-sweep-c");
     let input = write(&dir, "sweep.toml", SWEEP);
     let out = dir.join("out");
-    let args = ["sweep", input.to_str().unwrap(), "-o", out.to_str().unwrap()];
-    ctrl_c(&args, &out, Duration::from_millis(700), Duration::from_secs(10));
+    let args = [
+        "sweep",
+        input.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ];
+    ctrl_c(
+        &args,
+        &out,
+        Duration::from_millis(700),
+        Duration::from_secs(10),
+    );
     run_to_end(&args);
     assert_whole(&out, "sweep rerun after Ctrl-C");
 }
@@ -295,7 +352,10 @@ fn ctrl_c_stops_a_bench_and_leaves_its_folder_empty() {
         Duration::from_millis(1500),
         Duration::from_secs(10),
     );
-    assert!(files(&out).is_empty(), "an interrupted bench writes nothing");
+    assert!(
+        files(&out).is_empty(),
+        "an interrupted bench writes nothing"
+    );
 }
 
 #[test]

@@ -7,7 +7,11 @@ use std::path::Path;
 use std::process::Command;
 
 fn ribbonfab(args: &[&str]) -> std::process::Output {
-    Command::new(bin()).args(args).arg("--quiet").output().unwrap()
+    Command::new(bin())
+        .args(args)
+        .arg("--quiet")
+        .output()
+        .unwrap()
 }
 
 /// Every file below `dir`, as paths relative to it.
@@ -56,15 +60,32 @@ fn a_spec_name_cannot_write_outside_the_output_folder() {
         std::fs::write(&spec, format!("name = \"{name}\"\n{SPEC}")).unwrap();
         let out = dir.join("out/a/b");
         for args in [
-            vec!["predict", spec.to_str().unwrap(), "-o", out.to_str().unwrap()],
-            vec!["print", spec.to_str().unwrap(), "-o", out.join("x.gcode").to_str().unwrap()],
+            vec![
+                "predict",
+                spec.to_str().unwrap(),
+                "-o",
+                out.to_str().unwrap(),
+            ],
+            vec![
+                "print",
+                spec.to_str().unwrap(),
+                "-o",
+                out.join("x.gcode").to_str().unwrap(),
+            ],
         ] {
             let o = ribbonfab(&args);
             let stderr = String::from_utf8_lossy(&o.stderr);
             assert!(!o.status.success(), "{name:?}: {args:?} must be refused");
-            assert!(stderr.contains("`name`"), "{name:?}: the error names the key: {stderr}");
+            assert!(
+                stderr.contains("`name`"),
+                "{name:?}: the error names the key: {stderr}"
+            );
         }
-        assert_eq!(tree(&dir), vec!["s.toml".to_string()], "{name:?}: nothing written");
+        assert_eq!(
+            tree(&dir),
+            vec!["s.toml".to_string()],
+            "{name:?}: nothing written"
+        );
         assert!(!Path::new("/tmp/ribbonfab-escaped.ply").exists());
     }
 }
@@ -84,11 +105,20 @@ fn a_sweep_name_cannot_write_outside_the_output_folder() {
         )
         .unwrap();
         let out = dir.join("out/a");
-        let o = ribbonfab(&["sweep", sweep.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+        let o = ribbonfab(&[
+            "sweep",
+            sweep.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+        ]);
         let stderr = String::from_utf8_lossy(&o.stderr);
         assert!(!o.status.success(), "{name:?}: the sweep must be refused");
         assert!(stderr.contains("`name`"), "{name:?}: {stderr}");
-        assert_eq!(tree(&dir), vec!["s.toml".to_string()], "{name:?}: nothing written");
+        assert_eq!(
+            tree(&dir),
+            vec!["s.toml".to_string()],
+            "{name:?}: nothing written"
+        );
     }
 }
 
@@ -112,9 +142,15 @@ fn a_symlink_inside_the_output_folder_cannot_lead_a_scene_outside() {
     .unwrap();
     let o = ribbonfab(&["plan", scene.to_str().unwrap(), "-o", out.to_str().unwrap()]);
     let stderr = String::from_utf8_lossy(&o.stderr);
-    assert!(!o.status.success(), "a link leading out of the folder is refused");
+    assert!(
+        !o.status.success(),
+        "a link leading out of the folder is refused"
+    );
     assert!(stderr.contains("inside the folder"), "{stderr}");
-    assert!(tree(&outside).is_empty(), "nothing written through the link");
+    assert!(
+        tree(&outside).is_empty(),
+        "nothing written through the link"
+    );
 }
 
 #[test]
@@ -127,10 +163,18 @@ fn a_file_that_is_a_symlink_is_replaced_not_written_through() {
     std::os::unix::fs::symlink(&victim, out.join("r.ply")).unwrap();
     let spec = dir.join("r.toml");
     std::fs::write(&spec, format!("name = \"r\"\n{SPEC}")).unwrap();
-    let o = ribbonfab(&["predict", spec.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    let o = ribbonfab(&[
+        "predict",
+        spec.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert_eq!(std::fs::read_to_string(&victim).unwrap(), "keep me");
-    assert!(!out.join("r.ply").is_symlink(), "the link itself was replaced by the mesh");
+    assert!(
+        !out.join("r.ply").is_symlink(),
+        "the link itself was replaced by the mesh"
+    );
 }
 
 #[test]
@@ -139,7 +183,9 @@ fn the_name_rule_accepts_the_bundled_names_and_refuses_paths() {
         ribbonfab::io::check_name("name", ok).unwrap();
     }
     for bad in BAD_NAMES.iter().chain(["", "a b", "ä"].iter()) {
-        let e = ribbonfab::io::check_name("name", bad).unwrap_err().to_string();
+        let e = ribbonfab::io::check_name("name", bad)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("`name`"), "{e}");
     }
     let root = tempdir("io-inside");

@@ -112,6 +112,18 @@ fn coverage(g: &Gcode, layer: usize, s: &Sector, c: [f64; 2]) -> (f64, f64) {
     )
 }
 
+/// Smallest and largest radius of the active layers' bead ends (part frame).
+fn active_extent(g: &Gcode, c: [f64; 2]) -> (f64, f64) {
+    g.moves
+        .iter()
+        .filter(|m| m.layer.is_some_and(|k| k > 0) && m.is_extrusion())
+        .flat_map(|m| {
+            let (a, b) = local(m, c);
+            [a[0].hypot(a[1]), b[0].hypot(b[1])]
+        })
+        .fold((f64::INFINITY, 0.0), |(lo, hi), r| (lo.min(r), hi.max(r)))
+}
+
 /// Every fabrication check on one spec; returns the measured numbers.
 fn check(name: &str, spec: &Spec) -> Measured {
     let profiles = ProfileSet::bundled();
@@ -216,9 +228,18 @@ fn check(name: &str, spec: &Spec) -> Measured {
         }
     }
 
-    // Volume per layer: extruded filament vs ribbon area x layer height.
+    // Volume per layer: extruded filament vs ribbon area x layer height; the active layers
+    // against the annulus between their innermost and outermost bead ends (they stop inside
+    // the passive layer's edge).
     let volume_ratios = print::inspect::volume_ratios(&g, &s, pr.filament_diameter_mm);
+    let (a_lo, a_hi) = active_extent(&g, c);
+    let active_area = 0.5 * s.opening_rad * (a_hi * a_hi - a_lo * a_lo);
     for (k, r) in volume_ratios.iter().enumerate() {
+        let r = if k == 0 {
+            *r
+        } else {
+            r * s.area_mm2() / active_area
+        };
         assert!(
             (r - 1.0).abs() <= 0.03,
             "{name}: layer {k} volume ratio {r}"
@@ -226,7 +247,8 @@ fn check(name: &str, spec: &Spec) -> Measured {
     }
 
     // Spill: bead centre lines stay inside the ribbon, so no bead reaches more than half its
-    // width past the edge (the radial lines end on the edges; the Hilbert cells stop s/2 short).
+    // width past the edge (the radial lines end inside the edges; the Hilbert cells stop s/2
+    // short).
     let mut spill: f64 = f64::NEG_INFINITY;
     let mut widest: f64 = 0.0;
     for m in g
@@ -305,7 +327,7 @@ fn check(name: &str, spec: &Spec) -> Measured {
         assert!(f >= 0.95, "{name}: layer {k} radial fraction {f}");
         radial_fraction.push(f);
         for i in 0..40 {
-            let r = s.r_in_mm + (i as f64 + 0.5) / 40.0 * s.width_mm();
+            let r = a_lo + (i as f64 + 0.5) / 40.0 * (a_hi - a_lo);
             let crossing = ext
                 .iter()
                 .filter(|m| {

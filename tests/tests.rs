@@ -2,6 +2,7 @@
 //! its own module.
 
 mod accuracy;
+mod active;
 mod classify;
 mod common;
 mod cut;

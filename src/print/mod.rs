@@ -30,7 +30,8 @@ use crate::profile::ProfileSet;
 use crate::spec::Spec;
 
 /// The layers of one ribbon, in its own frame: the Hilbert-filled passive layer, then the
-/// active layers, each starting where the previous one ended.
+/// active layers, each starting where the previous one ended, their beads ending the
+/// printer's `active_inset_mm` inside the ribbon's edge.
 pub fn layers(sector: &Sector, plan: &Plan) -> Vec<Layer> {
     let h0 = plan.passive_layer_mm;
     let first = hilbert::passive_layer(sector, plan.spacing_mm(h0), h0, h0);
@@ -40,9 +41,10 @@ pub fn layers(sector: &Sector, plan: &Plan) -> Vec<Layer> {
         .map_or(Point::new(0.0, 0.0), |s| s.last());
     let mut out = vec![first];
     let ha = plan.active_layer_mm;
+    let active = radial::active_sector(sector, plan.active_inset_mm, plan.extrusion_width_mm);
     for k in 1..=plan.active_layers {
         let z = h0 + k as f64 * ha;
-        let l = radial::active_layer(sector, plan.spacing_mm(ha), ha, z, pen);
+        let l = radial::active_layer(&active, plan.spacing_mm(ha), ha, z, pen);
         pen = l.strokes.last().map_or(pen, |s| s.last());
         out.push(l);
     }

@@ -44,6 +44,9 @@ pub struct Plan {
     pub layers_from_kappa: bool,
     /// Nominal bead width (the Hilbert and radial generators adapt it locally).
     pub extrusion_width_mm: f64,
+    /// How far inside the ribbon's edge the active beads' rounded ends stop (the printer's
+    /// `active_inset_mm`, else 0).
+    pub active_inset_mm: f64,
     /// Nozzle temperature.
     pub nozzle_temp_c: f64,
     /// Bed temperature.
@@ -171,6 +174,7 @@ pub fn plan(spec: &Spec, profiles: &ProfileSet) -> Result<(Plan, Vec<String>)> {
         &mut warnings,
     )?;
     let centre = place(spec, p.centre_mm, &printer, width)?;
+    let active_inset_mm = active_inset(&p.printer, &printer)?;
     let plan = Plan {
         printer,
         material,
@@ -179,6 +183,7 @@ pub fn plan(spec: &Spec, profiles: &ProfileSet) -> Result<(Plan, Vec<String>)> {
         active_layers: n,
         layers_from_kappa: from_kappa,
         extrusion_width_mm: width,
+        active_inset_mm,
         nozzle_temp_c: nozzle_temp,
         bed_temp_c: bed_temp,
         print_speed_mm_s: speed,
@@ -224,6 +229,23 @@ fn check_layer_heights(p: &PrintSettings, printer: &Printer) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// The printer's `active_inset_mm`: not negative (a bead past the first layer's edge hangs
+/// over the bed), and less than a nozzle diameter (more only narrows the active layer).
+fn active_inset(profile: &str, printer: &Printer) -> Result<f64> {
+    let v = printer.active_inset_mm.unwrap_or(0.0);
+    if !(0.0..printer.nozzle_diameter_mm).contains(&v) {
+        return Err(Error::Profile {
+            kind: "printer".into(),
+            name: profile.into(),
+            message: format!(
+                "active_inset_mm = {v}: use 0 to {} mm (below the nozzle diameter)",
+                printer.nozzle_diameter_mm
+            ),
+        });
+    }
+    Ok(v)
 }
 
 /// The nominal bead width: the spec's, the printer's, or 1.125 nozzle diameters.

@@ -17,6 +17,10 @@ use crate::geom::Point;
 /// Largest relative pitch deviation of a single fan, +-(w / 2R).
 const MAX_FAN_DEVIATION: f64 = 0.12;
 
+/// Largest radial length of one bead segment, relative to its radius: the cell width r dtheta
+/// then changes by at most this fraction along a segment of constant width.
+const MAX_SEGMENT_RELATIVE: f64 = 0.02;
+
 /// One radial line: angle, and radial extent (the bead runs from `r_start` to the outer edge).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RadialLine {
@@ -24,8 +28,6 @@ pub struct RadialLine {
     pub theta_rad: f64,
     /// Where the bead starts (the inner edge, or further out for an added line).
     pub r_start_mm: f64,
-    /// Its centre-line spacing to the neighbours.
-    pub spacing_mm: f64,
 }
 
 /// Indices 0..n in bit-reversed order (van der Corput): spreads successive picks evenly.
@@ -56,12 +58,10 @@ pub fn radial_lines(sector: &Sector, s: f64) -> Vec<RadialLine> {
     if sector.width_mm() / (2.0 * r_mid) <= MAX_FAN_DEVIATION {
         let n = ((theta0 * r_mid / s).round() as usize).max(1);
         let dt = theta0 / n as f64;
-        // Pitch exactly R dtheta so that the layer's volume is its area x h.
         return (0..n)
             .map(|i| RadialLine {
                 theta_rad: t_min + (i as f64 + 0.5) * dt,
                 r_start_mm: r_in,
-                spacing_mm: r_mid * dt,
             })
             .collect();
     }
@@ -74,7 +74,6 @@ pub fn radial_lines(sector: &Sector, s: f64) -> Vec<RadialLine> {
         .map(|&t| RadialLine {
             theta_rad: t,
             r_start_mm: r_in,
-            spacing_mm: s,
         })
         .collect();
     let mut k = 1usize;
@@ -99,7 +98,6 @@ pub fn radial_lines(sector: &Sector, s: f64) -> Vec<RadialLine> {
             lines.push(RadialLine {
                 theta_rad: t,
                 r_start_mm: r_k,
-                spacing_mm: s,
             });
             angles.push(t);
             k += 1;
@@ -110,8 +108,111 @@ pub fn radial_lines(sector: &Sector, s: f64) -> Vec<RadialLine> {
     lines
 }
 
-/// One active layer: every line once, consecutive lines in alternating direction. The layer
-/// starts at whichever end of the fan is nearer `start_near` (where the nozzle is).
+/// The annulus the active lines' centre lines span: the ribbon less `inset_mm` plus half a
+/// bead at each edge, so that each bead's rounded end stops `inset_mm` inside the ribbon's
+/// edge, over the passive layer (whose edge rows end on the ribbon's edge). A ribbon too
+/// narrow for that keeps the middle half of its width.
+pub fn active_sector(sector: &Sector, inset_mm: f64, bead_width_mm: f64) -> Sector {
+    let e = (inset_mm + 0.5 * bead_width_mm).min(0.25 * sector.width_mm());
+    Sector {
+        r_in_mm: sector.r_in_mm + e,
+        r_out_mm: sector.r_out_mm - e,
+        ..*sector
+    }
+}
+
+/// Angular cell of each line crossing radius `r` (the lines whose bead has started there),
+/// as (index into `lines`, cell angle): half the angle to each neighbour, and on an open
+/// sector the whole angle to its end beyond the first and last line. The cells tile the arc,
+/// so beads `r x cell` wide lay exactly the arc's area (Slic3r's flow model).
+fn cells_at(sector: &Sector, lines: &[RadialLine], r: f64) -> Vec<(usize, f64)> {
+    let on: Vec<usize> = (0..lines.len())
+        .filter(|&i| lines[i].r_start_mm <= r)
+        .collect();
+    let t = |k: usize| lines[on[k]].theta_rad;
+    let n = on.len();
+    let theta0 = sector.opening_rad;
+    (0..n)
+        .map(|k| {
+            let left = if k > 0 {
+                0.5 * (t(k) - t(k - 1))
+            } else if sector.closed {
+                0.5 * (t(0) + theta0 - t(n - 1))
+            } else {
+                t(0) - sector.start_rad
+            };
+            let right = if k + 1 < n {
+                0.5 * (t(k + 1) - t(k))
+            } else if sector.closed {
+                0.5 * (t(0) + theta0 - t(n - 1))
+            } else {
+                sector.start_rad + theta0 - t(k)
+            };
+            (on[k], left + right)
+        })
+        .collect()
+}
+
+/// Each line as a bead from its start to the outer edge, cut into segments whose spacing is
+/// the local cell width r x cell (the active layer is uniform across the width, as eq. abbb's
+/// radial reference curvature needs), so the layer lays area x h in every radial band. A
+/// segment ends where the line's cell changes (a neighbour starts) or after
+/// `MAX_SEGMENT_RELATIVE` r (at least `s`), whichever comes first.
+pub(crate) fn line_strokes(sector: &Sector, lines: &[RadialLine], s: f64) -> Vec<Stroke> {
+    let mut starts: Vec<f64> = lines.iter().map(|l| l.r_start_mm).collect();
+    starts.push(sector.r_out_mm);
+    starts.sort_by(f64::total_cmp);
+    starts.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
+    let mut strokes: Vec<Stroke> = lines
+        .iter()
+        .map(|l| Stroke {
+            points: vec![Point::polar(l.r_start_mm, l.theta_rad)],
+            spacings_mm: Vec::new(),
+        })
+        .collect();
+    // Per line, the open segment: where it began and its cell angle.
+    let mut open: Vec<Option<(f64, f64)>> = vec![None; lines.len()];
+    let close = |st: &mut Stroke, l: &RadialLine, (a, cell): (f64, f64), b: f64| {
+        st.points.push(Point::polar(b, l.theta_rad));
+        st.spacings_mm.push(0.5 * (a + b) * cell);
+    };
+    for w in starts.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        for (i, cell) in cells_at(sector, lines, 0.5 * (a + b)) {
+            let (l, st) = (&lines[i], &mut strokes[i]);
+            let mut seg = match open[i] {
+                Some((r0, c)) if (c - cell).abs() <= 1e-12 * cell => (r0, c),
+                Some(prev) => {
+                    close(st, l, prev, a);
+                    (a, cell)
+                }
+                None => (a, cell),
+            };
+            // Split [seg.0, b] into equal pieces no longer than the limit at their start.
+            let limit = (MAX_SEGMENT_RELATIVE * seg.0).max(s);
+            let k = ((b - seg.0) / limit).floor() as usize;
+            if k >= 1 {
+                let step = (b - seg.0) / (k as f64 + 1.0);
+                for _ in 0..k {
+                    let end = seg.0 + step;
+                    close(st, l, seg, end);
+                    seg = (end, cell);
+                }
+            }
+            open[i] = Some(seg);
+        }
+    }
+    for (i, seg) in open.iter().enumerate() {
+        if let Some(seg) = *seg {
+            close(&mut strokes[i], &lines[i], seg, sector.r_out_mm);
+        }
+    }
+    strokes
+}
+
+/// One active layer over `sector` (already inset, [`active_sector`]): every line once,
+/// consecutive lines in alternating direction. The layer starts at whichever end of the fan
+/// is nearer `start_near` (where the nozzle is).
 pub(crate) fn active_layer(
     sector: &Sector,
     s: f64,
@@ -119,37 +220,29 @@ pub(crate) fn active_layer(
     z_mm: f64,
     start_near: Point,
 ) -> Layer {
-    let mut lines = radial_lines(sector, s);
-    let ends = |l: &RadialLine| {
-        (
-            Point::polar(l.r_start_mm, l.theta_rad),
-            Point::polar(sector.r_out_mm, l.theta_rad),
-        )
+    let lines = radial_lines(sector, s);
+    let mut beads = line_strokes(sector, &lines, s);
+    let near = |b: &Stroke| {
+        b.first()
+            .dist_mm(&start_near)
+            .min(b.last().dist_mm(&start_near))
     };
-    let near = |l: &RadialLine| {
-        let (a, b) = ends(l);
-        a.dist_mm(&start_near).min(b.dist_mm(&start_near))
-    };
-    if let (Some(f), Some(l)) = (lines.first(), lines.last()) {
+    if let (Some(f), Some(l)) = (beads.first(), beads.last()) {
         if near(l) < near(f) {
-            lines.reverse();
+            beads.reverse();
         }
     }
     let mut pen = start_near;
-    let strokes = lines
-        .iter()
-        .map(|l| {
-            let (a, b) = ends(l);
-            let (p, q) = if a.dist_mm(&pen) <= b.dist_mm(&pen) {
-                (a, b)
+    let strokes = beads
+        .into_iter()
+        .map(|b| {
+            let b = if b.first().dist_mm(&pen) <= b.last().dist_mm(&pen) {
+                b
             } else {
-                (b, a)
+                b.reversed()
             };
-            pen = q;
-            Stroke {
-                points: vec![p, q],
-                spacings_mm: vec![l.spacing_mm],
-            }
+            pen = b.last();
+            b
         })
         .collect();
     Layer {

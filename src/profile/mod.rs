@@ -61,6 +61,8 @@ pub struct Printer {
     pub park_y_mm: f64,
     /// Default bead width (else 1.125 x nozzle, as PrusaSlicer's MK3S profile uses).
     pub extrusion_width_mm: Option<f64>,
+    /// How far inside the ribbon's edge the active beads' rounded ends stop (default 0).
+    pub active_inset_mm: Option<f64>,
     /// The firmware refuses to extrude below this nozzle temperature.
     pub min_extrude_temp_c: Option<f64>,
     /// Skip the retraction on a long travel that stays over the part (default false).
