@@ -3,7 +3,7 @@
 //! widths in the nozzle's range, and the first layer still covered with at most one
 //! retraction per layer — for R/w = 2, 6 and 30, open and closed.
 
-use ribbonfab::geom::{segment_distance_mm, Point};
+use ribbonfab::geom::Point;
 use ribbonfab::print::parse::{self, Gcode, Move};
 use ribbonfab::print::{self, inspect, Sector};
 use ribbonfab::profile::ProfileSet;
