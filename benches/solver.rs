@@ -6,8 +6,9 @@
 //! for the true-Hessian switch, `--max-it N` for the iteration
 //! budget, `--once` for one run instead of three, `--toroidal` / `--overcurved` for the
 //! initial state, `--descent N` for N steps of steepest descent (the paper's method) with
-//! lambda along the way.
-use ribbonfab::shell::{solve, Initial, Kappa, Problem, SolveOptions, Span};
+//! lambda along the way, `--coarse N` to solve on N triangles first and prolongate that
+//! state to each target mesh (coarse-to-fine continuation).
+use ribbonfab::shell::{solve, Initial, Kappa, Problem, Solution, SolveOptions, Span};
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -23,6 +24,7 @@ fn main() {
     let mut descent = None;
     let mut exact_below = SolveOptions::default().exact_below;
     let mut initial = Initial::Flat;
+    let mut coarse = None;
     let mut it = args.iter();
     while let Some(a) = it.next() {
         match a.as_str() {
@@ -51,6 +53,7 @@ fn main() {
                 max_iterations = it.next().and_then(|v| v.parse().ok()).expect("a number")
             }
             "--once" => runs = 1,
+            "--coarse" => coarse = it.next().and_then(|v| v.parse().ok()),
             "--descent" => descent = it.next().and_then(|v| v.parse().ok()),
             "--toroidal" => initial = Initial::Toroidal,
             "--overcurved" => initial = Initial::Overcurved,
@@ -110,7 +113,12 @@ fn main() {
             ..SolveOptions::default()
         };
         // Three runs: the machine is shared, so report the fastest and the median wall time.
-        let runs: Vec<_> = (0..runs).map(|_| solve(&problem, &opts)).collect();
+        let runs: Vec<_> = (0..runs)
+            .map(|_| match coarse {
+                Some(c) => coarse_to_fine(&problem, &opts, c),
+                None => solve(&problem, &opts),
+            })
+            .collect();
         match &runs[0] {
             Ok(s) => {
                 let mut walls: Vec<f64> = runs
@@ -218,4 +226,36 @@ fn descend(problem: &Problem, triangles: usize, max: usize, initial: Initial) {
         newton.energy.total,
         newton.overcurvature.unwrap_or(f64::NAN)
     );
+}
+
+/// `--coarse N`: solve on N triangles, prolongate to the target mesh and solve there; the
+/// wall time and iteration count are those of both solves.
+fn coarse_to_fine(
+    problem: &Problem,
+    opts: &SolveOptions,
+    coarse: usize,
+) -> ribbonfab::error::Result<Solution> {
+    use ribbonfab::shell::{build_model, prolong::prolong, solve_model};
+    let start = std::time::Instant::now();
+    let copts = SolveOptions {
+        target_triangles: coarse,
+        ..opts.clone()
+    };
+    let cm = build_model(problem, &copts)?;
+    let c = solve(problem, &copts)?;
+    let fm = build_model(problem, opts)?;
+    let q0 = prolong(&cm, &c.state, &fm);
+    let mut s = solve_model(&fm, q0, opts, None)?;
+    eprintln!(
+        "coarse {} triangles: {} iterations, {:.3} s, U = {:.4e}; fine {} iterations",
+        c.triangles, c.iterations, c.wall_s, c.energy.total, s.iterations
+    );
+    let mid = ribbonfab::shell::measure::midline(&fm, &s.state);
+    s.overcurvature = match problem.span {
+        Span::Arc { opening_rad } => ribbonfab::shell::measure::overcurvature(&mid, opening_rad),
+        Span::Closed => None,
+    };
+    s.iterations += c.iterations;
+    s.wall_s = start.elapsed().as_secs_f64();
+    Ok(s)
 }

@@ -1042,3 +1042,54 @@ fn timings_split_the_wall_time() {
         sol.wall_s
     );
 }
+
+/// The largest distance between the vertices of two position states of one mesh.
+fn max_vertex_gap(a: &[f64], b: &[f64], nv: usize) -> f64 {
+    (0..nv)
+        .map(|v| {
+            let d: f64 = (0..3).map(|k| (a[3 * v + k] - b[3 * v + k]).powi(2)).sum();
+            d.sqrt()
+        })
+        .fold(0.0, f64::max)
+}
+
+/// Prolongation carries a coarse state onto a finer mesh of the same domain: a rolled
+/// (toroidal) state interpolated from 900 to 3500 triangles sits within the bilinear
+/// interpolation error (h^2 kappa / 8 across the width: 0.12 mm for the coarse h = 2.5 mm) of the same state
+/// built on the fine mesh, for an arc and across a ring's seam; onto its own mesh it is exact.
+#[test]
+fn prolongation_reproduces_a_rolled_state() {
+    use ribbonfab::shell::{build_model, initial, prolong::prolong, Initial};
+    for span in [shell::Span::Arc { opening_rad: PI }, shell::Span::Closed] {
+        let problem = Problem {
+            mid_radius_mm: 100.0,
+            width_mm: 10.0,
+            span,
+            thickness_mm: 0.5,
+            poisson: 0.5,
+            kappa: Kappa::Constant(PI / 20.0),
+        };
+        let at = |n: usize| {
+            let opts = SolveOptions {
+                target_triangles: n,
+                ..SolveOptions::default()
+            };
+            let m = build_model(&problem, &opts).expect("model");
+            let q = initial::state(&m, Initial::Toroidal, PI / 20.0, span.angle_rad(), 10.0);
+            (m, q)
+        };
+        let (coarse, qc) = at(900);
+        let (fine, qf) = at(3500);
+        let nv = fine.vertex_count();
+        let onto_fine = prolong(&coarse, &qc, &fine);
+        let gap = max_vertex_gap(&onto_fine, &qf, nv);
+        assert!(
+            gap < 0.2 && gap > 0.0,
+            "{span:?}: prolonged state {gap} mm from the fine one"
+        );
+        assert!(onto_fine[3 * nv..].iter().all(|&a| a == 0.0));
+        let onto_self = prolong(&coarse, &qc, &coarse);
+        let self_gap = max_vertex_gap(&onto_self, &qc, coarse.vertex_count());
+        assert!(self_gap < 1e-9, "{span:?}: onto its own mesh {self_gap} mm");
+    }
+}

@@ -25,6 +25,7 @@ pub mod model;
 pub mod newton;
 mod options;
 mod problem;
+pub mod prolong;
 mod solution;
 
 pub use initial::Initial;
