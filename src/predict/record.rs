@@ -4,8 +4,8 @@
 //! and the route are the spec's types, spelled in JSON as the spec spells them.
 
 use super::analytic::Analytic;
-use super::states::State;
 use super::memory::MemoryRecord;
+use super::states::State;
 use crate::shell::{self, ActuatedMesh, Energy, StopReason};
 use crate::spec::{Initial, Route};
 use crate::theory::transitions::Regime;
