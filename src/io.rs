@@ -115,7 +115,7 @@ pub fn name_from_stem(path: &Path, fallback: &str) -> String {
 /// `root.join(rel)`, refused unless the result stays inside `root` once symbolic links are
 /// followed: `rel` must be relative with no `..`, and no folder of it that already exists may
 /// be a link that leads out of `root` (a file that is itself a link is replaced by the rename
-/// in [`write_atomic`], never written through). `root` is created if it is absent.
+/// in [`write_atomic`], never written through). Nothing is created.
 pub fn inside(root: &Path, rel: &Path) -> Result<std::path::PathBuf> {
     use std::path::Component;
     let refuse = |why: String| {
@@ -128,25 +128,37 @@ pub fn inside(root: &Path, rel: &Path) -> Result<std::path::PathBuf> {
     if rel.components().any(|c| !matches!(c, Component::Normal(_))) {
         return Err(refuse("the path is absolute or has `..`".into()));
     }
-    std::fs::create_dir_all(root).map_err(|e| Error::io(root, e))?;
-    let top = root.canonicalize().map_err(|e| Error::io(root, e))?;
     let path = root.join(rel);
-    let mut dir = path.parent().unwrap_or(root).to_path_buf();
-    while !dir.exists() {
-        match dir.parent() {
-            Some(p) => dir = p.to_path_buf(),
-            None => break,
-        }
-    }
-    let real = dir.canonicalize().map_err(|e| Error::io(&dir, e))?;
+    let top = resolved(root)?;
+    let real = resolved(path.parent().unwrap_or(root))?;
     if !real.starts_with(&top) {
-        return Err(refuse(format!(
-            "`{}` leads to `{}`",
-            dir.display(),
-            real.display()
-        )));
+        return Err(refuse(format!("it leads to `{}`", real.display())));
     }
     Ok(path)
+}
+
+/// `p` with its deepest existing ancestor resolved (links followed) and the rest appended.
+fn resolved(p: &Path) -> Result<std::path::PathBuf> {
+    let mut existing = p.to_path_buf();
+    let mut rest = Vec::new();
+    while !existing.exists() {
+        match (existing.file_name(), existing.parent()) {
+            (Some(name), Some(parent)) => {
+                rest.push(name.to_owned());
+                existing = if parent.as_os_str().is_empty() {
+                    Path::new(".").to_path_buf()
+                } else {
+                    parent.to_path_buf()
+                };
+            }
+            _ => break,
+        }
+    }
+    let mut real = existing
+        .canonicalize()
+        .map_err(|e| Error::io(&existing, e))?;
+    real.extend(rest.iter().rev());
+    Ok(real)
 }
 
 /// Remove the temporary files that a killed run of ribbonfab left in `dir` (names

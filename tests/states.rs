@@ -3,9 +3,9 @@
 //! and a mesh too coarse for the ribbon's facets is refused before any solve.
 
 use ribbonfab::commands::{self, Context};
-use ribbonfab::predict::{inputs, predict};
+use ribbonfab::predict::inputs;
 use ribbonfab::profile::ProfileSet;
-use ribbonfab::spec::{Initial, Spec};
+use ribbonfab::spec::Spec;
 use serde_json::Value;
 use std::f64::consts::PI;
 
@@ -291,49 +291,3 @@ fn no_bundled_example_is_refused_as_too_coarse() {
     }
     assert!(checked > 100, "{checked} specs checked");
 }
-
-/// A thin closed ring at R/w = 10 (eq. theta: 7.1 sides, seeds of 6, 7 and 8 sides): its
-/// energy keeps falling with more sides, so the lowest state sits at the most-sided seed and
-/// the prediction seeds further out until the lowest is inside the seeds tried (or the bound
-/// is reached); the top-level keys describe that lowest state.
-#[test]
-fn a_ring_whose_lowest_state_is_at_the_edge_is_seeded_further_out() {
-    let spec = Spec::parse(&thin_ring(10.0, EDGE_RING_TRIANGLES)).unwrap();
-    let (i, _) = inputs(&spec, &ProfileSet::bundled()).unwrap();
-    let seeds = |v: &[Initial]| -> Vec<u32> {
-        v.iter()
-            .filter_map(|s| match s {
-                Initial::Polygon { sides } => Some(*sides),
-                _ => None,
-            })
-            .collect()
-    };
-    assert_eq!(seeds(&i.candidates), [6, 7, 8]);
-    let p = predict(&i, None).unwrap();
-    let r = &p.record;
-    let tried: Vec<Initial> = r.attempts.iter().map(|a| a.initial).collect();
-    let all = seeds(&tried);
-    let further = all.len() - 3;
-    assert!(
-        all.contains(&9),
-        "no seed beyond the edge: {:?}",
-        r.attempts
-    );
-    let lowest = &r.states[0];
-    let most = *all.iter().max().unwrap() as usize;
-    assert!(
-        lowest.facets.unwrap() < most || further == 4,
-        "lowest {:?} at the edge {most} of {all:?}",
-        lowest.facets
-    );
-    // The seeds beyond the first three go one side at a time.
-    assert_eq!(all[3..], (9..9 + further as u32).collect::<Vec<_>>()[..]);
-    assert_eq!(r.facets, lowest.facets);
-    assert_eq!(r.energy.total, lowest.energy.total);
-    for a in r.attempts.iter().filter(|a| a.converged) {
-        assert!(a.energy_total >= lowest.energy.total, "{a:?}");
-    }
-}
-
-/// A small mesh on which the R/w = 10 ring's lowest state sits at the most-sided seed.
-const EDGE_RING_TRIANGLES: usize = 1200;

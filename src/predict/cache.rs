@@ -16,7 +16,8 @@ use std::path::{Path, PathBuf};
 /// 4: analytic.lambda_revolution, the finite-thickness toroidal state.
 /// 5: toroidal-regime arcs start from the torus.
 /// 6: the mesh is stored as the solver's own type, stop reasons and starts typed.
-/// 7: every distinct converged state (`states`), seeds further out at the edge.
+/// 7: every distinct converged state (`states`).
+/// 8: the estimated and measured memory (`memory`).
 pub(crate) const CACHE_VERSION: u32 = 8;
 
 /// A 128-bit FNV-1a hash (two 64-bit lanes with different offsets), hex encoded. Not

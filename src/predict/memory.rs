@@ -111,14 +111,19 @@ fn proc_field(path: &str, name: &str) -> Option<u64> {
 }
 
 /// The prediction's cost, or the refusal when it does not fit in `limit` bytes. A request
-/// whose closed form is far over the limit is refused without building anything.
+/// whose closed form is over a gigabyte is judged by it alone, without building anything.
 pub fn check(i: &Inputs, limit: Option<u64>) -> Result<Cost> {
     let Some(limit) = limit else {
         return estimate(i);
     };
     let rough = closed_form(i);
-    let cost = if rough.peak_bytes > 2 * limit {
-        rough
+    // A large request is judged by the closed form with a safety factor: its exact estimate
+    // would build the model and order the pattern, gigabytes and minutes of its own.
+    let cost = if rough.peak_bytes > EXACT_CHECK_MAX_BYTES {
+        Cost {
+            peak_bytes: (CLOSED_FORM_SAFETY * rough.peak_bytes as f64) as u64,
+            ..rough
+        }
     } else {
         estimate(i)?
     };
@@ -135,9 +140,21 @@ pub fn check(i: &Inputs, limit: Option<u64>) -> Result<Cost> {
     })
 }
 
+/// Above this closed-form size the suggested mesh is not checked by the exact estimate:
+/// building its model, pattern and ordering would itself cost what the refusal saves.
+const EXACT_CHECK_MAX_BYTES: u64 = 1 << 30;
+
+/// How far the closed form may fall below the exact estimate (the tests bound the ratio by
+/// this factor), applied where only the closed form is computed.
+const CLOSED_FORM_SAFETY: f64 = 2.0;
+
+/// The share of the limit a suggestion aims at when only the closed form judges it.
+const ROUGH_MARGIN: f64 = 0.9;
+
 /// The largest `target_triangles` whose estimate fits in `limit` (at least the spec's
 /// smallest mesh): bisection on the closed form scaled by `scale` (the exact estimate over
-/// the closed form at the request), then shrunk until the exact estimate fits.
+/// the closed form at the request), then, for a mesh small enough to check cheaply, shrunk
+/// until the exact estimate fits; a larger one aims at [`ROUGH_MARGIN`] of the limit.
 pub fn largest_fitting(i: &Inputs, limit: u64, scale: f64) -> Result<usize> {
     const SMALLEST: usize = 50;
     let with = |t: usize| {
@@ -149,20 +166,26 @@ pub fn largest_fitting(i: &Inputs, limit: u64, scale: f64) -> Result<usize> {
         };
         j
     };
-    let fits_rough = |t: usize| scale * closed_form(&with(t)).peak_bytes as f64 <= limit as f64;
-    let (mut lo, mut hi) = (SMALLEST, i.options.target_triangles.max(2 * SMALLEST));
-    while fits_rough(hi) && hi < 1 << 26 {
-        hi *= 2;
-    }
-    while hi - lo > 1 + lo / 100 {
-        let mid = lo + (hi - lo) / 2;
-        if fits_rough(mid) {
-            lo = mid;
-        } else {
-            hi = mid;
+    let rough = |t: usize| scale * closed_form(&with(t)).peak_bytes as f64;
+    let largest_rough = |budget: f64| {
+        let (mut lo, mut hi) = (SMALLEST, i.options.target_triangles.max(2 * SMALLEST));
+        while rough(hi) <= budget && hi < 1 << 26 {
+            hi *= 2;
         }
+        while hi - lo > 1 + lo / 100 {
+            let mid = lo + (hi - lo) / 2;
+            if rough(mid) <= budget {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        lo
+    };
+    let mut t = largest_rough(limit as f64);
+    if rough(t) > EXACT_CHECK_MAX_BYTES as f64 {
+        return Ok(largest_rough(ROUGH_MARGIN * limit as f64));
     }
-    let mut t = lo;
     while t > SMALLEST && estimate(&with(t))?.peak_bytes > limit {
         t = (t * 9 / 10).max(SMALLEST);
     }

@@ -1,8 +1,7 @@
 //! Predictions users act on: resolve a spec into a shell problem ([`resolve`]; a mesh too
 //! coarse for the ribbon is refused, [`coarse`]), check that its solve fits in memory
-//! ([`memory`]), solve it from the initial states that can matter ([`solve`]), further out
-//! where the lowest state sits at the edge of the seeds ([`edge`]), classify the regime of
-//! each result ([`classify`]) beside the paper's analytic model ([`analytic`]), list the
+//! ([`memory`]), solve it from the initial states that can matter ([`solve`]), classify the
+//! regime of each result ([`classify`]) beside the paper's analytic model ([`analytic`]), list the
 //! distinct states ([`states`]) and report them ([`record`]). Predictions are cached by a
 //! content hash of their inputs ([`cache`]).
 #![warn(missing_docs)]
@@ -12,7 +11,6 @@ pub mod analytic;
 pub mod cache;
 pub mod classify;
 pub(crate) mod coarse;
-pub(crate) mod edge;
 pub mod memory;
 pub mod record;
 pub mod resolve;

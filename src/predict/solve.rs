@@ -1,9 +1,7 @@
-//! One prediction, end to end: solve every initial state of the [`Inputs`] in parallel (and
-//! further out where the lowest sits at the edge), keep the lowest energy, classify it, list
+//! One prediction, end to end: solve every initial state of the [`Inputs`] in parallel, keep the lowest energy, classify it, list
 //! every distinct converged state, and set them beside the analytic model.
 
 use super::classify::{classify, Classification, FaceSample};
-use super::edge::{further_out, FURTHER_OUT_MAX};
 use super::memory;
 use super::record::{Attempt, KappaRecord, Prediction, Record};
 use super::resolve::Inputs;
@@ -66,9 +64,7 @@ pub(crate) fn classify_solution(
 }
 
 /// Solve every candidate (in parallel), keep the lowest total energy; when none converged
-/// and the inputs name a fallback start, solve that too. Where the lowest converged state
-/// sits at the edge of the polygon seeds, solve one more seed beyond it ([`super::edge`]).
-/// Refused before any solve when its estimated peak memory does not fit ([`memory::check`]).
+/// and the inputs name a fallback start, solve that too. Refused before any solve when its estimated peak memory does not fit ([`memory::check`]).
 pub fn predict(i: &Inputs, progress: Option<ProgressFn>) -> Result<Prediction> {
     let start = std::time::Instant::now();
     let cost = memory::check(i, memory::limit_bytes()?)?;
@@ -83,7 +79,6 @@ pub fn predict(i: &Inputs, progress: Option<ProgressFn>) -> Result<Prediction> {
         tried.solve(i, &[f], progress);
         crate::interrupt::check()?;
     }
-    tried.further_out(i, progress);
     let states = distinct(&tried.found, &i.analytic);
     let (sol, cls) = match tried.best {
         Some(b) => b,
@@ -106,21 +101,6 @@ struct Tried {
 }
 
 impl Tried {
-    /// Seeds beyond the edge, one at a time, while the lowest converged state sits there.
-    fn further_out(&mut self, i: &Inputs, progress: Option<ProgressFn>) {
-        for _ in 0..FURTHER_OUT_MAX {
-            let lowest = match &self.best {
-                Some((b, c)) if b.converged => c.facets,
-                _ => return,
-            };
-            let tried: Vec<Initial> = self.attempts.iter().map(|a| a.initial).collect();
-            match further_out(&tried, lowest, i.problem.span.is_closed()) {
-                Some(seed) => self.solve(i, &[seed], progress),
-                None => return,
-            }
-        }
-    }
-
     /// Solve `candidates` in parallel and fold them in: converged first, then the lower
     /// energy (ties: first tried).
     fn solve(&mut self, i: &Inputs, candidates: &[Initial], progress: Option<ProgressFn>) {
