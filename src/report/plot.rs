@@ -201,6 +201,47 @@ impl Chart {
 
     /// The finished SVG document.
     pub fn finish(self) -> Document {
+        let axes = self.axes();
+        let legend = self.legend_card();
+        let clip_id = "plotarea";
+        let clip = svg::node::element::ClipPath::new().set("id", clip_id).add(
+            Rectangle::new()
+                .set("x", self.left)
+                .set("y", self.top)
+                .set("width", self.w)
+                .set("height", self.h),
+        );
+        Document::new()
+            .set("xmlns", "http://www.w3.org/2000/svg")
+            .set("width", self.width_px)
+            .set("height", self.height_px)
+            .set(
+                "viewBox",
+                (0, 0, self.width_px as i64, self.height_px as i64),
+            )
+            .add(
+                Rectangle::new()
+                    .set("width", "100%")
+                    .set("height", "100%")
+                    .set("fill", "white"),
+            )
+            .add(svg::node::element::Definitions::new().add(clip))
+            .add(axes)
+            .add(self.body.set("clip-path", format!("url(#{clip_id})")))
+            .add(
+                Rectangle::new()
+                    .set("x", self.left)
+                    .set("y", self.top)
+                    .set("width", self.w)
+                    .set("height", self.h)
+                    .set("fill", "none")
+                    .set("stroke", "black"),
+            )
+            .add(legend)
+    }
+
+    /// Grid lines, tick labels, axis labels and the title.
+    fn axes(&self) -> Group {
         let mut axes = Group::new()
             .set("font-family", "sans-serif")
             .set("font-size", 11);
@@ -264,6 +305,11 @@ impl Chart {
                     .set("font-size", 15)
                     .set("font-weight", "bold"),
             );
+        axes
+    }
+
+    /// The legend on a white card, in the corner that covers the least of the data.
+    fn legend_card(&self) -> Group {
         let mut legend = Group::new()
             .set("font-family", "sans-serif")
             .set("font-size", 11);
@@ -321,40 +367,6 @@ impl Chart {
             });
             legend = legend.add(Text::new(label.clone()).set("x", x + 20.0).set("y", y));
         }
-        let clip_id = "plotarea";
-        let clip = svg::node::element::ClipPath::new().set("id", clip_id).add(
-            Rectangle::new()
-                .set("x", self.left)
-                .set("y", self.top)
-                .set("width", self.w)
-                .set("height", self.h),
-        );
-        Document::new()
-            .set("xmlns", "http://www.w3.org/2000/svg")
-            .set("width", self.width_px)
-            .set("height", self.height_px)
-            .set(
-                "viewBox",
-                (0, 0, self.width_px as i64, self.height_px as i64),
-            )
-            .add(
-                Rectangle::new()
-                    .set("width", "100%")
-                    .set("height", "100%")
-                    .set("fill", "white"),
-            )
-            .add(svg::node::element::Definitions::new().add(clip))
-            .add(axes)
-            .add(self.body.set("clip-path", format!("url(#{clip_id})")))
-            .add(
-                Rectangle::new()
-                    .set("x", self.left)
-                    .set("y", self.top)
-                    .set("width", self.w)
-                    .set("height", self.h)
-                    .set("fill", "none")
-                    .set("stroke", "black"),
-            )
-            .add(legend)
+        legend
     }
 }
