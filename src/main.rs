@@ -135,14 +135,17 @@ README.md: \"A five-minute tour\" (sweep and merge); docs/calibration.md: the ca
 ribbons over a mesh ladder, with Richardson-extrapolated lambda and U, and write benchmarks.md \
 and benchmarks.svg. It takes no input file. It keeps both cores busy for a minute or more.",
         after_help = "Examples:\n  \
-ribbonfab bench --quick -o out/bench\n  \
-ribbonfab bench -o docs\n\n\
+ribbonfab bench --quick\n  \
+ribbonfab bench -o docs --overwrite\n\n\
 README.md: \"A five-minute tour\" (bench); docs/benchmarks.md and docs/solver.md: the figures."
     )]
     Bench {
-        /// Output folder.
-        #[arg(short, long, value_name = "DIR", default_value = "docs")]
-        output: PathBuf,
+        /// Output folder (default: a new `ribbonfab-bench-N` folder in the current one).
+        #[arg(short, long, value_name = "DIR")]
+        output: Option<PathBuf>,
+        /// Replace the benchmarks.md and benchmarks.svg the output folder already holds.
+        #[arg(long)]
+        overwrite: bool,
         /// A short ladder (a minute or so).
         #[arg(long, conflicts_with = "full")]
         quick: bool,
@@ -200,6 +203,7 @@ fn main() -> ExitCode {
         Command::Merge { inputs, output } => commands::sweep::merge(inputs, output),
         Command::Bench {
             output,
+            overwrite,
             quick,
             full,
         } => {
@@ -208,7 +212,7 @@ fn main() -> ExitCode {
                 (_, true) => commands::bench::Size::Full,
                 _ => commands::bench::Size::Standard,
             };
-            commands::bench::run(output, size, &ctx)
+            commands::bench::run(output.as_deref(), *overwrite, size, &ctx)
         }
     };
     match result {

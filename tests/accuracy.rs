@@ -217,3 +217,28 @@ mod report {
         assert_eq!(svg, report::plot(std::slice::from_ref(&r)));
     }
 }
+
+/// `bench` never replaces earlier results silently: a named folder that holds them is
+/// refused before any solve, and the default is a new folder.
+#[test]
+fn bench_refuses_a_folder_with_results_and_defaults_to_a_new_one() {
+    let dir = crate::common::tempdir("bench-folder");
+    let md = dir.join("benchmarks.md");
+    std::fs::write(&md, "earlier results\n").unwrap();
+    let out = std::process::Command::new(crate::common::bin())
+        .args(["bench", "--quick", "-o", dir.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("--overwrite") && err.contains("benchmarks.md"),
+        "{err}"
+    );
+    assert_eq!(std::fs::read_to_string(&md).unwrap(), "earlier results\n");
+    std::fs::create_dir(dir.join("ribbonfab-bench-1")).unwrap();
+    assert_eq!(
+        ribbonfab::commands::bench::fresh_folder(&dir),
+        dir.join("ribbonfab-bench-2")
+    );
+}

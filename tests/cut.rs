@@ -930,7 +930,14 @@ fn cli_writes_four_files_and_reports_the_pre_stretch() {
         "{stdout}"
     );
     assert!(String::from_utf8_lossy(&r.stderr).contains("varies by 16.8%"));
-    let names = ["strips.svg", "strips.dxf", "ribbon.svg", "ribbon.dxf"];
+    let names = [
+        "strips.svg",
+        "strips.dxf",
+        "ribbon.svg",
+        "ribbon.dxf",
+        "strips-preview.svg",
+        "ribbon-preview.svg",
+    ];
     let mut listed: Vec<String> = std::fs::read_dir(&out)
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
@@ -1057,4 +1064,79 @@ fn a_grid_of_specs_plans_or_refuses_without_panicking() {
         planned > 20 && refused > 20,
         "{planned} planned, {refused} refused"
     );
+}
+
+// ---------------------------------------------------------------- previews
+
+/// Each job's preview draws the cutting file's shapes with lines a screen shows (the cutting
+/// file's hairline renders as nothing at 800 px), names the three registration marks, and
+/// says which job, material, sheet and pre-stretch it is.
+#[test]
+fn previews_draw_the_jobs_visibly_and_label_them() {
+    for path in [example_path(), ring_path()] {
+        let (spec, _) = Spec::load(&path).unwrap();
+        let plan = cut::plan(&spec, &ProfileSet::bundled()).unwrap();
+        let cutting = files(&plan);
+        for (name, text) in cut::preview_files(&plan, &spec.name) {
+            let job = name.trim_end_matches("-preview.svg");
+            let doc = roxmltree::Document::parse(&text).unwrap();
+            let sheet = plan.sheet_size_mm;
+            let strokes = |id: &str| -> Vec<f64> {
+                let g = doc
+                    .descendants()
+                    .find(|n| n.attribute("id") == Some(id))
+                    .unwrap_or_else(|| panic!("{name}: no group {id}"));
+                g.children()
+                    .filter(|n| n.is_element())
+                    .map(|n| n.attribute("stroke-width").unwrap().parse().unwrap())
+                    .collect()
+            };
+            let original = roxmltree::Document::parse(&cutting[&*format!("{job}.svg")]).unwrap();
+            let count = |id: &str| {
+                original
+                    .descendants()
+                    .find(|n| n.attribute("id") == Some(id))
+                    .unwrap()
+                    .children()
+                    .filter(|n| n.is_element())
+                    .count()
+            };
+            for op in ["cut", "score"] {
+                let w = strokes(&format!("preview-{op}"));
+                assert_eq!(w.len(), count(op), "{name}: every {op} shape is drawn");
+                // At 800 px across the sheet, a line at least 1.5 px wide.
+                assert!(
+                    w.iter().all(|&w| w * 800.0 / sheet >= 1.5),
+                    "{name} {op}: {w:?}"
+                );
+            }
+            let words: String = doc
+                .descendants()
+                .filter(|n| n.is_text())
+                .filter_map(|n| n.text())
+                .collect::<Vec<_>>()
+                .join(" | ");
+            let delta = format!("delta = {:.3} mm", plan.displacement_mm());
+            for want in [
+                spec.name.as_str(),
+                if job == "strips" {
+                    "job 1 of 2"
+                } else {
+                    "job 2 of 2"
+                },
+                plan.active.name.as_str(),
+                plan.passive.name.as_str(),
+                &delta,
+                "side up",
+                "centre crosshair",
+                "theta = 0 flag:",
+                "frame circle",
+                "cut through",
+            ] {
+                assert!(words.contains(want), "{name}: no {want:?} in {words}");
+            }
+            let size = format!("sheet {sheet} x {sheet} mm");
+            assert!(words.contains(&size), "{name}: {words}");
+        }
+    }
 }

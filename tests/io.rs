@@ -16,20 +16,10 @@ fn ribbonfab(args: &[&str]) -> std::process::Output {
 
 /// Every file below `dir`, as paths relative to it.
 fn tree(dir: &Path) -> Vec<String> {
-    let mut out = Vec::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for e in std::fs::read_dir(&d).into_iter().flatten().flatten() {
-            let p = e.path();
-            if p.is_dir() && !p.is_symlink() {
-                stack.push(p);
-            } else {
-                out.push(p.strip_prefix(dir).unwrap().display().to_string());
-            }
-        }
-    }
-    out.sort();
-    out
+    crate::common::walk(dir)
+        .iter()
+        .map(|p| p.display().to_string())
+        .collect()
 }
 
 const SPEC: &str = r#"[ribbon]

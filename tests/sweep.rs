@@ -328,3 +328,61 @@ fn real_points_solve_like_a_prediction() {
     );
     assert_eq!(r.facets, None);
 }
+
+#[test]
+fn a_run_counts_converged_and_stopped_points_and_names_the_skipped_ones() {
+    let s = Sweep::parse(SWEEP, "mini").unwrap();
+    // Every grid point is either solved or skipped with a reason, and none is both.
+    assert_eq!(s.points.len() + s.skipped.len(), 55);
+    assert!(!s.skipped.is_empty());
+    for k in &s.skipped {
+        let ratio = k.thickness_mm / 10.0;
+        assert!(!(1e-4..=0.2).contains(&ratio), "{k:?}");
+        let why = if ratio > 0.2 { "too thick" } else { "thinner" };
+        assert!(k.reason.contains(why), "{k:?}");
+        assert!(s.points.iter().all(|p| p.index != k.index));
+    }
+    // A stand-in solver whose every third point stops at its iteration budget.
+    let stopping = |p: &SweepPoint| {
+        let mut r = fake(p)?;
+        if p.index.is_multiple_of(3) {
+            r.converged = false;
+            r.stop = "max_iterations".into();
+        }
+        Ok(r)
+    };
+    let dir = tmp("sweep-stopped");
+    let sum = runner::run(&s, &dir, None, &stopping).unwrap();
+    let stopped = s
+        .points
+        .iter()
+        .filter(|p| p.index.is_multiple_of(3))
+        .count();
+    assert_eq!(sum.ran, s.points.len());
+    assert_eq!(sum.stopped.len(), stopped);
+    assert_eq!(sum.converged, s.points.len() - stopped);
+    assert!(sum
+        .stopped
+        .iter()
+        .all(|(i, stop)| i.is_multiple_of(3) && stop == "max_iterations"));
+}
+
+#[test]
+fn the_model_is_fitted_only_from_enough_boundary_points() {
+    let s = Sweep::parse(SWEEP, "mini").unwrap();
+    let rows: Vec<Row> = s.points.iter().map(|p| fake(p).unwrap()).collect();
+    let full = ribbonfab::commands::sweep::slope_lines(&rows, "");
+    assert!(
+        full.iter().any(|l| l.starts_with("fitted model: k = ")),
+        "{full:?}"
+    );
+    // One kappa w line holds one boundary point: no slope, no constant, and the reason.
+    let one: Vec<Row> = rows.iter().filter(|r| r.kappa_w == 2.0).cloned().collect();
+    assert_eq!(fit::boundary(&one).len(), 1);
+    let lines = ribbonfab::commands::sweep::slope_lines(&one, "; merge the shards");
+    assert_eq!(lines.len(), 1, "{lines:?}");
+    assert!(
+        lines[0].contains("not fitted, 1 boundary point(s)") && lines[0].contains("merge"),
+        "{lines:?}"
+    );
+}

@@ -1,4 +1,5 @@
-//! `ribbonfab cut SPEC -o DIR`: the latex route's four laser files, written all or none.
+//! `ribbonfab cut SPEC -o DIR`: the latex route's four laser files and their two previews,
+//! written all or none.
 
 use super::{Context, Outcome};
 use crate::cut;
@@ -17,6 +18,7 @@ pub fn run(spec_path: &Path, out: Option<&Path>, ctx: &Context) -> Result<Outcom
     let plan = cut::plan(&spec, &ctx.profiles(spec_path))?;
     let files: Vec<_> = cut::render_files(&plan)
         .into_iter()
+        .chain(cut::preview_files(&plan, &spec.name))
         .map(|(name, text)| (out.join(name), text.into_bytes()))
         .collect();
     crate::io::write_all_atomic(&files)?;

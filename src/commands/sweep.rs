@@ -12,19 +12,34 @@ use std::path::{Path, PathBuf};
 /// eq. trans1 says 3; above, where eq. trans2 says 1), with the closed torus kappa w = 2 pi
 /// splitting the second (the model's slope stays near 3 below it); then the fitted constants
 /// and each boundary point beside the fitted model.
-fn slope_lines(rows: &[Row]) -> Vec<String> {
+///
+/// A slope or a constant is stated only from [`MIN_FIT_POINTS`] boundary points or more:
+/// a line through two points, or a constant from one, has no residual to judge it by.
+pub fn slope_lines(rows: &[Row], hint: &str) -> Vec<String> {
     let b = fit::boundary(rows);
     let tau = std::f64::consts::TAU;
     let range = |lo: f64, hi: f64| fit::within(&b, lo, hi);
-    let line = |pts: &[fit::BoundaryPoint], what: &str| match fit::slope(pts) {
-        Some(s) => format!(
+    let line = |pts: &[fit::BoundaryPoint], what: &str| {
+        match fit::slope(pts) {
+        Some(s) if pts.len() >= MIN_FIT_POINTS => format!(
             "transition slope {what}: {:.2} from {} boundary points (model: {:.2})",
             s.slope,
             s.points,
             fit::model_slope(pts).map_or(f64::NAN, |m| m.slope)
         ),
-        None => format!("transition slope {what}: not enough boundary points"),
+        _ => format!(
+            "transition slope {what}: not fitted, {} boundary point(s) (a fit needs {MIN_FIT_POINTS})",
+            pts.len()
+        ),
+    }
     };
+    if b.len() < MIN_FIT_POINTS {
+        return vec![format!(
+            "transition model: not fitted, {} boundary point(s) between the faceted and toroidal \
+             rows (a fit needs {MIN_FIT_POINTS}){hint}",
+            b.len()
+        )];
+    }
     let k = fit::prefactor(&b);
     let opt = |v: Option<f64>| v.map_or("-".to_string(), |x| format!("{x:.3}"));
     let cal = k.map(|k| Calibration { k, band: 1.0 });
@@ -53,6 +68,28 @@ fn slope_lines(rows: &[Row]) -> Vec<String> {
     }
     lines
 }
+
+/// `v` to 4 significant digits, plain where that reads well (0.001 to 10 000), else as
+/// 1.234e-5.
+fn sig(v: f64) -> String {
+    let a = v.abs();
+    if a == 0.0 {
+        return "0".into();
+    }
+    if !(1e-3..1e4).contains(&a) {
+        return format!("{v:.3e}").replace(".000e", "e");
+    }
+    let decimals = (3 - a.log10().floor() as i32).max(0) as usize;
+    let s = format!("{v:.decimals$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
+/// Fewest boundary points a slope or the model's constant is fitted from.
+const MIN_FIT_POINTS: usize = 3;
 
 /// Read the rows of `csv` back and draw their phase diagram beside it (same name, `.svg`).
 fn draw_phase(csv: &Path) -> Result<(Vec<Row>, PathBuf)> {
@@ -87,19 +124,51 @@ pub fn run(path: &Path, out: &Path, shard: Option<&str>, ctx: &Context) -> Resul
     }
     let (rows, svg_path) = draw_phase(&sum.csv)?;
     let mut summary = vec![format!(
-        "{}: {} point(s) solved, {} already done, {} failed; phase diagram {}",
+        "{}: {} point(s) solved ({} converged, {} stopped short), {} already done, {} failed; \
+         phase diagram {}",
         sum.csv.display(),
         sum.ran,
+        sum.converged,
+        sum.stopped.len(),
         sum.skipped,
         sum.failed.len(),
         svg_path.display()
     )];
-    summary.extend(slope_lines(&rows));
-    let warnings = sum
-        .failed
+    let skipped: Vec<_> = sweep
+        .skipped
         .iter()
-        .map(|(i, e)| format!("point {i}: {e}"))
+        .filter(|p| shard.is_none_or(|s| s.contains(p.index)))
         .collect();
+    if !skipped.is_empty() {
+        summary.push(format!(
+            "{} grid point(s) not solved (outside thin-shell theory or the mesh):",
+            skipped.len()
+        ));
+        summary.extend(skipped.iter().map(|p| {
+            format!(
+                "  point {}: kappa w = {}, R t kappa^2 = {}, t = {} mm: {}",
+                p.index,
+                sig(p.kappa_w),
+                sig(p.rtk2),
+                sig(p.thickness_mm),
+                p.reason
+            )
+        }));
+    }
+    let hint = if shard.is_some() {
+        "; merge the shards (`ribbonfab merge`) to fit the whole sweep"
+    } else {
+        ""
+    };
+    summary.extend(slope_lines(&rows, hint));
+    let mut warnings: Vec<String> = sum
+        .stopped
+        .iter()
+        .map(|(i, stop)| {
+            format!("point {i}: stopped ({stop}) before converging; its row is kept, marked converged = false")
+        })
+        .collect();
+    warnings.extend(sum.failed.iter().map(|(i, e)| format!("point {i}: {e}")));
     Ok(Outcome { warnings, summary })
 }
 
@@ -116,7 +185,7 @@ pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<Outcome> {
         inputs.len(),
         svg_path.display()
     )];
-    summary.extend(slope_lines(&rows));
+    summary.extend(slope_lines(&rows, ""));
     Ok(Outcome {
         warnings: vec![],
         summary,

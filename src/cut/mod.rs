@@ -8,7 +8,8 @@
 //!
 //! Both jobs carry the same registration marks. [`plan()`] checks the spec against the
 //! laser and material profiles and computes the pre-stretch; [`strips_drawing`] and
-//! [`ribbon_drawing`] build the geometry; [`svg`] and [`dxf`] write it.
+//! [`ribbon_drawing`] build the geometry; [`svg`] and [`dxf`] write it, and [`preview`]
+//! draws each job for people to read.
 //! [`Plan::curvature`] is the curvature profile kappa(r) the released ribbon takes, for the
 //! shell solver.
 
@@ -20,6 +21,7 @@ pub mod kerf;
 pub mod marks;
 pub mod outline;
 pub mod plan;
+pub mod preview;
 pub mod strips;
 pub mod svg;
 
@@ -80,6 +82,21 @@ pub fn render_files(plan: &Plan) -> Vec<(&'static str, String)> {
         ("strips.dxf", dxf::render(&strips)),
         ("ribbon.svg", svg::render(&ribbon, &plan.laser)),
         ("ribbon.dxf", dxf::render(&ribbon)),
+    ]
+}
+
+/// The two previews, by name: `strips-preview.svg`, `ribbon-preview.svg` (for people; see
+/// [`preview`]). `name` is the job's name (the spec's).
+pub fn preview_files(plan: &Plan, name: &str) -> Vec<(&'static str, String)> {
+    vec![
+        (
+            "strips-preview.svg",
+            preview::render(&strips_drawing(plan), plan, preview::Job::Strips, name),
+        ),
+        (
+            "ribbon-preview.svg",
+            preview::render(&ribbon_drawing(plan), plan, preview::Job::Ribbon, name),
+        ),
     ]
 }
 

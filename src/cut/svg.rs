@@ -11,7 +11,7 @@ use svg::Document;
 
 /// Sheet coordinates (y up, origin at the centre) to SVG user units (y down, origin at the
 /// top-left corner).
-fn to_svg(p: Point, size_mm: f64) -> (String, String) {
+pub(crate) fn to_svg(p: Point, size_mm: f64) -> (String, String) {
     (num(0.5 * size_mm + p.x_mm), num(0.5 * size_mm - p.y_mm))
 }
 
@@ -56,47 +56,53 @@ pub fn render(drawing: &Drawing, laser: &Laser) -> String {
     let stroke_w = num(laser.hairline_mm);
     for g in &drawing.groups {
         let c = colour(g.operation, laser).to_string();
-        let mut group = Group::new().set("id", g.operation.id());
-        for shape in &g.shapes {
-            match shape {
-                Shape::Line(l) => {
-                    let (x1, y1) = to_svg(l.from, s);
-                    let (x2, y2) = to_svg(l.to, s);
-                    group = group.add(
-                        Line::new()
-                            .set("x1", x1)
-                            .set("y1", y1)
-                            .set("x2", x2)
-                            .set("y2", y2)
-                            .set("fill", "none")
-                            .set("stroke", c.clone())
-                            .set("stroke-width", stroke_w.clone()),
-                    );
-                }
-                Shape::Circle(ci) => {
-                    let (cx, cy) = to_svg(ci.centre, s);
-                    group = group.add(
-                        Circle::new()
-                            .set("cx", cx)
-                            .set("cy", cy)
-                            .set("r", num(ci.radius_mm))
-                            .set("fill", "none")
-                            .set("stroke", c.clone())
-                            .set("stroke-width", stroke_w.clone()),
-                    );
-                }
-                Shape::Outline(edges) => {
-                    group = group.add(
-                        Path::new()
-                            .set("d", outline_data(edges, s))
-                            .set("fill", "none")
-                            .set("stroke", c.clone())
-                            .set("stroke-width", stroke_w.clone()),
-                    );
-                }
-            }
-        }
-        doc = doc.add(group);
+        doc = doc.add(group(g, s, &c, &stroke_w).set("id", g.operation.id()));
     }
     format!("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n{doc}\n")
+}
+
+/// One operation's shapes as an SVG group, stroked in `c` at `stroke_w` (user units, mm).
+pub(crate) fn group(g: &super::geom::Group, size_mm: f64, c: &str, stroke_w: &str) -> Group {
+    let s = size_mm;
+    let mut group = Group::new();
+    for shape in &g.shapes {
+        match shape {
+            Shape::Line(l) => {
+                let (x1, y1) = to_svg(l.from, s);
+                let (x2, y2) = to_svg(l.to, s);
+                group = group.add(
+                    Line::new()
+                        .set("x1", x1)
+                        .set("y1", y1)
+                        .set("x2", x2)
+                        .set("y2", y2)
+                        .set("fill", "none")
+                        .set("stroke", c)
+                        .set("stroke-width", stroke_w),
+                );
+            }
+            Shape::Circle(ci) => {
+                let (cx, cy) = to_svg(ci.centre, s);
+                group = group.add(
+                    Circle::new()
+                        .set("cx", cx)
+                        .set("cy", cy)
+                        .set("r", num(ci.radius_mm))
+                        .set("fill", "none")
+                        .set("stroke", c)
+                        .set("stroke-width", stroke_w),
+                );
+            }
+            Shape::Outline(edges) => {
+                group = group.add(
+                    Path::new()
+                        .set("d", outline_data(edges, s))
+                        .set("fill", "none")
+                        .set("stroke", c)
+                        .set("stroke-width", stroke_w),
+                );
+            }
+        }
+    }
+    group
 }

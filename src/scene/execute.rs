@@ -119,13 +119,14 @@ pub fn execute(scene: &Scene, dir: &Path, opts: &Options) -> Result<SceneReport>
     Ok(rep)
 }
 
-/// One ribbon's four laser files.
+/// One ribbon's four laser files and their two previews.
 fn laser_files(s: &Spec, profiles: &ProfileSet, dir: &Path, rep: &mut SceneReport) -> Result<()> {
     let plan = crate::cut::plan(s, profiles)?;
     rep.warnings
         .extend(plan.warnings.iter().map(|w| format!("{}: {w}", s.name)));
     let files: Vec<(PathBuf, Vec<u8>)> = crate::cut::render_files(&plan)
         .into_iter()
+        .chain(crate::cut::preview_files(&plan, &s.name))
         .map(|(n, t)| (dir.join(&s.name).join(n), t.into_bytes()))
         .collect();
     crate::io::write_all_atomic(&files)?;

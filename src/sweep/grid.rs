@@ -139,6 +139,21 @@ pub struct SweepPoint {
     pub span: Span,
 }
 
+/// A grid point the sweep does not solve, and why.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SkippedPoint {
+    /// Index in the full grid.
+    pub index: usize,
+    /// kappa w of the point.
+    pub kappa_w: f64,
+    /// X = R t kappa^2 of the point.
+    pub rtk2: f64,
+    /// The thickness it would have.
+    pub thickness_mm: f64,
+    /// Why it is left out, in words.
+    pub reason: String,
+}
+
 /// A validated sweep.
 #[derive(Debug, Clone)]
 pub struct Sweep {
@@ -146,6 +161,9 @@ pub struct Sweep {
     pub name: String,
     /// The thin-shell grid points, in index order.
     pub points: Vec<SweepPoint>,
+    /// The grid points outside thin-shell theory or below what a mesh resolves, in index
+    /// order: not solved, and said so.
+    pub skipped: Vec<SkippedPoint>,
     /// The `[solver]` table, checked as a spec's.
     pub solver: SolverSettings,
 }
@@ -168,9 +186,11 @@ impl Sweep {
         if let Some(n) = &raw.name {
             crate::io::check_name("name", n)?;
         }
+        let (points, skipped) = b.points(span, &kws, &xs);
         Ok(Sweep {
             name: raw.name.unwrap_or_else(|| "sweep".into()),
-            points: b.points(span, &kws, &xs),
+            points,
+            skipped,
             solver,
         })
     }
@@ -249,9 +269,10 @@ impl BaseToml {
     }
 
     /// The grid points, row-major over (kappa w, X): kappa = kappa_w / w and
-    /// t = X / (R kappa^2).
-    fn points(&self, span: Span, kws: &[f64], xs: &[f64]) -> Vec<SweepPoint> {
+    /// t = X / (R kappa^2); and those skipped.
+    fn points(&self, span: Span, kws: &[f64], xs: &[f64]) -> (Vec<SweepPoint>, Vec<SkippedPoint>) {
         let mut points = Vec::new();
+        let mut skipped = Vec::new();
         let mut index = 0;
         for &kw in kws {
             for &x in xs {
@@ -259,7 +280,16 @@ impl BaseToml {
                 let t = x / (self.mid_radius_mm * kappa * kappa);
                 // Outside thin-shell theory (t/w > 0.2) or below what a mesh resolves: the
                 // index still advances so that shards and merges stay aligned.
-                if (MIN_THICKNESS_RATIO..=MAX_THICKNESS_RATIO).contains(&(t / self.width_mm)) {
+                let ratio = t / self.width_mm;
+                if let Some(reason) = skip_reason(ratio) {
+                    skipped.push(SkippedPoint {
+                        index,
+                        kappa_w: kw,
+                        rtk2: x,
+                        thickness_mm: t,
+                        reason,
+                    });
+                } else {
                     points.push(SweepPoint {
                         index,
                         kappa_w: kw,
@@ -275,7 +305,22 @@ impl BaseToml {
                 index += 1;
             }
         }
-        points
+        (points, skipped)
+    }
+}
+
+/// Why a point of thickness ratio t/w is not solved, if it is not.
+fn skip_reason(ratio: f64) -> Option<String> {
+    if ratio > MAX_THICKNESS_RATIO {
+        Some(format!(
+            "t/w = {ratio:.3} > {MAX_THICKNESS_RATIO}: too thick for thin-shell theory"
+        ))
+    } else if ratio < MIN_THICKNESS_RATIO {
+        Some(format!(
+            "t/w = {ratio:.1e} < {MIN_THICKNESS_RATIO:.0e}: thinner than a mesh resolves"
+        ))
+    } else {
+        None
     }
 }
 

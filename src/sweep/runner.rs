@@ -21,8 +21,13 @@ fn csv_path(dir: &Path, sweep: &Sweep, shard: Option<Shard>) -> PathBuf {
 pub struct RunSummary {
     /// The CSV written.
     pub csv: PathBuf,
-    /// Points solved by this run.
+    /// Points solved by this run (converged or stopped).
     pub ran: usize,
+    /// Of those, the points whose kept solve converged.
+    pub converged: usize,
+    /// Of those, the points whose kept solve stopped short (index, stop reason), by index:
+    /// a row is written, but its shape is not a minimum.
+    pub stopped: Vec<(usize, String)>,
     /// Points the CSV already held.
     pub skipped: usize,
     /// Points whose solve failed: (index, error), by index.
@@ -76,9 +81,20 @@ pub fn run(
     let rows = row::read_rows(&std::fs::read_to_string(&csv).map_err(|e| Error::io(&csv, e))?);
     crate::io::write_atomic(&csv, row::write_rows(&rows).as_bytes())?;
     crate::interrupt::check()?;
+    let this_run: Vec<&Row> = rows
+        .iter()
+        .filter(|r| todo.iter().any(|p| p.index == r.index))
+        .collect();
+    let stopped = this_run
+        .iter()
+        .filter(|r| !r.converged)
+        .map(|r| (r.index, r.stop.clone()))
+        .collect();
     Ok(RunSummary {
         csv,
-        ran: todo.len() - failed.len(),
+        ran: this_run.len(),
+        converged: this_run.iter().filter(|r| r.converged).count(),
+        stopped,
         skipped: done.len(),
         failed,
     })

@@ -1,7 +1,7 @@
 //! Helpers shared by the test modules.
 #![allow(dead_code)]
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// The repository root (where Cargo.toml is).
 pub fn root() -> PathBuf {
@@ -23,4 +23,22 @@ pub fn tempdir(tag: &str) -> PathBuf {
 /// Path of the built `ribbonfab` binary.
 pub fn bin() -> PathBuf {
     PathBuf::from(env!("CARGO_BIN_EXE_ribbonfab"))
+}
+
+/// Every file under `dir` (symlinks not followed into), as paths relative to it, sorted.
+pub fn walk(dir: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).into_iter().flatten().flatten() {
+            let p = e.path();
+            if p.is_dir() && !p.is_symlink() {
+                stack.push(p);
+            } else {
+                out.push(p.strip_prefix(dir).unwrap().to_path_buf());
+            }
+        }
+    }
+    out.sort();
+    out
 }
