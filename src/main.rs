@@ -50,6 +50,9 @@ docs/making.md: printing and actuating the part."
         /// Output G-code file.
         #[arg(short, long, value_name = "FILE")]
         output: PathBuf,
+        /// Also write FILE's stem + `.coverage.svg`: the deposit across the width, read back.
+        #[arg(long)]
+        report: bool,
     },
     /// Write laser files (strips.svg/dxf, ribbon.svg/dxf) for the latex route of SPEC.
     #[command(
@@ -186,7 +189,11 @@ fn main() -> ExitCode {
         quiet: cli.quiet,
     };
     let result = match &cli.command {
-        Command::Print { spec, output } => commands::print::run(spec, Some(output), &ctx),
+        Command::Print {
+            spec,
+            output,
+            report,
+        } => commands::print::run_with(spec, Some(output), *report, &ctx),
         Command::Cut { spec, output } => commands::cut::run(spec, Some(output), &ctx),
         Command::Predict { spec, json, output } => {
             commands::predict::run_with(spec, output.as_deref(), *json, &ctx)

@@ -199,3 +199,181 @@ fn first_layer_still_covered_with_at_most_one_retraction_per_layer() {
         );
     }
 }
+
+/// Every active bead, R/w = 2 included, within the printer's [min, max] extrusion width.
+#[test]
+fn active_bead_widths_stay_in_the_printers_range() {
+    for c in cases() {
+        let plan = &c.printed.plan;
+        let (min, max) = (plan.min_extrusion_width_mm, plan.max_extrusion_width_mm);
+        assert!(min < plan.extrusion_width_mm && plan.extrusion_width_mm < max);
+        let (lo, hi) =
+            c.g.moves
+                .iter()
+                .filter(|m| m.layer.is_some_and(|k| k > 0) && m.is_extrusion())
+                .map(|m| m.width_mm.unwrap())
+                .fold((f64::INFINITY, 0.0f64), |(a, b), w| (a.min(w), b.max(w)));
+        eprintln!(
+            "{}: active widths {lo:.3}..{hi:.3} mm in [{min}, {max}]",
+            c.name
+        );
+        // ;WIDTH: is written to 3 decimals.
+        assert!(
+            lo >= min - 5e-4 && hi <= max + 5e-4,
+            "{}: active widths {lo}..{hi} mm outside [{min}, {max}]",
+            c.name
+        );
+        assert!(
+            !c.printed
+                .warnings
+                .iter()
+                .any(|w| w.contains("small for whole lines")),
+            "{}: {:?}",
+            c.name,
+            c.printed.warnings
+        );
+    }
+}
+
+/// Past where one fan fits (R/w = 1: the gaps would grow threefold), added lines start only
+/// where the gap they halve is twice the narrowest spacing, and the layer stays even.
+#[test]
+fn added_lines_never_start_narrower_than_the_minimum() {
+    let spec = spec(10.0, 10.0, "opening_deg = 180.0");
+    let printed = print::generate(&spec, &ProfileSet::bundled()).unwrap();
+    let g = parse::parse(&printed.gcode.text).unwrap();
+    let plan = &printed.plan;
+    let sector = Sector::of(&spec.ribbon);
+    let lo = g
+        .moves
+        .iter()
+        .filter(|m| m.layer.is_some_and(|k| k > 0) && m.is_extrusion())
+        .map(|m| m.width_mm.unwrap())
+        .fold(f64::INFINITY, f64::min);
+    assert!(lo >= plan.min_extrusion_width_mm - 5e-4, "narrowest {lo}");
+    let bins = inspect::volume_by_radius(
+        &g,
+        1,
+        &sector,
+        plan.centre_mm,
+        plan.printer.filament_diameter_mm,
+        plan.extrusion_width_mm,
+    );
+    let worst = bins
+        .iter()
+        .map(|b| (b.value - 1.0).abs())
+        .fold(0.0, f64::max);
+    eprintln!("R/w=1: narrowest active bead {lo:.3} mm, worst bin {worst:.4}");
+    assert!(worst <= 0.03, "worst bin {worst}");
+}
+
+/// `print --report` writes the coverage chart beside the G-code; it is well-formed SVG whose
+/// legend gives each curve's extremes as inspect measures them on the written file, and whose
+/// step curves sit at those values against the 1 +- 3% band drawn with them.
+#[test]
+fn the_coverage_report_draws_what_the_gcode_deposits() {
+    let dir = crate::common::tempdir("coverage-report");
+    let spec_path = crate::common::root().join("examples/pla-half-ring.toml");
+    let gcode = dir.join("ring.gcode");
+    let out = std::process::Command::new(crate::common::bin())
+        .args(["print", "--report", "-o"])
+        .arg(&gcode)
+        .arg(&spec_path)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let svg_path = dir.join("ring.coverage.svg");
+    let svg = std::fs::read_to_string(&svg_path).unwrap();
+    let doc = roxmltree::Document::parse(&svg).expect("well-formed SVG");
+
+    let (spec, _) = Spec::load(&spec_path).unwrap();
+    let text = std::fs::read_to_string(&gcode).unwrap();
+    let g = parse::parse(&text).unwrap();
+    let printed = print::generate(&spec, &ProfileSet::bundled()).unwrap();
+    assert_eq!(printed.gcode.text, text);
+    let plan = &printed.plan;
+    let sector = Sector::of(&spec.ribbon);
+    let bin = plan.extrusion_width_mm;
+    let mut want = vec![inspect::coverage_by_radius(
+        &g,
+        0,
+        &sector,
+        plan.centre_mm,
+        0.1,
+        bin,
+    )];
+    for k in 1..=plan.active_layers as usize {
+        want.push(inspect::volume_by_radius(
+            &g,
+            k,
+            &sector,
+            plan.centre_mm,
+            plan.printer.filament_diameter_mm,
+            bin,
+        ));
+    }
+    let extremes = |b: &[inspect::RadialBin]| {
+        b.iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), x| {
+                (l.min(x.value), h.max(x.value))
+            })
+    };
+
+    let texts: Vec<String> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .filter_map(|n| n.text().map(|t| t.trim().to_string()))
+        .collect();
+    // The band: its polygon's top and bottom edges are 1.03 and 0.97 in pixels.
+    let band = doc
+        .descendants()
+        .find(|n| n.has_tag_name("polygon"))
+        .expect("band");
+    let ys: Vec<f64> = band
+        .attribute("points")
+        .unwrap()
+        .split_whitespace()
+        .map(|p| p.split(',').nth(1).unwrap().parse().unwrap())
+        .collect();
+    let (y_hi, y_lo) = (
+        ys.iter().cloned().fold(f64::INFINITY, f64::min),
+        ys.iter().cloned().fold(0.0, f64::max),
+    );
+    let value_at = |py: f64| 0.97 + 0.06 * (y_lo - py) / (y_lo - y_hi);
+    let lines: Vec<_> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("polyline") && n.attribute("stroke-width") == Some("1.6"))
+        .collect();
+    assert_eq!(lines.len(), want.len(), "one curve per layer");
+    for (k, (line, bins)) in lines.iter().zip(&want).enumerate() {
+        let (lo, hi) = extremes(bins);
+        let label = if k == 0 {
+            format!("first layer cover: {lo:.3} to {hi:.3}")
+        } else {
+            format!("layer {k} volume: {lo:.3} to {hi:.3}")
+        };
+        assert!(texts.contains(&label), "no legend `{label}` in {texts:?}");
+        let py: Vec<f64> = line
+            .attribute("points")
+            .unwrap()
+            .split_whitespace()
+            .map(|p| p.split(',').nth(1).unwrap().parse().unwrap())
+            .collect();
+        assert_eq!(py.len(), 2 * bins.len(), "layer {k}: a step per bin");
+        let drawn_lo = value_at(py.iter().cloned().fold(0.0, f64::max));
+        let drawn_hi = value_at(py.iter().cloned().fold(f64::INFINITY, f64::min));
+        assert!(
+            (drawn_lo - lo).abs() < 2e-3 && (drawn_hi - hi).abs() < 2e-3,
+            "layer {k}: drawn {drawn_lo}..{drawn_hi}, measured {lo}..{hi}"
+        );
+        if k > 0 {
+            assert!(lo >= 0.97 && hi <= 1.03, "layer {k}: {lo}..{hi}");
+        } else {
+            assert!(lo >= 0.9, "first layer band coverage {lo}");
+        }
+    }
+}

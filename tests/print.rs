@@ -310,7 +310,15 @@ fn check(name: &str, spec: &Spec) -> Measured {
     }
 
     // Active layers: >= 95% of the extruded length within 10 deg of radial; pitch at every
-    // radius (arc length / lines crossing it) within [0.85, 1.15] of the bead width.
+    // radius (arc length / lines crossing it) within [0.85, 1.15] of the bead width while one
+    // fan stays that close (w / 2R <= 0.12), else within the spacings of the printer's bead
+    // width range.
+    let (p_lo, p_hi) = if s.width_mm() <= 0.24 * s.mid_radius_mm() {
+        (0.85, 1.15)
+    } else {
+        let (lo, hi) = plan.spacing_range_mm(plan.active_layer_mm);
+        (lo / e_nom - 1e-9, hi / e_nom + 1e-9)
+    };
     let mut radial_fraction = Vec::new();
     for k in 1..=n {
         let ext: Vec<&Move> = g
@@ -344,7 +352,7 @@ fn check(name: &str, spec: &Spec) -> Measured {
                 .count();
             let pitch = s.opening_rad * r / crossing as f64;
             assert!(
-                (0.85..=1.15).contains(&(pitch / e_nom)),
+                (p_lo..=p_hi).contains(&(pitch / e_nom)),
                 "{name}: layer {k} pitch {pitch} at r = {r} ({crossing} lines)"
             );
         }
@@ -956,7 +964,7 @@ fn shorter_outer_lines_keep_local_gaps_bounded() {
         closed: false,
     };
     let pitch = 0.44;
-    let lines = print::radial::radial_lines(&s, pitch);
+    let lines = print::radial::radial_lines(&s, pitch, (0.33, 0.69));
     let mut worst: f64 = 0.0;
     for i in 0..50 {
         let r = s.r_in_mm + (i as f64 + 0.5) / 50.0 * s.width_mm();

@@ -12,6 +12,7 @@ mod io;
 mod memory;
 mod predict;
 mod print;
+mod printers;
 mod props;
 mod report;
 mod scene;

@@ -8,6 +8,21 @@ use std::path::Path;
 
 /// Run `ribbonfab print SPEC -o OUT`. Nothing is written unless every check passed.
 pub fn run(spec_path: &Path, out: Option<&Path>, ctx: &Context) -> Result<Outcome> {
+    run_with(spec_path, out, false, ctx)
+}
+
+/// Where `--report` writes the coverage chart for G-code file `out`.
+pub fn report_path(out: &Path) -> std::path::PathBuf {
+    out.with_extension("coverage.svg")
+}
+
+/// [`run`], and with `report` the coverage chart ([`report_path`]) beside the G-code.
+pub fn run_with(
+    spec_path: &Path,
+    out: Option<&Path>,
+    report: bool,
+    ctx: &Context,
+) -> Result<Outcome> {
     let out = out.ok_or_else(|| Error::Missing {
         key: "--output".into(),
         hint: "give the G-code file to write with -o FILE".into(),
@@ -29,7 +44,11 @@ pub fn run(spec_path: &Path, out: Option<&Path>, ctx: &Context) -> Result<Outcom
     let sector = print::Sector::of(&spec.ribbon);
     let volumes = print::inspect::volume_ratios(&g, &sector, plan.printer.filament_diameter_mm);
     let cov = print::inspect::coverage(&g, 0, &sector, plan.centre_mm, 0.1);
+    let chart = report.then(|| crate::report::coverage::coverage_svg(&g, plan, &sector));
     crate::io::write_atomic(out, printed.gcode.text.as_bytes())?;
+    if let Some(svg) = &chart {
+        crate::io::write_atomic(&report_path(out), svg.as_bytes())?;
+    }
     let mut warnings = super::lines(spec_warnings);
     warnings.extend(printed.warnings.iter().cloned());
     let mut summary = vec![
@@ -63,5 +82,11 @@ pub fn run(spec_path: &Path, out: Option<&Path>, ctx: &Context) -> Result<Outcom
             .collect::<Vec<_>>()
             .join(", ")
     ));
+    if chart.is_some() {
+        summary.push(format!(
+            "wrote {}: each layer's deposit across the width, read back from the G-code",
+            report_path(out).display()
+        ));
+    }
     Ok(Outcome { warnings, summary })
 }

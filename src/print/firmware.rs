@@ -5,16 +5,21 @@
 use super::gcode::num;
 use crate::profile::{MachineLimits, Material, Printer};
 
-/// Lines written once before the first layer: linear advance K (the 1.5 value first, so
-/// that firmware with linear advance 1.5 ignores the 1.0 value after it) and the extruder
-/// motor current.
+/// Lines written once before the first layer: the printer's pressure advance (`M572`) or
+/// else the material's linear advance K (the 1.5 value first, so that firmware with linear
+/// advance 1.5 ignores the 1.0 value after it), and the extruder motor current.
 pub(crate) fn start_lines(p: &Printer, m: &Material) -> Vec<String> {
     let mut out = Vec::new();
-    if let Some(k) = m.linear_advance_k {
-        out.push(format!("M900 K{} ; linear advance (LA 1.5)", num(k, 4)));
-    }
-    if let Some(k) = m.linear_advance_k_la10 {
-        out.push(format!("M900 K{} ; linear advance (LA 1.0)", num(k, 4)));
+    if let Some(k) = p.pressure_advance {
+        // Firmware with pressure advance takes its own value, not the material's LA K.
+        out.push(format!("M572 S{} ; pressure advance", num(k, 4)));
+    } else {
+        if let Some(k) = m.linear_advance_k {
+            out.push(format!("M900 K{} ; linear advance (LA 1.5)", num(k, 4)));
+        }
+        if let Some(k) = m.linear_advance_k_la10 {
+            out.push(format!("M900 K{} ; linear advance (LA 1.0)", num(k, 4)));
+        }
     }
     if let (Some(e), Some(_)) = (p.extruder_current, p.extruder_current_reset) {
         out.push(format!("M907 E{e} ; set extruder motor current"));

@@ -410,6 +410,33 @@ fn check_on_bed(parts: &[PlacedPart], p: &Printer) -> Result<()> {
     Ok(())
 }
 
+/// The first layer's bead centre lines on the bed: [x_min, y_min, x_max, y_max], for a
+/// printer that probes only the area it prints (`M555`).
+fn first_layer_box(parts: &[PlacedPart]) -> [f64; 4] {
+    let mut b = [
+        f64::INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+    ];
+    for q in parts {
+        let pts = q.layers.first().into_iter().flat_map(|l| &l.strokes);
+        for pt in pts.flat_map(|s| &s.points) {
+            let p = pt.plus(q.offset_mm);
+            b = [
+                b[0].min(p.x_mm),
+                b[1].min(p.y_mm),
+                b[2].max(p.x_mm),
+                b[3].max(p.y_mm),
+            ];
+        }
+    }
+    if b[0] > b[2] {
+        return [0.0; 4];
+    }
+    b
+}
+
 /// The printer's start and end templates filled for this plan, and read back (the start
 /// leaves the nozzle somewhere and both extrude: the purge line, the final retraction).
 struct Templates {
@@ -423,11 +450,20 @@ impl Templates {
     fn fill(parts: &[PlacedPart], plan: &Plan) -> Result<Templates> {
         let p = &plan.printer;
         let lift_z = (plan.thickness_mm() + 10.0).min(p.max_z_mm);
+        let b = first_layer_box(parts);
         let values: Vec<(&str, String)> = vec![
+            ("first_layer_x_mm", num(b[0], 2)),
+            ("first_layer_y_mm", num(b[1], 2)),
+            ("first_layer_w_mm", num(b[2] - b[0], 2)),
+            ("first_layer_h_mm", num(b[3] - b[1], 2)),
             ("model", p.model.clone()),
             ("nozzle_diameter_mm", num(p.nozzle_diameter_mm, 3)),
             ("firmware", p.firmware.clone()),
             ("limits", limits_block(p)),
+            (
+                "travel_acceleration_mm_s2",
+                num(p.limits.acceleration_travel_mm_s2, 0),
+            ),
             ("bed_temp_c", num(plan.bed_temp_c, 0)),
             ("nozzle_temp_c", num(plan.nozzle_temp_c, 0)),
             ("lift_z_mm", num(lift_z, 3)),

@@ -45,7 +45,8 @@ pub fn layers(sector: &Sector, plan: &Plan) -> Vec<Layer> {
     let active = radial::active_sector(sector, plan.active_inset_mm, plan.extrusion_width_mm);
     for k in 1..=plan.active_layers {
         let z = h0 + k as f64 * ha;
-        let l = radial::active_layer(&active, plan.spacing_mm(ha), ha, z, pen);
+        let range = plan.spacing_range_mm(ha);
+        let l = radial::active_layer(&active, plan.spacing_mm(ha), range, ha, z, pen);
         pen = l.strokes.last().map_or(pen, |s| s.last());
         out.push(l);
     }
@@ -83,7 +84,8 @@ pub struct Printed {
 pub fn generate(spec: &Spec, profiles: &ProfileSet) -> Result<Printed> {
     let (plan, mut warnings) = plan(spec, profiles)?;
     let part = part(spec, &plan);
-    // Beads far from the nominal width mean the ribbon is too narrow or short for whole lines.
+    // Passive beads far from the nominal width, or active beads outside the printer's range,
+    // mean the ribbon is too narrow or short for whole lines.
     let nominal = plan.extrusion_width_mm;
     for layer in &part.layers {
         let widths = layer
@@ -92,7 +94,14 @@ pub fn generate(spec: &Spec, profiles: &ProfileSet) -> Result<Printed> {
             .flat_map(|s| &s.spacings_mm)
             .map(|sp| flow::width_from_spacing_mm(*sp, layer.height_mm) / nominal);
         let (lo, hi) = widths.fold((f64::INFINITY, 0.0f64), |(a, b), w| (a.min(w), b.max(w)));
-        if lo < 0.85 || hi > 1.15 {
+        let (min, max) = match layer.role {
+            Role::Passive => (0.85, 1.15),
+            Role::Active => (
+                plan.min_extrusion_width_mm / nominal - 1e-9,
+                plan.max_extrusion_width_mm / nominal + 1e-9,
+            ),
+        };
+        if lo < min || hi > max {
             warnings.push(format!(
                 "the {} mm layer's beads range from {:.2} to {:.2} x the {nominal} mm extrusion width: the ribbon is small for whole lines of that width",
                 layer.height_mm, lo, hi

@@ -218,7 +218,10 @@ impl Reader {
                 }
             }
             "M104" | "M109" | "M140" | "M190" => {
-                if let Some(s) = args.get(&'S') {
+                // M109 / M190 R waits for the temperature while heating or cooling.
+                let wait = cmd == "M109" || cmd == "M190";
+                let r = args.get(&'R').filter(|_| wait);
+                if let Some(s) = args.get(&'S').or(r) {
                     self.g.heaters.push(Heater {
                         code: cmd.to_string(),
                         temp_c: *s,

@@ -44,6 +44,12 @@ pub struct Plan {
     pub layers_from_kappa: bool,
     /// Nominal bead width (the Hilbert and radial generators adapt it locally).
     pub extrusion_width_mm: f64,
+    /// Narrowest active bead: the printer's `min_extrusion_width_mm` (else 0.85 nozzle), or
+    /// the nominal width if that is narrower.
+    pub min_extrusion_width_mm: f64,
+    /// Widest active bead: the printer's `max_extrusion_width_mm` (else 1.75 nozzle), or the
+    /// nominal width if that is wider.
+    pub max_extrusion_width_mm: f64,
     /// How far inside the ribbon's edge the active beads' rounded ends stop (the printer's
     /// `active_inset_mm`, else 0).
     pub active_inset_mm: f64,
@@ -130,6 +136,14 @@ impl Plan {
     pub fn spacing_mm(&self, height_mm: f64) -> f64 {
         flow::spacing_from_width_mm(self.extrusion_width_mm, height_mm)
     }
+
+    /// Flow spacings of the narrowest and the widest active bead at layer height `h`.
+    pub fn spacing_range_mm(&self, height_mm: f64) -> (f64, f64) {
+        (
+            flow::spacing_from_width_mm(self.min_extrusion_width_mm, height_mm),
+            flow::spacing_from_width_mm(self.max_extrusion_width_mm, height_mm),
+        )
+    }
 }
 
 fn material_value(name: &str, key: &str, v: Option<f64>) -> Result<f64> {
@@ -175,6 +189,7 @@ pub fn plan(spec: &Spec, profiles: &ProfileSet) -> Result<(Plan, Vec<String>)> {
     )?;
     let centre = place(spec, p.centre_mm, &printer, width)?;
     let active_inset_mm = active_inset(&p.printer, &printer)?;
+    let (min_w, max_w) = width_range(&p.printer, &printer)?;
     let plan = Plan {
         printer,
         material,
@@ -183,6 +198,8 @@ pub fn plan(spec: &Spec, profiles: &ProfileSet) -> Result<(Plan, Vec<String>)> {
         active_layers: n,
         layers_from_kappa: from_kappa,
         extrusion_width_mm: width,
+        min_extrusion_width_mm: min_w.min(width),
+        max_extrusion_width_mm: max_w.max(width),
         active_inset_mm,
         nozzle_temp_c: nozzle_temp,
         bed_temp_c: bed_temp,
@@ -246,6 +263,26 @@ fn active_inset(profile: &str, printer: &Printer) -> Result<f64> {
         });
     }
     Ok(v)
+}
+
+/// The printer's active bead width range. The widest must be at least twice the narrowest:
+/// a line started between two others halves their gap, so the gap it splits is that wide.
+fn width_range(profile: &str, printer: &Printer) -> Result<(f64, f64)> {
+    let nozzle = printer.nozzle_diameter_mm;
+    let lo = printer.min_extrusion_width_mm.unwrap_or(0.85 * nozzle);
+    let hi = printer.max_extrusion_width_mm.unwrap_or(1.75 * nozzle);
+    if !(lo > 0.0 && hi >= 2.0 * lo - 1e-9) {
+        return Err(Error::Profile {
+            kind: "printer".into(),
+            name: profile.into(),
+            message: format!(
+                "min_extrusion_width_mm = {lo}, max_extrusion_width_mm = {hi}: the narrowest must be positive and the widest at least twice it (e.g. {} and {} mm for the {nozzle} mm nozzle)",
+                0.85 * nozzle,
+                1.75 * nozzle
+            ),
+        });
+    }
+    Ok((lo, hi))
 }
 
 /// The nominal bead width: the spec's, the printer's, or 1.125 nozzle diameters.

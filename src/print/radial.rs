@@ -50,13 +50,31 @@ fn spread_order(n: usize) -> Vec<usize> {
     idx
 }
 
-/// The lines of one active layer for nominal flow spacing `s`, sorted by angle.
-pub fn radial_lines(sector: &Sector, s: f64) -> Vec<RadialLine> {
+/// The lines of one active layer for nominal flow spacing `s`, sorted by angle, with every
+/// gap between neighbouring lines in `range` = (narrowest, widest) spacing where it can be.
+///
+/// One fan of straight lines is used whenever some number of lines keeps the gaps, which
+/// grow as r, in `range` from the inner to the outer edge: its bead widths then vary
+/// smoothly and no bead starts inside the part. For a ribbon too wide for that, shorter lines
+/// are added: each one halves the gap it starts in, so it starts no further in than where that
+/// gap has reached twice the narrowest spacing.
+pub fn radial_lines(sector: &Sector, s: f64, range: (f64, f64)) -> Vec<RadialLine> {
     let (r_in, r_out, r_mid) = (sector.r_in_mm, sector.r_out_mm, sector.mid_radius_mm());
     let theta0 = sector.opening_rad;
     let t_min = sector.start_rad;
-    if sector.width_mm() / (2.0 * r_mid) <= MAX_FAN_DEVIATION {
-        let n = ((theta0 * r_mid / s).round() as usize).max(1);
+    let (lo, hi) = range;
+    let n_nominal = ((theta0 * r_mid / s).round() as usize).max(1);
+    let (n_min, n_max) = (
+        (theta0 * r_out / hi).ceil() as usize,
+        (theta0 * r_in / lo).floor() as usize,
+    );
+    let fits = n_min.max(1) <= n_max;
+    if fits || sector.width_mm() / (2.0 * r_mid) <= MAX_FAN_DEVIATION {
+        let n = if fits {
+            n_nominal.clamp(n_min.max(1), n_max)
+        } else {
+            n_nominal
+        };
         let dt = theta0 / n as f64;
         return (0..n)
             .map(|i| RadialLine {
@@ -65,7 +83,7 @@ pub fn radial_lines(sector: &Sector, s: f64) -> Vec<RadialLine> {
             })
             .collect();
     }
-    let n0 = ((theta0 * r_in / s).round() as usize).max(2);
+    let n0 = ((theta0 * r_in / s).round() as usize).min(n_max).max(2);
     let mut angles: Vec<f64> = (0..n0)
         .map(|i| t_min + (i as f64 + 0.5) * theta0 / n0 as f64)
         .collect();
@@ -85,12 +103,13 @@ pub fn radial_lines(sector: &Sector, s: f64) -> Vec<RadialLine> {
             gaps.push((last, first + theta0 - last));
         }
         for g in spread_order(gaps.len()) {
-            let r_k = s * (n0 as f64 + k as f64 - 0.5) / theta0;
+            let (left, width) = gaps[g];
+            // Where the mean pitch reaches s, but not before the halves are wide enough.
+            let r_k = (s * (n0 as f64 + k as f64 - 0.5) / theta0).max(2.0 * lo / width);
             // Lines shorter than two pitches add nothing a neighbour's bead does not cover.
             if r_k > r_out - 2.0 * s {
                 break 'generations;
             }
-            let (left, width) = gaps[g];
             let mut t = left + 0.5 * width;
             if t > t_min + theta0 {
                 t -= theta0;
@@ -216,11 +235,12 @@ pub(crate) fn line_strokes(sector: &Sector, lines: &[RadialLine], s: f64) -> Vec
 pub(crate) fn active_layer(
     sector: &Sector,
     s: f64,
+    range: (f64, f64),
     height_mm: f64,
     z_mm: f64,
     start_near: Point,
 ) -> Layer {
-    let lines = radial_lines(sector, s);
+    let lines = radial_lines(sector, s, range);
     let mut beads = line_strokes(sector, &lines, s);
     let near = |b: &Stroke| {
         b.first()

@@ -61,6 +61,12 @@ pub struct Printer {
     pub park_y_mm: f64,
     /// Default bead width (else 1.125 x nozzle, as PrusaSlicer's MK3S profile uses).
     pub extrusion_width_mm: Option<f64>,
+    /// Narrowest bead the active layers may lay (default 0.85 x nozzle): a bead much
+    /// narrower than the bore is not shaped by the nozzle, so its width stops following its
+    /// flow.
+    pub min_extrusion_width_mm: Option<f64>,
+    /// Widest bead the active layers may lay (default 1.75 x nozzle).
+    pub max_extrusion_width_mm: Option<f64>,
     /// How far inside the ribbon's edge the active beads' rounded ends stop (default 0).
     pub active_inset_mm: Option<f64>,
     /// The firmware refuses to extrude below this nozzle temperature.
@@ -85,6 +91,9 @@ pub struct Printer {
     pub extruder_current: Option<u32>,
     /// Extruder motor current restored at the end.
     pub extruder_current_reset: Option<u32>,
+    /// Pressure advance (`M572 S`) for firmware that has it instead of linear advance; when
+    /// given, the material's `M900` values are not written.
+    pub pressure_advance: Option<f64>,
     /// Wipe: at the end, move back along the last bead while retracting (default false).
     pub wipe: Option<bool>,
     /// Start template; `{name}` placeholders are filled from the plan.
@@ -212,6 +221,21 @@ const BUNDLED: &[(&str, &str, &str)] = &[
         "printers",
         "prusa-mk3s",
         include_str!("../../profiles/printers/prusa-mk3s.toml"),
+    ),
+    (
+        "printers",
+        "prusa-mk4s",
+        include_str!("../../profiles/printers/prusa-mk4s.toml"),
+    ),
+    (
+        "printers",
+        "prusa-mk4",
+        include_str!("../../profiles/printers/prusa-mk4.toml"),
+    ),
+    (
+        "printers",
+        "prusa-mini",
+        include_str!("../../profiles/printers/prusa-mini.toml"),
     ),
     (
         "materials",

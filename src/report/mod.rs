@@ -2,6 +2,7 @@
 #![warn(missing_docs)]
 
 pub mod charts;
+pub mod coverage;
 pub mod html;
 pub mod phase;
 pub(crate) mod plot;
