@@ -1,6 +1,7 @@
 //! `cargo bench --bench gcode`: time G-code generation (plan + Hilbert + radial + emit) for
-//! R = 60 mm, w = 10 mm, a half-ring, 0.15 + 4 x 0.05 mm layers. PrusaSlicer needs ~1-3 s to
-//! slice the same part.
+//! R = 60 mm, w = 10 mm, a half-ring, 0.15 + 4 x 0.05 mm layers. `benches/prusaslicer.py`
+//! slices the same part with PrusaSlicer's CLI and Prusa's MK3S presets for comparison
+//! (docs/making.md has both, measured together).
 
 use ribbonfab::print;
 use ribbonfab::profile::ProfileSet;

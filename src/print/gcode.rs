@@ -50,24 +50,41 @@ fn fixed(v: f64, decimals: usize) -> i64 {
 /// Fixed-point number with trailing zeros trimmed ("0.15", "12", never "-0"). Integer
 /// formatting: exact, deterministic, and much cheaper than float formatting.
 pub fn num(v: f64, decimals: usize) -> String {
-    let n = fixed(v, decimals);
-    let scale = 10i64.pow(decimals as u32);
-    let (int, mut frac) = (n.abs() / scale, n.abs() % scale);
     let mut s = String::with_capacity(12);
-    if n < 0 {
-        s.push('-');
-    }
-    s.push_str(&int.to_string());
-    if frac != 0 {
-        let mut digits = decimals;
-        while frac % 10 == 0 {
-            frac /= 10;
-            digits -= 1;
-        }
-        s.push('.');
-        s.push_str(&format!("{frac:0digits$}"));
-    }
+    push_num(&mut s, v, decimals);
     s
+}
+
+/// [`num`] appended to `out` without allocating (the emitter writes tens of thousands).
+fn push_num(out: &mut String, v: f64, decimals: usize) {
+    let n = fixed(v, decimals);
+    if n < 0 {
+        out.push('-');
+    }
+    let mut m = n.unsigned_abs();
+    // Digits from the right, then the fraction's trailing zeros dropped.
+    let mut buf = [0u8; 24];
+    let mut len = 0;
+    let mut frac_digits = decimals;
+    while frac_digits > 0 && m % 10 == 0 {
+        m /= 10;
+        frac_digits -= 1;
+    }
+    let mut written = 0;
+    loop {
+        buf[len] = b'0' + (m % 10) as u8;
+        len += 1;
+        m /= 10;
+        written += 1;
+        if written == frac_digits {
+            buf[len] = b'.';
+            len += 1;
+        }
+        if m == 0 && written > frac_digits {
+            break;
+        }
+    }
+    out.extend(buf[..len].iter().rev().map(|&b| b as char));
 }
 
 /// One body line, with the motion it makes for the time estimate.
@@ -112,17 +129,21 @@ impl Writer<'_> {
     }
 
     fn motion(&mut self, to: [f64; 3], e_mm: f64, feed_mm_s: f64, accel: f64) {
-        let mut s = String::from("G1");
-        for (k, a) in ["X", "Y", "Z"].iter().enumerate() {
+        let mut s = String::with_capacity(40);
+        s.push_str("G1");
+        for (k, a) in [" X", " Y", " Z"].iter().enumerate() {
             if fixed(to[k], 3) != fixed(self.pos[k], 3) {
-                s.push_str(&format!(" {a}{}", num(to[k], 3)));
+                s.push_str(a);
+                push_num(&mut s, to[k], 3);
             }
         }
         if e_mm != 0.0 {
-            s.push_str(&format!(" E{}", num(e_mm, 5)));
+            s.push_str(" E");
+            push_num(&mut s, e_mm, 5);
         }
         if (feed_mm_s - self.feed_mm_s).abs() > 1e-9 {
-            s.push_str(&format!(" F{}", num(feed_mm_s * 60.0, 0)));
+            s.push_str(" F");
+            push_num(&mut s, feed_mm_s * 60.0, 0);
             self.feed_mm_s = feed_mm_s;
         }
         let m = Motion {
