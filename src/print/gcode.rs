@@ -66,7 +66,7 @@ fn push_num(out: &mut String, v: f64, decimals: usize) {
     let mut buf = [0u8; 24];
     let mut len = 0;
     let mut frac_digits = decimals;
-    while frac_digits > 0 && m % 10 == 0 {
+    while frac_digits > 0 && m.is_multiple_of(10) {
         m /= 10;
         frac_digits -= 1;
     }

@@ -3,18 +3,21 @@
 //! "Shape memory 3D-printed PLA"). Consecutive lines alternate direction, so the nozzle only
 //! steps one line pitch along the edge between them.
 //!
-//! The pitch between lines at radius r is r dtheta. While r_out/r_in is small one fan of
-//! lines, pitched `s` at the mid radius, stays within ~12% of `s` everywhere. For a small R/w
-//! the fan opens too much: then the base fan is pitched `s` at the inner edge and shorter
-//! lines start further out, one at a time — the k-th at the radius where the number of lines
-//! crossing that radius, theta0 r / s, reaches N0 + k - 1/2 — splitting gaps in bit-reversed
-//! order so that the added lines spread evenly over the arc.
+//! The pitch between lines at radius r is r dtheta, and each bead's width follows it, within
+//! the printer's [narrowest, widest] bead. One fan of lines, pitched `s` at the mid radius, is
+//! used while its pitch stays in that range from edge to edge (r_out/r_in up to about the
+//! ratio of the widest to the narrowest spacing, R/w down to ~1.5). Past that the base fan is
+//! pitched `s` at the inner edge and shorter lines start further out, one at a time — the k-th
+//! at the radius where the number of lines crossing that radius, theta0 r / s, reaches
+//! N0 + k - 1/2, but not before the gap it halves is twice the narrowest spacing — splitting
+//! gaps in bit-reversed order so that the added lines spread evenly over the arc.
 
 use super::path::{Layer, Role, Stroke};
 use super::sector::Sector;
 use crate::geom::Point;
 
-/// Largest relative pitch deviation of a single fan, +-(w / 2R).
+/// One fan is kept, whatever the width range, while its pitch departs from `s` by at most
+/// this fraction (+-w / 2R).
 const MAX_FAN_DEVIATION: f64 = 0.12;
 
 /// Largest radial length of one bead segment, relative to its radius: the cell width r dtheta
