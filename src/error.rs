@@ -80,6 +80,15 @@ pub enum Error {
         fits: usize,
     },
 
+    /// A design target cannot be made: the limit that binds, why, and the nearest target
+    /// that can.
+    #[error("`{limit}` binds: {why}; nearest feasible: {nearest}")]
+    Infeasible {
+        limit: String,
+        why: String,
+        nearest: String,
+    },
+
     /// The user asked the command to stop (Ctrl-C or SIGTERM).
     #[error("interrupted: no file was left half-written; run the same command again to finish (finished work is kept)")]
     Interrupted,

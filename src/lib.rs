@@ -12,6 +12,7 @@
 pub mod bench;
 pub mod commands;
 pub mod cut;
+pub mod design;
 pub mod error;
 pub mod geom;
 pub mod interrupt;

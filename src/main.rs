@@ -91,6 +91,29 @@ JSON fields and the solver; docs/making.md: comparing a real ribbon with the pre
         #[arg(short, long, value_name = "DIR")]
         output: Option<PathBuf>,
     },
+    /// Design a ribbon from the shape wanted: a torus segment or a faceted polygon.
+    #[command(
+        long_about = "Design a ribbon from the shape wanted (TARGET: a torus segment or a closed \
+ring folded into a polygon, the route and the limits): the paper's closed forms give a first \
+ribbon, forward predictions correct it until the solver's shape meets the target. Writes \
+DIR/spec.toml (a normal spec), the fabrication files, prediction.json, a PLY, design.json and \
+report.md; an infeasible target names the binding limit and the nearest feasible one, and \
+writes nothing.",
+        after_help = "Examples:\n  \
+ribbonfab design examples/designs/torus.toml -o out/torus\n  \
+ribbonfab design examples/designs/hexagon.toml -o out/hexagon --json\n\n\
+docs/design.md: the method and its benchmark."
+    )]
+    Design {
+        /// The target: a TOML file with [target], [make] and optional [limits].
+        target: PathBuf,
+        /// Output folder.
+        #[arg(short, long, value_name = "DIR")]
+        output: PathBuf,
+        /// Print the design as JSON on stdout.
+        #[arg(long)]
+        json: bool,
+    },
     /// Run a scene: several ribbons and the outputs wanted (gcode, cut, predict, report).
     #[command(
         long_about = "Run a scene: several ribbons and the outputs wanted (gcode, cut, predict, \
@@ -191,6 +214,11 @@ fn main() -> ExitCode {
         Command::Predict { spec, json, output } => {
             commands::predict::run_with(spec, output.as_deref(), *json, &ctx)
         }
+        Command::Design {
+            target,
+            output,
+            json,
+        } => commands::design::run(target, output, *json, &ctx),
         Command::Plan { scene, output } => commands::plan::run(scene, output, &ctx),
         Command::Sweep {
             sweep,

@@ -6,6 +6,7 @@ mod active;
 mod classify;
 mod common;
 mod cut;
+mod design;
 mod firmware;
 mod interrupt;
 mod io;

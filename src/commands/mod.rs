@@ -4,6 +4,7 @@
 
 pub mod bench;
 pub mod cut;
+pub mod design;
 pub mod plan;
 pub mod predict;
 pub mod print;

@@ -17,7 +17,7 @@ pub mod resolve;
 pub mod solve;
 pub mod states;
 
-pub use record::{Attempt, KappaRecord, Prediction, Record};
+pub use record::{Attempt, KappaRecord, Prediction, Record, ShapeMeasures};
 pub use resolve::{inputs, nucleation_candidates, Inputs};
 pub use solve::predict;
 pub use states::State;

@@ -7,7 +7,7 @@ use super::analytic::Analytic;
 use super::memory::MemoryRecord;
 use super::states::State;
 use crate::shell::{self, ActuatedMesh, Energy, StopReason};
-use crate::spec::{Initial, Route};
+use crate::spec::{Initial, Route, Span};
 use crate::theory::transitions::Regime;
 use serde::{Deserialize, Serialize};
 
@@ -94,6 +94,56 @@ pub struct Record {
     /// The estimated peak memory and time beside the measured peak.
     #[serde(default)]
     pub memory: MemoryRecord,
+    /// The measurements a design target is stated in (top-level keys in JSON).
+    #[serde(flatten)]
+    pub shape: ShapeMeasures,
+}
+
+/// The actuated shape in the units a user states a target in, measured on the kept
+/// solution's mesh ([`shell::measure`]): what `ribbonfab design` aims at, so that a design
+/// can be checked with `predict` alone.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct ShapeMeasures {
+    /// Radius of the best-fit circle of the actuated midline (R / lambda for the toroidal
+    /// shape, eq. lambda).
+    #[serde(default)]
+    pub midline_radius_mm: Option<f64>,
+    /// The angle the actuated midline subtends about that circle's centre (lambda theta0);
+    /// open arcs only.
+    #[serde(default)]
+    pub arc_deg: Option<f64>,
+    /// 1 / the cross-section curvature: the tube radius of the toroidal shape.
+    #[serde(default)]
+    pub tube_radius_mm: Option<f64>,
+    /// Faceted rings: the mean distance from the midline's centroid to its corners.
+    #[serde(default)]
+    pub circumradius_mm: Option<f64>,
+}
+
+impl ShapeMeasures {
+    /// Measure `mesh` (solved on `span`); `corners_rad` are the classifier's corner angles
+    /// along the ribbon and `cross_section_curvature_per_mm` the solver's mean.
+    pub fn measure(
+        mesh: &ActuatedMesh,
+        span: Span,
+        cross_section_curvature_per_mm: f64,
+        corners_rad: &[f64],
+    ) -> ShapeMeasures {
+        let mid = shell::measure::actuated_midline(&mesh.coords, &mesh.positions);
+        let points: Vec<[f64; 3]> = mid.iter().map(|m| m.1).collect();
+        let circle = shell::measure::fit_circle(&points);
+        let closed = span.is_closed();
+        ShapeMeasures {
+            midline_radius_mm: circle.map(|c| c.radius),
+            arc_deg: circle.filter(|_| !closed).map(|c| c.swept_rad.to_degrees()),
+            tube_radius_mm: shell::measure::tube_radius_mm(cross_section_curvature_per_mm),
+            circumradius_mm: if closed {
+                shell::measure::circumradius_mm(&mid, corners_rad)
+            } else {
+                None
+            },
+        }
+    }
 }
 
 /// A finished prediction.

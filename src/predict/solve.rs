@@ -200,6 +200,12 @@ fn finish(
         attempts,
         states: Vec::new(),
         memory: Default::default(),
+        shape: super::record::ShapeMeasures::measure(
+            &sol.mesh,
+            p.span,
+            sol.cross_section_curvature_per_mm,
+            &cls.corners_rad,
+        ),
     };
     Prediction {
         record,

@@ -1,15 +1,32 @@
-//! Measurements of the actuated shape: overcurvature, cross-section curvature, facets.
+//! Measurements of the actuated shape: overcurvature, the midline's best-fit circle,
+//! cross-section curvature and tube radius, facets and a faceted ring's circumradius.
 
 use super::model::Model;
 use nalgebra::{Matrix3, Vector3};
 
-/// The overcurvature lambda of an open ribbon: the angle its midline (the vertex row u = 0)
-/// sweeps around the centre of its best-fit circle, divided by the reference opening
-/// theta0. The circle is fitted (algebraic least squares) in the midline's best-fit plane,
-/// and the angle is the sum of the signed angle increments between consecutive midline
-/// vertices, so it stays correct past pi. (The polyline's turning angle alone would be short
-/// by (N-1)/N.)
-pub fn overcurvature(points: &[[f64; 3]], theta0_rad: f64) -> Option<f64> {
+/// A circle fitted to points in space: its centre, radius and the signed angle the points
+/// sweep around it in order.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Circle {
+    /// The centre, in the points' frame.
+    pub centre: [f64; 3],
+    /// The radius.
+    pub radius: f64,
+    /// The sum of the angle increments between consecutive points (radians, >= 0): correct
+    /// past pi, unlike the angle between the end points.
+    pub swept_rad: f64,
+}
+
+/// The best-fit circle of `points` taken in order: the plane is the points' principal plane,
+/// the circle in it an algebraic (Kasa) least-squares fit. `None` for fewer than three
+/// points or collinear ones.
+pub fn fit_circle(points: &[[f64; 3]]) -> Option<Circle> {
+    plane_fit(points).filter(|c| c.radius.is_finite())
+}
+
+/// [`fit_circle`] without the check on the radius (the swept angle alone stays meaningful
+/// when round-off makes the fitted radius imaginary).
+fn plane_fit(points: &[[f64; 3]]) -> Option<Circle> {
     if points.len() < 3 {
         return None;
     }
@@ -47,6 +64,7 @@ pub fn overcurvature(points: &[[f64; 3]], theta0_rad: f64) -> Option<f64> {
     }
     let sol = m.lu().solve(&rhs)?;
     let (cx, cy) = (-0.5 * sol[0], -0.5 * sol[1]);
+    let radius = (cx * cx + cy * cy - sol[2]).sqrt();
     let mut total = 0.0;
     let mut prev = (xy[0][1] - cy).atan2(xy[0][0] - cx);
     for &[x, y] in &xy[1..] {
@@ -61,8 +79,77 @@ pub fn overcurvature(points: &[[f64; 3]], theta0_rad: f64) -> Option<f64> {
         total += d;
         prev = a;
     }
-    let l = total.abs() / theta0_rad;
+    let c = mean + ex * cx + ey * cy;
+    let circle = Circle {
+        centre: [c[0], c[1], c[2]],
+        radius,
+        swept_rad: total.abs(),
+    };
+    total.is_finite().then_some(circle)
+}
+
+/// The overcurvature lambda of an open ribbon: the angle its midline (the vertex row u = 0)
+/// sweeps around the centre of its best-fit circle ([`fit_circle`]), divided by the
+/// reference opening theta0. (The polyline's turning angle alone would be short by
+/// (N-1)/N.)
+pub fn overcurvature(points: &[[f64; 3]], theta0_rad: f64) -> Option<f64> {
+    let l = plane_fit(points)?.swept_rad / theta0_rad;
     l.is_finite().then_some(l)
+}
+
+/// The actuated midline of a solved mesh: the vertices of the row nearest u = 0, in order
+/// of theta, as (theta, position) pairs.
+pub fn actuated_midline(coords: &[[f64; 2]], positions: &[[f64; 3]]) -> Vec<(f64, [f64; 3])> {
+    let u0 = coords
+        .iter()
+        .map(|c| c[0].abs())
+        .fold(f64::INFINITY, f64::min);
+    // Rows are exact multiples of the grid spacing; a tolerance far below it picks one row,
+    // the one at -u0 when no row lies on u = 0 ([`midline`] takes the same).
+    let tol = 1e-9 * (1.0 + u0);
+    let mut mid: Vec<(f64, [f64; 3])> = coords
+        .iter()
+        .zip(positions)
+        .filter(|(c, _)| (c[0] + u0).abs() <= tol)
+        .map(|(c, p)| (c[1], *p))
+        .collect();
+    mid.sort_by(|a, b| a.0.total_cmp(&b.0));
+    mid
+}
+
+/// The tube radius of the cross-section: 1 / |its mean curvature| (eq. curvatures: the
+/// toroidal cross-section is an arc of curvature kappa). `None` for a flat cross-section.
+pub fn tube_radius_mm(cross_section_curvature_per_mm: f64) -> Option<f64> {
+    let r = 1.0 / cross_section_curvature_per_mm.abs();
+    r.is_finite().then_some(r)
+}
+
+/// The circumradius of a faceted ring: the mean distance from the midline's centroid to
+/// its corners, each corner being the midline vertex nearest its angle `corners_rad` (the
+/// reference theta of the corner, taken modulo 2 pi). `midline` holds (theta, position)
+/// pairs of the closed midline ([`actuated_midline`]). `None` without corners.
+pub fn circumradius_mm(midline: &[(f64, [f64; 3])], corners_rad: &[f64]) -> Option<f64> {
+    if midline.is_empty() || corners_rad.is_empty() {
+        return None;
+    }
+    let n = midline.len() as f64;
+    let c = midline.iter().fold([0.0; 3], |a, (_, p)| {
+        [a[0] + p[0] / n, a[1] + p[1] / n, a[2] + p[2] / n]
+    });
+    let tau = std::f64::consts::TAU;
+    let gap = |a: f64, b: f64| {
+        let d = (a - b).rem_euclid(tau);
+        d.min(tau - d)
+    };
+    let mut sum = 0.0;
+    for &corner in corners_rad {
+        let (_, p) = midline
+            .iter()
+            .min_by(|a, b| gap(a.0, corner).total_cmp(&gap(b.0, corner)))?;
+        let d = [p[0] - c[0], p[1] - c[1], p[2] - c[2]];
+        sum += (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+    }
+    Some(sum / corners_rad.len() as f64)
 }
 
 /// The midline vertices (row u = 0) in order along the ribbon.

@@ -1,0 +1,247 @@
+//! Inverse design: the shape measurements `predict --json` reports (on analytic shapes), and
+//! `ribbonfab design` checked by running `predict` on the spec it writes.
+
+use crate::common;
+use ribbonfab::design::target::Target;
+use ribbonfab::predict::ShapeMeasures;
+use ribbonfab::shell::{measure, ActuatedMesh, Span};
+use std::f64::consts::PI;
+use std::path::Path;
+
+/// A mesh on the (u, theta) grid with vertices at `pos(u, theta)`.
+fn grid_mesh(us: &[f64], thetas: &[f64], pos: &dyn Fn(f64, f64) -> [f64; 3]) -> ActuatedMesh {
+    let mut coords = Vec::new();
+    let mut positions = Vec::new();
+    for &u in us {
+        for &th in thetas {
+            coords.push([u, th]);
+            positions.push(pos(u, th));
+        }
+    }
+    ActuatedMesh {
+        positions,
+        faces: Vec::new(),
+        coords,
+        stretching_density: Vec::new(),
+        bending_density: Vec::new(),
+    }
+}
+
+fn lin(a: f64, b: f64, n: usize) -> Vec<f64> {
+    (0..n)
+        .map(|i| a + (b - a) * i as f64 / (n - 1) as f64)
+        .collect()
+}
+
+#[test]
+fn torus_arc_measures_its_radii_and_arc() {
+    // A torus arc: midline radius 37, cross-section an arc of radius 5.5 through the
+    // midline, the reference opening 80 deg overcurved by lambda = 1.1 (88 deg actuated).
+    let (rm, rho, lambda) = (37.0, 5.5, 1.1);
+    let th0 = 80f64.to_radians();
+    let us = lin(-4.0, 4.0, 9);
+    let ths = lin(-0.5 * th0, 0.5 * th0, 61);
+    let mesh = grid_mesh(&us, &ths, &|u, th| {
+        let r = rm + rho * (u / rho).sin();
+        let z = rho * (1.0 - (u / rho).cos());
+        let phi = lambda * th;
+        // Rotated and shifted off the origin: the fit must not rely on the frame.
+        [r * phi.cos() + 3.0, z - 2.0, r * phi.sin() + 1.0]
+    });
+    let m = ShapeMeasures::measure(&mesh, Span::Arc { opening_rad: th0 }, 1.0 / rho, &[]);
+    assert!((m.midline_radius_mm.unwrap() / rm - 1.0).abs() < 1e-9);
+    assert!((m.arc_deg.unwrap() / (lambda * 80.0) - 1.0).abs() < 1e-9);
+    assert!((m.tube_radius_mm.unwrap() / rho - 1.0).abs() < 1e-12);
+    assert_eq!(m.circumradius_mm, None);
+    // The swept angle stays right past a half turn.
+    let ths = lin(-0.5 * 1.9 * PI, 0.5 * 1.9 * PI, 201);
+    let mesh = grid_mesh(&[0.0], &ths, &|_, th| [rm * th.cos(), rm * th.sin(), 0.0]);
+    let c = measure::fit_circle(&mesh.positions).unwrap();
+    assert!((c.swept_rad / (1.9 * PI) - 1.0).abs() < 1e-9);
+}
+
+#[test]
+fn regular_polygon_ring_measures_its_circumradius() {
+    // A closed midline on a regular pentagon of circumradius 42 whose corners sit at
+    // theta = 2 pi k / 5, each side sampled at equal steps in theta.
+    let (n, rc) = (5usize, 42.0);
+    let per_side = 24;
+    let ths: Vec<f64> = (0..n * per_side)
+        .map(|i| 2.0 * PI * i as f64 / (n * per_side) as f64)
+        .collect();
+    let corner = |k: usize| {
+        let a = 2.0 * PI * k as f64 / n as f64;
+        [rc * a.cos(), rc * a.sin()]
+    };
+    let mesh = grid_mesh(&[-1.0, 0.0, 1.0], &ths, &|u, th| {
+        let k = (th / (2.0 * PI / n as f64)).floor() as usize;
+        let f = th / (2.0 * PI / n as f64) - k as f64;
+        let (a, b) = (corner(k % n), corner((k + 1) % n));
+        [
+            a[0] + f * (b[0] - a[0]) + u,
+            a[1] + f * (b[1] - a[1]),
+            10.0 * u,
+        ]
+    });
+    let corners: Vec<f64> = (0..n).map(|k| 2.0 * PI * k as f64 / n as f64).collect();
+    let m = ShapeMeasures::measure(&mesh, Span::Closed, 0.2, &corners);
+    assert!((m.circumradius_mm.unwrap() / rc - 1.0).abs() < 1e-9);
+    assert_eq!(m.arc_deg, None);
+    // The flat sides pull the best-fit circle inside the corners.
+    assert!(m.midline_radius_mm.unwrap() < rc);
+    // Without corners there is nothing to measure.
+    let m = ShapeMeasures::measure(&mesh, Span::Closed, 0.2, &[]);
+    assert_eq!(m.circumradius_mm, None);
+}
+
+fn design_cmd(target: &str, dir: &Path) -> std::process::Output {
+    let file = dir.join("target.toml");
+    std::fs::write(&file, target).unwrap();
+    std::process::Command::new(common::bin())
+        .args(["design", file.to_str().unwrap(), "--json", "-o"])
+        .arg(dir.join("out"))
+        .current_dir(common::root())
+        .output()
+        .unwrap()
+}
+
+fn predict_json(spec: &Path) -> serde_json::Value {
+    let out = std::process::Command::new(common::bin())
+        .args(["predict", spec.to_str().unwrap(), "--json"])
+        .current_dir(common::root())
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+#[test]
+fn torus_design_meets_its_target_in_a_separate_predict() {
+    let dir = common::tempdir("design-torus");
+    let out = design_cmd(
+        "name = \"t40\"\n[target]\nshape = \"torus\"\nmidline_radius_mm = 40.0\ntube_radius_mm = 6.0\narc_deg = 90.0\n[make]\nroute = \"print\"\n[limits]\nmax_width_mm = 30.0\nthickness_mm = [0.2, 0.6]\n[solver]\ntarget_triangles = 1200\n",
+        &dir,
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for key in [
+        "target",
+        "spec",
+        "predicted",
+        "error",
+        "forward_solves",
+        "wall_s",
+    ] {
+        assert!(doc.get(key).is_some(), "missing {key}");
+    }
+    let out_dir = dir.join("out");
+    for f in [
+        "spec.toml",
+        "t40.gcode",
+        "prediction.json",
+        "report.md",
+        "design.json",
+    ] {
+        assert!(out_dir.join(f).is_file(), "missing {f}");
+    }
+    // The forward command alone, on the written spec, meets the target.
+    let p = predict_json(&out_dir.join("spec.toml"));
+    let get = |k: &str| p[k].as_f64().unwrap_or_else(|| panic!("no {k}"));
+    assert!(
+        (get("midline_radius_mm") / 40.0 - 1.0).abs() < 0.01,
+        "{}",
+        p["midline_radius_mm"]
+    );
+    assert!(
+        (get("arc_deg") / 90.0 - 1.0).abs() < 0.01,
+        "{}",
+        p["arc_deg"]
+    );
+    assert!(
+        (get("tube_radius_mm") / 6.0 - 1.0).abs() < 0.05,
+        "{}",
+        p["tube_radius_mm"]
+    );
+    assert_eq!(p["regime"], "toroidal");
+    // The G-code's layers are the spec's: its thickness is within the limits.
+    let t = get("thickness_mm");
+    assert!((0.2..=0.6).contains(&t), "{t}");
+}
+
+fn assert_refused(target: &str, tag: &str, limit: &str) {
+    let dir = common::tempdir(tag);
+    let out = design_cmd(target, &dir);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success());
+    assert!(err.contains(limit), "{err}");
+    assert!(err.contains("nearest feasible"), "{err}");
+    assert!(!dir.join("out").exists(), "something was written");
+}
+
+#[test]
+fn infeasible_targets_name_the_binding_limit_and_write_nothing() {
+    assert_refused(
+        "[target]\nshape = \"polygon\"\nsides = 2\ncircumradius_mm = 40.0\n",
+        "design-2",
+        "target.sides",
+    );
+    assert_refused(
+        "[target]\nshape = \"polygon\"\nsides = 6\ncircumradius_mm = 150.0\n",
+        "design-bed",
+        "bed",
+    );
+    assert_refused(
+        "[target]\nshape = \"polygon\"\nsides = 6\ncircumradius_mm = 50.0\n[limits]\nmax_width_mm = 5.0\n",
+        "design-width",
+        "limits.max_width_mm",
+    );
+    assert_refused(
+        "[target]\nshape = \"torus\"\nmidline_radius_mm = 40.0\ntube_radius_mm = 400.0\narc_deg = 90.0\n[limits]\nthickness_mm = [0.2, 0.6]\n",
+        "design-tube",
+        "limits.thickness_mm",
+    );
+}
+
+#[test]
+fn target_errors_name_the_field() {
+    let e = Target::parse(
+        "[target]\nshape = \"torus\"\ntube_radius_mm = 6.0\narc_deg = 90.0\n",
+        "t",
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("target.midline_radius_mm"), "{e}");
+    let e = Target::parse("[target]\nshape = \"cube\"\n", "t")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("target.shape"), "{e}");
+    let e = Target::parse(
+        "[target]\nshape = \"polygon\"\nsides = 5\ncircumradius_mm = -3.0\n",
+        "t",
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("target.circumradius_mm"), "{e}");
+    // side_mm is the polygon's side: circumradius = side / (2 sin(pi/n)).
+    let t = Target::parse(
+        "[target]\nshape = \"polygon\"\nsides = 6\nside_mm = 30.0\n",
+        "t",
+    )
+    .unwrap();
+    match t.shape {
+        ribbonfab::design::target::Shape::Polygon {
+            circumradius_mm, ..
+        } => {
+            assert!((circumradius_mm - 30.0).abs() < 1e-12)
+        }
+        _ => panic!("not a polygon"),
+    }
+}
