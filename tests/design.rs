@@ -245,3 +245,41 @@ fn target_errors_name_the_field() {
         _ => panic!("not a polygon"),
     }
 }
+
+/// Design a `sides`-gon of circumradius `rc` and check the written spec with `predict`:
+/// its lowest-energy state found has exactly that many sides, the circumradius is within
+/// 3%.
+fn polygon_case(sides: u32, rc: f64, triangles: usize) {
+    let dir = common::tempdir(&format!("design-poly{sides}"));
+    let out = design_cmd(
+        &format!(
+            "name = \"p{sides}\"\n[target]\nshape = \"polygon\"\nsides = {sides}\ncircumradius_mm = {rc}\n[make]\nroute = \"print\"\n[solver]\ntarget_triangles = {triangles}\n"
+        ),
+        &dir,
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let p = predict_json(&dir.join("out").join("spec.toml"));
+    assert_eq!(p["regime"], "faceted");
+    assert_eq!(p["facets"], sides);
+    // The kept solution is the lowest of the distinct states found.
+    assert_eq!(p["states"][0]["facets"], sides);
+    let c = p["circumradius_mm"].as_f64().unwrap();
+    assert!((c / rc - 1.0).abs() < 0.03, "{c}");
+}
+
+#[test]
+fn square_design_has_four_sides_and_its_circumradius() {
+    polygon_case(4, 30.0, 1000);
+}
+
+#[test]
+#[ignore = "faceted forward solves take minutes; docs/design.md has the command"]
+fn pentagon_to_octagon_designs_have_their_sides() {
+    for n in 5..=8 {
+        polygon_case(n, 60.0, 1500);
+    }
+}

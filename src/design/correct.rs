@@ -21,11 +21,23 @@ const TORUS_TOLERANCE: f64 = 0.005;
 const TUBE_TOLERANCE: f64 = 0.025;
 
 /// Forward solves a polygon may take, and the circumradius tolerance (half of 3%).
-const POLYGON_SOLVES: usize = 4;
+const POLYGON_SOLVES: usize = 3;
 const CIRCUM_TOLERANCE: f64 = 0.015;
 
 /// kappa w values tried for a polygon, from `POLYGON_KAPPA_W[0]` up.
 const KAPPA_W_STEPS: usize = 16;
+
+/// One ribbon solved forward: how far it is from the target (the worst quantity over its
+/// tolerance), and everything the design reports about it.
+struct Evaluated {
+    score: f64,
+    text: String,
+    spec: Spec,
+    prediction: Prediction,
+    error: Map<String, Value>,
+    params: Params,
+    stack: Option<Stack>,
+}
 
 fn rel(achieved: f64, target: f64) -> f64 {
     (achieved - target) / target
@@ -68,22 +80,15 @@ impl Designer<'_> {
         }
     }
 
-    fn finish(
-        &self,
-        params: Params,
-        stack: Option<Stack>,
-        best: (String, Spec, Prediction, Map<String, Value>),
-        iterations: usize,
-    ) -> Design {
-        let (spec_text, spec, prediction, error) = best;
+    fn finish(&self, e: Evaluated, iterations: usize) -> Design {
         Design {
             target: self.target.clone(),
-            params,
-            stack,
-            spec_text,
-            spec,
-            prediction,
-            error,
+            params: e.params,
+            stack: e.stack,
+            spec_text: e.text,
+            spec: e.spec,
+            prediction: e.prediction,
+            error: e.error,
             iterations,
             forward_solves: self.solves,
             pre_stretch: None,
@@ -117,12 +122,7 @@ pub fn torus(d: &mut Designer) -> Result<Design> {
         }
     }
     fits_or_nearest(d, &p, stack.as_ref(), rm)?;
-    let mut best: Option<(
-        f64,
-        (String, Spec, Prediction, Map<String, Value>),
-        Params,
-        Option<Stack>,
-    )> = None;
+    let mut best: Option<Evaluated> = None;
     let mut rounds = 0;
     for _ in 0..TORUS_SOLVES {
         rounds += 1;
@@ -146,10 +146,18 @@ pub fn torus(d: &mut Designer) -> Result<Design> {
             }
             None => None,
         };
-        let improved = best.as_ref().is_none_or(|b| worst < b.0);
+        let improved = best.as_ref().is_none_or(|b| worst < b.score);
         let (old_p, old_stack) = (p, stack);
         if improved {
-            best = Some((worst, (text, spec, pred, err), old_p, old_stack));
+            best = Some(Evaluated {
+                score: worst,
+                text,
+                spec,
+                prediction: pred,
+                error: err,
+                params: old_p,
+                stack: old_stack,
+            });
         }
         if worst <= 1.0 {
             break;
@@ -162,8 +170,8 @@ pub fn torus(d: &mut Designer) -> Result<Design> {
         p.kappa_per_mm = kappa;
         stack = d.route_for(kappa, Prefer::Usual)?.0;
     }
-    let (_, b, params, stack) = best.expect("at least one forward solve ran");
-    Ok(d.finish(params, stack, b, rounds))
+    let b = best.ok_or_else(|| Error::Solver("no forward solve ran".into()))?;
+    Ok(d.finish(b, rounds))
 }
 
 /// The spec of `p` must be one the route can make; a footprint too big for the bed becomes
@@ -216,16 +224,11 @@ pub fn polygon(d: &mut Designer) -> Result<Design> {
     else {
         return Err(Error::Solver("polygon design of a torus target".into()));
     };
-    // eq. theta fixes R/w; the corners sit near the reference midline circle, so R starts at
-    // the circumradius.
-    let mut sides = n as f64;
+    // eq. theta (with the solver's bias) fixes R/w; the corners sit near the reference
+    // midline circle, so R starts at the circumradius.
+    let mut sides = n as f64 / guess::SIDES_BIAS;
     let mut r = rc;
-    let mut best: Option<(
-        f64,
-        (String, Spec, Prediction, Map<String, Value>),
-        Params,
-        Option<Stack>,
-    )> = None;
+    let mut best: Option<Evaluated> = None;
     let mut rounds = 0;
     let mut last_facets = None;
     for _ in 0..POLYGON_SOLVES {
@@ -251,8 +254,16 @@ pub fn polygon(d: &mut Designer) -> Result<Design> {
             (true, Some(c)) => (rel(c, rc) / CIRCUM_TOLERANCE).abs(),
             _ => f64::INFINITY,
         };
-        if right && best.as_ref().is_none_or(|b| worst < b.0) {
-            best = Some((worst, (text, spec, pred, err), p, stack));
+        if right && best.as_ref().is_none_or(|b| worst < b.score) {
+            best = Some(Evaluated {
+                score: worst,
+                text,
+                spec,
+                prediction: pred,
+                error: err,
+                params: p,
+                stack,
+            });
         }
         if worst <= 1.0 {
             break;
@@ -271,7 +282,7 @@ pub fn polygon(d: &mut Designer) -> Result<Design> {
         }
     }
     match best {
-        Some((_, b, params, stack)) => Ok(d.finish(params, stack, b, rounds)),
+        Some(b) => Ok(d.finish(b, rounds)),
         None => Err(Error::Solver(format!(
             "after {rounds} forward solves the lowest-energy state found has {:?} sides, not {n}",
             last_facets

@@ -25,7 +25,7 @@ use target::{Make, Shape, Target};
 /// The default mesh of the forward solves (written into the spec's `[solver]`): tori are
 /// smooth, faceted rings need enough triangles along the ring to resolve the corners.
 const TORUS_TRIANGLES: usize = 2000;
-const POLYGON_TRIANGLES: usize = 3000;
+const POLYGON_TRIANGLES: usize = 1500;
 
 /// The route with what its limits need.
 #[derive(Debug, Clone)]
