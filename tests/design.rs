@@ -279,7 +279,9 @@ fn square_design_has_four_sides_and_its_circumradius() {
 #[test]
 #[ignore = "faceted forward solves take minutes; docs/design.md has the command"]
 fn pentagon_to_octagon_designs_have_their_sides() {
-    for n in 5..=8 {
-        polygon_case(n, 60.0, 1500);
+    // Eight facets need R/w near 9: at 60 mm the ring is too narrow to facet at the print's
+    // thinnest stack, so the octagon is larger.
+    for (n, rc) in [(5, 60.0), (6, 60.0), (7, 60.0), (8, 80.0)] {
+        polygon_case(n, rc, 1500);
     }
 }
