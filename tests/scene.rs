@@ -122,7 +122,9 @@ fn report_scene_writes_valid_pictures_and_page() {
     assert!(html.starts_with("<!DOCTYPE html>") && html.trim_end().ends_with("</html>"));
     assert_eq!(html.matches("<svg").count(), 3);
     assert!(
-        !html.contains("<script") && !html.contains("src=\"http") && !html.contains("href=\"http")
+        !html.contains("<script src")
+            && !html.contains("src=\"http")
+            && !html.contains("href=\"http")
     );
 }
 

@@ -1,7 +1,7 @@
 //! `ribbonfab predict`: solve the thin-shell problem of a spec — with the curvature its
 //! fabrication route really produces, and with facet nucleation where the ribbon may facet —
 //! and report the actuated shape beside the paper's analytic model (human summary or JSON),
-//! optionally writing the mesh as PLY and OBJ.
+//! optionally writing the mesh as PLY, OBJ and binary glTF.
 
 use super::{Context, Outcome};
 use crate::error::{Error, Result};
@@ -34,16 +34,17 @@ pub fn run_with(
             crate::io::remove_stale_temps(dir);
             let file =
                 |ext: &str| crate::io::inside(dir, Path::new(&format!("{}.{ext}", spec.name)));
-            Ok((file("ply")?, file("obj")?))
+            Ok((file("ply")?, file("obj")?, file("glb")?))
         })
         .transpose()?;
     let (inputs, w) = predict::inputs(&spec, &ctx.profiles(spec_path))?;
     outcome.warnings.extend(w);
     let p = super::progress::solve_with_bar(&inputs, ctx)?;
-    if let Some((ply, obj)) = mesh_paths {
+    if let Some((ply, obj, glb)) = mesh_paths {
         crate::io::write_all_atomic(&[
             (ply, record::ply(&p).into_bytes()),
             (obj, record::obj(&p).into_bytes()),
+            (glb, crate::report::gltf::glb(&p.mesh, &spec.name)),
         ])?;
     }
     let r = &p.record;

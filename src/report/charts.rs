@@ -92,7 +92,12 @@ pub fn lambda_chart(points: &[Point], at_thickness: &[(f64, f64)]) -> String {
         .iter()
         .filter_map(|p| p.lambda.map(|l| (p.kappa_w, l)))
         .collect();
-    c.markers(&solved, "#d62728", 5.0, Some("solver"));
+    c.markers(
+        &solved,
+        "#d62728",
+        5.0,
+        (!solved.is_empty()).then_some("solver"),
+    );
     for p in points {
         if let Some(l) = p.lambda {
             c.note(p.kappa_w, l, &format!("{} ({:.4})", p.label, l));
@@ -114,7 +119,7 @@ pub fn phase_chart(cal: &Calibration, points: &[Point]) -> String {
         }
     }
     let mut c = Chart::new(
-        "Phase diagram",
+        "Phase diagram (shading: the calibrated model, eq. trans1 and trans2)",
         Axis {
             min: xmin,
             max: xmax,
@@ -148,19 +153,19 @@ pub fn phase_chart(cal: &Calibration, points: &[Point]) -> String {
         &faceted,
         regime_colour(Regime::Faceted),
         0.25,
-        Some("faceted"),
+        Some("model: faceted"),
     );
     c.region(
         &band,
         regime_colour(Regime::Intermediate),
         0.25,
-        Some("intermediate"),
+        Some("model: intermediate band"),
     );
     c.region(
         &toroidal,
         regime_colour(Regime::Toroidal),
         0.25,
-        Some("toroidal"),
+        Some("model: toroidal"),
     );
     for r in [Regime::Toroidal, Regime::Intermediate, Regime::Faceted] {
         let pts: Vec<(f64, f64)> = points
@@ -169,9 +174,9 @@ pub fn phase_chart(cal: &Calibration, points: &[Point]) -> String {
             .map(|p| (p.rtk2, p.kappa_w))
             .collect();
         if !pts.is_empty() {
-            c.markers(&pts, regime_colour(r), 5.0, None);
+            let label = format!("solver: {r}");
+            c.markers(&pts, regime_colour(r), 5.0, Some(&label));
         }
-        // Regions and markers share the regime colours; the legend names the regions.
     }
     let unsolved: Vec<(f64, f64)> = points
         .iter()

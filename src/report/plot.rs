@@ -70,6 +70,20 @@ fn fmt_tick(v: f64, scale: Scale) -> String {
     }
 }
 
+/// How a legend entry shows what it names.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Swatch {
+    Line,
+    Area,
+    Marker,
+}
+
+/// Legend rows reserved between the title and the plotting area, so the legend never covers
+/// the data.
+const LEGEND_ROWS: f64 = 2.0;
+/// Height of one legend row, px.
+const LEGEND_ROW: f64 = 16.0;
+
 /// A chart being drawn. Pixel coordinates: the plotting area is `[left, left+w] x [top, top+h]`.
 pub struct Chart {
     pub x: Axis,
@@ -81,17 +95,14 @@ pub struct Chart {
     w: f64,
     h: f64,
     body: Group,
-    legend: Vec<(String, String, bool)>,
-    /// Marker centres in pixels (the legend goes where it covers fewest).
-    marks: Vec<(f64, f64)>,
-    /// Line vertices in pixels (a marker counts as ten of them when placing the legend).
-    line_marks: Vec<(f64, f64)>,
+    legend: Vec<(String, String, Swatch)>,
     title: String,
 }
 
 impl Chart {
     pub fn new(title: &str, x: Axis, y: Axis, width_px: f64, height_px: f64) -> Self {
-        let (left, right, top, bottom) = (70.0, 20.0, 36.0, 50.0);
+        let (left, right, bottom) = (70.0, 20.0, 50.0);
+        let top = 36.0 + LEGEND_ROWS * LEGEND_ROW + 2.0;
         Chart {
             x,
             y,
@@ -103,8 +114,6 @@ impl Chart {
             h: height_px - top - bottom,
             body: Group::new(),
             legend: Vec::new(),
-            marks: Vec::new(),
-            line_marks: Vec::new(),
             title: title.to_string(),
         }
     }
@@ -131,8 +140,6 @@ impl Chart {
     /// A polyline in data coordinates.
     pub fn line(&mut self, pts: &[(f64, f64)], colour: &str, width: f64, label: Option<&str>) {
         let body = std::mem::replace(&mut self.body, Group::new());
-        let vertices: Vec<(f64, f64)> = pts.iter().map(|&(x, y)| self.px(x, y)).collect();
-        self.line_marks.extend(vertices);
         self.body = body.add(
             Polyline::new()
                 .set("points", self.points(pts))
@@ -141,7 +148,7 @@ impl Chart {
                 .set("stroke-width", width),
         );
         if let Some(l) = label {
-            self.legend.push((l.into(), colour.into(), false));
+            self.legend.push((l.into(), colour.into(), Swatch::Line));
         }
     }
 
@@ -156,7 +163,7 @@ impl Chart {
                 .set("stroke", "none"),
         );
         if let Some(l) = label {
-            self.legend.push((l.into(), colour.into(), true));
+            self.legend.push((l.into(), colour.into(), Swatch::Area));
         }
     }
 
@@ -168,7 +175,6 @@ impl Chart {
                 continue;
             }
             let (a, b) = self.px(x, y);
-            self.marks.push((a, b));
             g = g.add(
                 Circle::new()
                     .set("cx", format!("{a:.2}"))
@@ -182,7 +188,7 @@ impl Chart {
         let body = std::mem::replace(&mut self.body, Group::new());
         self.body = body.add(g);
         if let Some(l) = label {
-            self.legend.push((l.into(), colour.into(), true));
+            self.legend.push((l.into(), colour.into(), Swatch::Marker));
         }
     }
 
@@ -308,65 +314,88 @@ impl Chart {
         axes
     }
 
-    /// The legend on a white card, in the corner that covers the least of the data.
+    /// Where each legend entry goes: left to right in rows between the title and the
+    /// plotting area, wrapping at the plot's width (text width estimated from its length).
+    fn legend_layout(&self) -> Vec<(f64, f64)> {
+        let (mut x, mut row) = (0.0, 0.0);
+        let mut at = Vec::new();
+        for (label, _, _) in &self.legend {
+            let width = 26.0 + 6.2 * label.chars().count() as f64;
+            if x > 0.0 && x + width > self.w {
+                x = 0.0;
+                row += 1.0;
+            }
+            at.push((self.left + x, 36.0 + 12.0 + row * LEGEND_ROW));
+            x += width + 12.0;
+        }
+        at
+    }
+
+    /// The legend on a white card above the plotting area, where it covers no data.
     fn legend_card(&self) -> Group {
         let mut legend = Group::new()
             .set("font-family", "sans-serif")
             .set("font-size", 11);
-        // The corner that covers the fewest markers and line vertices (a marker weighs ten):
-        // upper right, upper left, lower right, lower left, the first on a tie.
-        let rows = self.legend.len() as f64;
-        let card_h = 16.0 * rows + 4.0;
-        let (high, low) = (self.top + 14.0, self.top + self.h - 16.0 * rows + 2.0);
-        let (right, left) = (self.left + self.w - 196.0, self.left + 6.0);
-        let covered = |x0: f64, first: f64| {
-            let (y0, x1, y1) = (first - 13.0, x0 + 190.0, first - 13.0 + card_h);
-            let inside = |&&(a, b): &&(f64, f64)| {
-                a > x0 - 6.0 && a < x1 + 6.0 && b > y0 - 6.0 && b < y1 + 6.0
-            };
-            10 * self.marks.iter().filter(inside).count()
-                + self.line_marks.iter().filter(inside).count()
-        };
-        let corners = [(right, high), (left, high), (right, low), (left, low)];
-        let (card_x, first) = corners
-            .iter()
-            .copied()
-            .min_by_key(|&(x, y)| covered(x, y))
-            .unwrap_or((right, high));
-        if !self.legend.is_empty() {
-            // A white card, so that markers under the legend do not blur its labels.
+        let at = self.legend_layout();
+        if let Some(&(_, last_y)) = at.last() {
+            let right = at
+                .iter()
+                .zip(&self.legend)
+                .map(|(&(x, _), (l, _, _))| x + 26.0 + 6.2 * l.chars().count() as f64)
+                .fold(self.left, f64::max);
+            // A white card, so that grid lines under the legend do not blur its labels.
             legend = legend.add(
                 Rectangle::new()
-                    .set("x", card_x)
-                    .set("y", first - 13.0)
-                    .set("width", 190)
-                    .set("height", card_h)
+                    .set("x", self.left - 4.0)
+                    .set("y", at[0].1 - 12.0)
+                    .set("width", format!("{:.1}", right - self.left + 8.0))
+                    .set("height", last_y - at[0].1 + LEGEND_ROW)
                     .set("fill", "white")
                     .set("fill-opacity", 0.85),
             );
         }
-        for (i, (label, colour, filled)) in self.legend.iter().enumerate() {
-            let y = first + 16.0 * i as f64;
-            let x = card_x + 6.0;
-            legend = legend.add(if *filled {
-                Rectangle::new()
-                    .set("x", x)
-                    .set("y", y - 9.0)
-                    .set("width", 14)
-                    .set("height", 10)
-                    .set("fill", colour.as_str())
-                    .set("stroke", "black")
-                    .set("stroke-width", 0.5)
-            } else {
-                Rectangle::new()
-                    .set("x", x)
-                    .set("y", y - 5.0)
-                    .set("width", 14)
-                    .set("height", 2)
-                    .set("fill", colour.as_str())
-            });
+        for (&(x, y), (label, colour, swatch)) in at.iter().zip(&self.legend) {
+            legend = legend.add(swatch_shape(*swatch, x, y, colour));
             legend = legend.add(Text::new(label.clone()).set("x", x + 20.0).set("y", y));
         }
         legend
+    }
+}
+
+/// The small picture before a legend label: a bar for a line, a box for an area, a dot for
+/// markers.
+fn swatch_shape(swatch: Swatch, x: f64, y: f64, colour: &str) -> Box<dyn svg::Node> {
+    match swatch {
+        Swatch::Area => Box::new(
+            Rectangle::new()
+                .set("x", x)
+                .set("y", y - 9.0)
+                .set("width", 14)
+                .set("height", 10)
+                .set("fill", colour)
+                .set("fill-opacity", 0.45)
+                .set("stroke", "black")
+                .set("stroke-width", 0.5),
+        ),
+        Swatch::Line => Box::new(
+            Rectangle::new()
+                .set("x", x)
+                .set("y", y - 5.0)
+                .set("width", 14)
+                .set("height", 2)
+                .set("fill", colour),
+        ),
+        // A rectangle rounded into a dot: the chart's circles stay the data's alone.
+        Swatch::Marker => Box::new(
+            Rectangle::new()
+                .set("x", x + 2.5)
+                .set("y", y - 8.5)
+                .set("width", 9)
+                .set("height", 9)
+                .set("rx", 4.5)
+                .set("fill", colour)
+                .set("stroke", "black")
+                .set("stroke-width", 0.8),
+        ),
     }
 }

@@ -1,6 +1,7 @@
-//! The actuated shape in three orthographic views (top, front, side), faces flat-shaded and
-//! coloured by bending-energy density, with a colour bar and a scale bar in mm. Painter's
-//! algorithm per view (faces sorted back to front), so any SVG viewer shows it right.
+//! The actuated shape in three views (from above, oblique, and from the side or, given the
+//! reference geometry, the cross-section at mid-length), faces flat-shaded and coloured by
+//! bending-energy density, with a colour bar and a scale bar in mm. Painter's algorithm per
+//! view (faces sorted back to front), so any SVG viewer shows it right.
 
 use crate::numeric::{cross3 as cross, sub3 as sub};
 use svg::node::element::{Group, Line, Polygon, Rectangle, Text};
@@ -49,25 +50,66 @@ fn hex(c: [f64; 3]) -> String {
 }
 
 /// Panel side and padding of the figure, in px.
-const PANEL: f64 = 300.0;
-const PAD: f64 = 20.0;
+pub(crate) const PANEL: f64 = 300.0;
+pub(crate) const PAD: f64 = 20.0;
 /// Top of the panels, below the title.
-const PANEL_TOP: f64 = 40.0;
+pub(crate) const PANEL_TOP: f64 = 40.0;
 
-/// Render the three views. Colours are scaled to the 98th percentile of the face values so
-/// that one corner does not wash out the rest.
+/// What the reference geometry adds to the views: with it the first panel draws the midline
+/// over the flat ribbon's (so the overcurvature shows) and the third is the cross-section.
+pub struct Reference<'a> {
+    /// (u, s) of each vertex: across the width (mm) and along the ribbon.
+    pub coords: &'a [[f64; 2]],
+    /// The flat ribbon's position of each vertex (mm).
+    pub flat_mm: &'a [[f64; 3]],
+}
+
+/// A projection: a point to (horizontal, vertical, depth towards the eye), all in mm.
+type Projection = Box<dyn Fn([f64; 3]) -> [f64; 3]>;
+
+/// The oblique view: turned by `yaw` about z, then tilted by `pitch` towards the eye.
+fn oblique(yaw: f64, pitch: f64) -> Projection {
+    let (cy, sy, cp, sp) = (yaw.cos(), yaw.sin(), pitch.cos(), pitch.sin());
+    Box::new(move |p: [f64; 3]| {
+        let (x1, y1) = (cy * p[0] - sy * p[1], sy * p[0] + cy * p[1]);
+        [x1, cp * y1 - sp * p[2], sp * y1 + cp * p[2]]
+    })
+}
+
+fn axes(h: usize, v: usize, d: usize) -> Projection {
+    Box::new(move |p: [f64; 3]| [p[h], p[v], p[d]])
+}
+
+/// Render three views: from above, oblique and from the side. Colours are scaled to the
+/// 98th percentile of the face values so that one corner does not wash out the rest.
 pub fn shape_svg(v: &ShapeView, title: &str) -> String {
+    shape_svg_with(v, None, title)
+}
+
+/// [`shape_svg`]; with a [`Reference`] the view from above carries the midline over the flat
+/// ribbon's and the side view gives way to the cross-section at mid-length.
+pub fn shape_svg_with(v: &ShapeView, reference: Option<&Reference>, title: &str) -> String {
     let (width, height) = (3.0 * PANEL + 4.0 * PAD, PANEL + 150.0);
-    let (lo, hi) = bounds(v.positions_mm);
-    let extent = (0..3).map(|k| hi[k] - lo[k]).fold(1e-9, f64::max);
-    let scale = (PANEL - 20.0) / extent;
     let vmax = colour_top(v.face_value);
-    // (horizontal axis, vertical axis, depth axis, name); the eye looks along -depth.
-    let views: [(usize, usize, usize, &str); 3] = [
-        (0, 1, 2, "top (x-y)"),
-        (0, 2, 1, "front (x-z)"),
-        (1, 2, 0, "side (y-z)"),
+    let third = if reference.is_some() {
+        None
+    } else {
+        Some((axes(1, 2, 0), "from the side (y-z)"))
+    };
+    let mut views: Vec<(Projection, &str)> = vec![
+        (axes(0, 1, 2), "from above (x-y)"),
+        (oblique(-0.6, 1.0), "oblique"),
     ];
+    views.extend(third);
+    // One scale for every face view, so the scale bar holds for all of them.
+    let extent = views
+        .iter()
+        .map(|(f, _)| {
+            let (lo, hi) = bounds(&v.positions_mm.iter().map(|&p| f(p)).collect::<Vec<_>>());
+            (hi[0] - lo[0]).max(hi[1] - lo[1])
+        })
+        .fold(1e-9, f64::max);
+    let scale = (PANEL - 20.0) / extent;
     let mut doc = Document::new()
         .set("xmlns", "http://www.w3.org/2000/svg")
         .set("width", width)
@@ -87,36 +129,83 @@ pub fn shape_svg(v: &ShapeView, title: &str) -> String {
                 .set("font-size", 15)
                 .set("font-weight", "bold"),
         );
-    for (vi, &axes) in views.iter().enumerate() {
+    for vi in 0..3 {
         let ox = PAD + vi as f64 * (PANEL + PAD);
-        let centre = |k: usize| 0.5 * (lo[k] + hi[k]);
-        let (g, name) = (view_faces(v, axes, ox, centre, scale, vmax), axes.3);
-        doc = doc
-            .add(
-                Rectangle::new()
-                    .set("x", ox)
-                    .set("y", PANEL_TOP)
-                    .set("width", PANEL)
-                    .set("height", PANEL)
-                    .set("fill", "#f7f7f7")
-                    .set("stroke", "#999"),
-            )
-            .add(g)
-            .add(
-                Text::new(name)
-                    .set("x", ox + 6.0)
-                    .set("y", PANEL_TOP + 16.0)
-                    .set("font-family", "sans-serif")
-                    .set("font-size", 12),
-            );
+        doc = doc.add(
+            Rectangle::new()
+                .set("x", ox)
+                .set("y", PANEL_TOP)
+                .set("width", PANEL)
+                .set("height", PANEL)
+                .set("fill", "#f7f7f7")
+                .set("stroke", "#999"),
+        );
+        let (g, name) = match (views.get(vi), reference) {
+            (Some((f, name)), _) => {
+                let panel = Panel::new(v.positions_mm, f.as_ref(), ox, scale);
+                let mut g = view_faces(v, &panel, vmax);
+                if let (0, Some(r)) = (vi, reference) {
+                    g = g.add(super::shape_lines::midlines(r, v.positions_mm, &panel));
+                }
+                let name = match (vi, reference) {
+                    (0, Some(_)) => "from above; midline (black), flat ribbon's (dashed)",
+                    _ => name,
+                };
+                (g, name.to_string())
+            }
+            (None, Some(r)) => super::shape_lines::cross_section(r, v.positions_mm, ox),
+            (None, None) => (Group::new(), String::new()),
+        };
+        doc = doc.add(g).add(
+            Text::new(name)
+                .set("x", ox + 6.0)
+                .set("y", PANEL_TOP + 16.0)
+                .set("font-family", "sans-serif")
+                .set("font-size", 12),
+        );
     }
     let y0 = PANEL_TOP + PANEL + 30.0;
     let doc = scale_bar(doc, scale, y0);
     colour_bar(doc, vmax, v.value_label, y0).to_string()
 }
 
+/// One panel's mapping from mm to px: a projection, centred in the panel at a given scale.
+pub(crate) struct Panel<'a> {
+    project: &'a dyn Fn([f64; 3]) -> [f64; 3],
+    centre: [f64; 2],
+    ox: f64,
+    scale: f64,
+}
+
+impl<'a> Panel<'a> {
+    fn new(
+        positions: &[[f64; 3]],
+        project: &'a dyn Fn([f64; 3]) -> [f64; 3],
+        ox: f64,
+        scale: f64,
+    ) -> Self {
+        let (lo, hi) = bounds(&positions.iter().map(|&p| project(p)).collect::<Vec<_>>());
+        Panel {
+            project,
+            centre: [0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1])],
+            ox,
+            scale,
+        }
+    }
+
+    /// A point's pixel position and its depth towards the eye.
+    pub(crate) fn px(&self, p: [f64; 3]) -> (f64, f64, f64) {
+        let q = (self.project)(p);
+        (
+            self.ox + PANEL / 2.0 + (q[0] - self.centre[0]) * self.scale,
+            PANEL_TOP + PANEL / 2.0 - (q[1] - self.centre[1]) * self.scale,
+            q[2],
+        )
+    }
+}
+
 /// Per-axis minimum and maximum of the positions.
-fn bounds(positions: &[[f64; 3]]) -> ([f64; 3], [f64; 3]) {
+pub(crate) fn bounds(positions: &[[f64; 3]]) -> ([f64; 3], [f64; 3]) {
     let mut lo = [f64::INFINITY; 3];
     let mut hi = [f64::NEG_INFINITY; 3];
     for p in positions {
@@ -129,7 +218,7 @@ fn bounds(positions: &[[f64; 3]]) -> ([f64; 3], [f64; 3]) {
 }
 
 /// The value at the top of the colour map: the 98th percentile of the finite values.
-fn colour_top(values: &[f64]) -> f64 {
+pub(crate) fn colour_top(values: &[f64]) -> f64 {
     let mut vals: Vec<f64> = values.iter().cloned().filter(|x| x.is_finite()).collect();
     vals.sort_by(|a, b| a.total_cmp(b));
     if vals.is_empty() {
@@ -140,29 +229,13 @@ fn colour_top(values: &[f64]) -> f64 {
 }
 
 /// One view's faces, painted back to front and shaded by how squarely they face the eye.
-fn view_faces(
-    v: &ShapeView,
-    (ha, va, da, _): (usize, usize, usize, &str),
-    ox: f64,
-    centre: impl Fn(usize) -> f64,
-    scale: f64,
-    vmax: f64,
-) -> Group {
-    let (cx, cy) = (centre(ha), centre(va));
-    let to_px = |p: [f64; 3]| {
-        (
-            ox + PANEL / 2.0 + (p[ha] - cx) * scale,
-            PANEL_TOP + PANEL / 2.0 - (p[va] - cy) * scale,
-        )
-    };
+fn view_faces(v: &ShapeView, panel: &Panel, vmax: f64) -> Group {
+    let projected: Vec<(f64, f64, f64)> = v.positions_mm.iter().map(|&p| panel.px(p)).collect();
     let mut order: Vec<(f64, usize)> = v
         .faces
         .iter()
         .enumerate()
-        .map(|(i, f)| {
-            let d = f.iter().map(|&k| v.positions_mm[k][da]).sum::<f64>() / 3.0;
-            (d, i)
-        })
+        .map(|(i, f)| (f.iter().map(|&k| projected[k].2).sum::<f64>() / 3.0, i))
         .collect();
     // Back to front: smaller depth first (the viewer sits at +depth). Ties by index.
     order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
@@ -171,22 +244,25 @@ fn view_faces(
         .set("stroke-linejoin", "round");
     for (_, i) in order {
         let f = v.faces[i];
-        let p = [
-            v.positions_mm[f[0]],
-            v.positions_mm[f[1]],
-            v.positions_mm[f[2]],
-        ];
-        let n = cross(sub(p[1], p[0]), sub(p[2], p[0]));
+        let p = f.map(|k| projected[k]);
+        // The normal in screen space; its depth part says how squarely the face looks at us.
+        let n = cross(
+            sub(
+                [p[1].0, p[1].1, p[1].2 * panel.scale],
+                [p[0].0, p[0].1, p[0].2 * panel.scale],
+            ),
+            sub(
+                [p[2].0, p[2].1, p[2].2 * panel.scale],
+                [p[0].0, p[0].1, p[0].2 * panel.scale],
+            ),
+        );
         let len = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt().max(1e-300);
-        let shade = 0.45 + 0.55 * (n[da] / len).abs();
+        let shade = 0.45 + 0.55 * (n[2] / len).abs();
         let c = colour_map(v.face_value[i] / vmax);
         let col = hex([c[0] * shade, c[1] * shade, c[2] * shade]);
         let pts = p
             .iter()
-            .map(|&q| {
-                let (a, b) = to_px(q);
-                format!("{a:.1},{b:.1}")
-            })
+            .map(|&(a, b, _)| format!("{a:.1},{b:.1}"))
             .collect::<Vec<_>>()
             .join(" ");
         g = g.add(
@@ -242,11 +318,20 @@ fn colour_bar(doc: Document, vmax: f64, label: &str, y0: f64) -> Document {
                 .set("fill", hex(colour_map(t))),
         );
     }
-    doc.add(bar).add(
-        Text::new(format!("0 .. {vmax:.3e}  {label} (98th percentile)"))
+    let text = |t: String, dy: f64| {
+        Text::new(t)
             .set("x", bx)
-            .set("y", y0 + 26.0)
+            .set("y", y0 + dy)
             .set("font-family", "sans-serif")
-            .set("font-size", 12),
-    )
+            .set("font-size", 12)
+    };
+    doc.add(bar)
+        .add(text(format!("colour: {label}"), 26.0))
+        .add(text(
+            format!(
+                "from 0 (dark) to {} (yellow: the 98th percentile and above)",
+                super::number::num(vmax, 3)
+            ),
+            42.0,
+        ))
 }

@@ -2,6 +2,7 @@
 //! value) row each, then one row per distinct converged state. `plan` puts it in
 //! `report.html`; `predict` prints it.
 
+use super::number::num;
 use crate::predict::{Record, State};
 use crate::spec::Ribbon;
 
@@ -45,7 +46,7 @@ pub(crate) fn prediction_rows(ribbon: &Ribbon, r: &Record) -> Vec<(String, Strin
         ),
         row(
             "kappa w, R t kappa^2",
-            format!("{:.4}, {:.4e}", a.kappa_w, a.rtk2),
+            format!("{}, {}", num(a.kappa_w, 4), num(a.rtk2, 4)),
         ),
         row(
             "regime: solver / analytic",
@@ -70,13 +71,15 @@ pub(crate) fn prediction_rows(ribbon: &Ribbon, r: &Record) -> Vec<(String, Strin
         row("facets: solver / eq. (theta) sides", facets(r)),
         row(
             "cross-section curvature (1/mm)",
-            format!("{:.4}", r.cross_section_curvature_per_mm),
+            num(r.cross_section_curvature_per_mm, 4),
         ),
         row(
             "energy U: stretching / bending / total",
             format!(
-                "{:.4e} / {:.4e} / {:.4e}",
-                r.energy.stretching, r.energy.bending, r.energy.total
+                "{} / {} / {}",
+                num(r.energy.stretching, 4),
+                num(r.energy.bending, 4),
+                num(r.energy.total, 4)
             ),
         ),
         row(

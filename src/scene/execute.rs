@@ -4,8 +4,9 @@
 //! - `gcode`: `<scene>.gcode` with every PLA ribbon on one bed when they share a print plan
 //!   and fit, else one `<ribbon>.gcode` each;
 //! - `cut`: `<ribbon>/strips.{svg,dxf}`, `<ribbon>/ribbon.{svg,dxf}`;
-//! - `predict`: `<ribbon>/prediction.json`, `<ribbon>/<ribbon>.ply` and `.obj`;
-//! - `report`: `<ribbon>/{shape,lambda,phase}.svg` and one `report.html`;
+//! - `predict`: `<ribbon>/prediction.json`, `<ribbon>/<ribbon>.ply`, `.obj` and `.glb`;
+//! - `report`: `<ribbon>/{shape,lambda,phase}.svg` (no `lambda.svg` for a closed ring) and
+//!   one `report.html` with an interactive 3-D view per ribbon;
 //! - `.cache/<hash>.json`: predictions by content hash of their inputs.
 
 use super::{Output, Scene};
@@ -14,9 +15,10 @@ use crate::predict::{self, cache, record, Inputs, Prediction};
 use crate::print::{self, bed, PlacedPart};
 use crate::profile::ProfileSet;
 use crate::report::charts::{lambda_chart, phase_chart, revolution_curve, Point};
-use crate::report::html::{page, Section};
-use crate::report::shape::{shape_svg, ShapeView};
+use crate::report::html::{page_with_views, Section};
+use crate::report::shape::{shape_svg_with, Reference, ShapeView};
 use crate::report::table;
+use crate::report::view3d::{BENDING_LABEL, STRETCHING_LABEL};
 use crate::spec::Spec;
 use crate::theory::revolution::Ribbon;
 use std::path::{Path, PathBuf};
@@ -205,6 +207,10 @@ fn write_prediction(s: &Spec, p: &Prediction, dir: &Path, rep: &mut SceneReport)
             sub.join(format!("{}.obj", s.name)),
             record::obj(p).into_bytes(),
         ),
+        (
+            sub.join(format!("{}.glb", s.name)),
+            crate::report::gltf::glb(&p.mesh, &s.name),
+        ),
     ];
     crate::io::write_all_atomic(&files)?;
     rep.files.extend(files.into_iter().map(|(p, _)| p));
@@ -282,7 +288,8 @@ fn one_bed(
     Ok(())
 }
 
-/// `report.html` with one section per ribbon, and each ribbon's three figures.
+/// `report.html` with one section per ribbon, each with its 3-D view, and each ribbon's
+/// figures.
 fn report(
     scene: &Scene,
     dir: &Path,
@@ -290,24 +297,36 @@ fn report(
     rep: &mut SceneReport,
 ) -> Result<()> {
     let mut sections = Vec::new();
+    let mut views = Vec::new();
     let mut files = Vec::new();
-    for (s, p) in preds {
-        let figures = figures(s, p);
+    for (i, (s, p)) in preds.iter().enumerate() {
+        let named = figures(s, p);
         let sub = dir.join(&s.name);
-        for (n, t) in ["shape.svg", "lambda.svg", "phase.svg"]
-            .iter()
-            .zip(&figures)
-        {
+        for (n, t) in &named {
             files.push((sub.join(n), t.clone().into_bytes()));
+        }
+        let mut notes = Vec::new();
+        if s.ribbon.span.is_closed() {
+            notes.push(
+                "No overcurvature chart: a closed ring's midline must close on itself without \
+                 stretching, so it cannot coil tighter than the flat ring (lambda stays 1); its \
+                 frustration shows in the facets and the cross-section instead."
+                    .to_string(),
+            );
         }
         sections.push(Section {
             heading: s.name.clone(),
             rows: table::prediction_rows(&s.ribbon, &p.record),
-            figures,
-            notes: vec![],
+            figures: named.into_iter().map(|(_, t)| t).collect(),
+            notes,
         });
+        views.push(Some(view3d(s, p, i)));
     }
-    let html = page(&format!("ribbonfab report: {}", scene.name), &sections);
+    let html = page_with_views(
+        &format!("ribbonfab report: {}", scene.name),
+        &sections,
+        &views,
+    );
     files.push((dir.join("report.html"), html.into_bytes()));
     crate::io::write_all_atomic(&files)?;
     rep.summary
@@ -316,8 +335,41 @@ fn report(
     Ok(())
 }
 
-/// The shape, lambda and phase figures of one ribbon, in that order.
-fn figures(s: &Spec, p: &Prediction) -> Vec<String> {
+/// Where each vertex of the actuated mesh sat in the flat ribbon.
+fn flat_positions(s: &Spec, p: &Prediction) -> Vec<[f64; 3]> {
+    let flat = crate::shell::model::Geometry::Arc {
+        mid_radius_mm: s.ribbon.mid_radius_mm,
+    };
+    p.mesh.coords.iter().map(|&c| flat.point(c)).collect()
+}
+
+/// The interactive view of one ribbon: its actuated mesh over the flat ribbon it came from.
+fn view3d(s: &Spec, p: &Prediction, n: usize) -> String {
+    let flat_mm = crate::report::view3d::rigid_fit(&flat_positions(s, p), &p.mesh.positions);
+    let fields = [
+        crate::report::view3d::Field {
+            label: BENDING_LABEL,
+            face_value: &p.mesh.bending_density,
+        },
+        crate::report::view3d::Field {
+            label: STRETCHING_LABEL,
+            face_value: &p.mesh.stretching_density,
+        },
+    ];
+    crate::report::view3d::html(
+        &crate::report::view3d::View {
+            positions_mm: &p.mesh.positions,
+            flat_mm: &flat_mm,
+            faces: &p.mesh.faces,
+            fields: &fields,
+        },
+        n,
+    )
+}
+
+/// The shape, lambda (open ribbons only) and phase figures of one ribbon, with their file
+/// names.
+fn figures(s: &Spec, p: &Prediction) -> Vec<(&'static str, String)> {
     let r = &p.record;
     let point = Point {
         kappa_w: r.analytic.kappa_w,
@@ -326,31 +378,39 @@ fn figures(s: &Spec, p: &Prediction) -> Vec<String> {
         regime: Some(r.regime),
         label: s.name.clone(),
     };
-    let shape = shape_svg(
+    let flat_mm = flat_positions(s, p);
+    let shape = shape_svg_with(
         &ShapeView {
             positions_mm: &p.mesh.positions,
             faces: &p.mesh.faces,
             face_value: &p.mesh.bending_density,
-            value_label: "bending energy density t^2/3 E_B",
+            value_label: BENDING_LABEL,
         },
+        Some(&Reference {
+            coords: &p.mesh.coords,
+            flat_mm: &flat_mm,
+        }),
         &format!("{}: actuated shape ({})", s.name, r.regime),
     );
-    // The ribbon's own finite-thickness curve, up to the closed torus (an arc only).
-    let curve = if s.ribbon.span.is_closed() {
-        Vec::new()
-    } else {
-        let ribbon = Ribbon {
-            mid_radius_mm: s.ribbon.mid_radius_mm,
-            width_mm: s.ribbon.width_mm,
-            thickness_mm: r.thickness_mm,
-            poisson: r.poisson,
-        };
-        revolution_curve(&ribbon, 2.0 * std::f64::consts::PI, 48)
-    };
-    let lam = lambda_chart(std::slice::from_ref(&point), &curve);
     let phase = phase_chart(
         &crate::predict::analytic::CALIBRATION,
         std::slice::from_ref(&point),
     );
-    vec![shape, lam, phase]
+    if s.ribbon.span.is_closed() {
+        return vec![("shape.svg", shape), ("phase.svg", phase)];
+    }
+    // The ribbon's own finite-thickness curve, up to the closed torus.
+    let ribbon = Ribbon {
+        mid_radius_mm: s.ribbon.mid_radius_mm,
+        width_mm: s.ribbon.width_mm,
+        thickness_mm: r.thickness_mm,
+        poisson: r.poisson,
+    };
+    let curve = revolution_curve(&ribbon, 2.0 * std::f64::consts::PI, 48);
+    let lam = lambda_chart(std::slice::from_ref(&point), &curve);
+    vec![
+        ("shape.svg", shape),
+        ("lambda.svg", lam),
+        ("phase.svg", phase),
+    ]
 }
