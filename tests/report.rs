@@ -194,7 +194,7 @@ fn glb_reads_back_as_the_mesh() {
     assert_eq!(u32_at(&b, 8) as usize, b.len());
     let jlen = u32_at(&b, 12) as usize;
     assert_eq!(&b[16..20], b"JSON");
-    assert_eq!(jlen % 4, 0);
+    assert!(jlen.is_multiple_of(4));
     let json: serde_json::Value = serde_json::from_slice(&b[20..20 + jlen]).unwrap();
     let bin_at = 20 + jlen;
     let blen = u32_at(&b, bin_at) as usize;
@@ -233,8 +233,8 @@ fn glb_reads_back_as_the_mesh() {
     );
     let at = data(idx);
     for (f, t) in mesh.faces.iter().enumerate() {
-        for c in 0..3 {
-            assert_eq!(u32_at(bin, at + 4 * (3 * f + c)) as usize, t[c]);
+        for (c, &k) in t.iter().enumerate() {
+            assert_eq!(u32_at(bin, at + 4 * (3 * f + c)) as usize, k);
         }
     }
     let (nat, cat) = (data(accessor("NORMAL")), data(accessor("COLOR_0")));
@@ -455,8 +455,7 @@ fn shape_cross_section_shows_the_roll() {
         // The last solid polyline is the cross-section: its largest distance from its chord.
         let line = doc
             .descendants()
-            .filter(|n| n.tag_name().name() == "polyline" && n.attribute("stroke") == Some("black"))
-            .last()
+            .rfind(|n| n.tag_name().name() == "polyline" && n.attribute("stroke") == Some("black"))
             .unwrap();
         let p: Vec<(f64, f64)> = line
             .attribute("points")

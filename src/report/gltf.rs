@@ -211,7 +211,7 @@ fn document(blocks: &[Block], name: &str) -> serde_json::Value {
 
 /// `data` padded with `pad` bytes to a multiple of four, as a chunk of `kind`.
 fn chunk(out: &mut Vec<u8>, mut data: Vec<u8>, kind: &[u8; 4], pad: u8) {
-    while data.len() % 4 != 0 {
+    while !data.len().is_multiple_of(4) {
         data.push(pad);
     }
     out.extend((data.len() as u32).to_le_bytes());
