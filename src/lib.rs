@@ -10,6 +10,7 @@
 //! in the docs refer to that paper.
 
 pub mod bench;
+pub mod calibrate;
 pub mod commands;
 pub mod cut;
 pub mod error;

@@ -150,6 +150,9 @@ README.md: \"A five-minute tour\" (bench); docs/benchmarks.md and docs/solver.md
         #[arg(long)]
         full: bool,
     },
+    /// Calibration coupons and the fit of their measured curvature (print, fit).
+    #[command(subcommand)]
+    Calibrate(Calibrate),
     /// Join sweep shard CSVs into one and redraw the phase diagram.
     #[command(
         long_about = "Join the CSV files of sweep shards (or of sweeps over interleaved grids) \
@@ -167,6 +170,80 @@ README.md: \"A five-minute tour\" (sweep and merge)."
         #[arg(short, long, value_name = "FILE")]
         output: PathBuf,
     },
+}
+
+#[derive(Subcommand)]
+enum Calibrate {
+    /// Write coupons.gcode (straight bilayer strips, 1..N active layers), sheet.svg (1:1 arcs
+    /// to read their radii) and measuring.csv (the table to fill in) into DIR.
+    #[command(after_help = "Example:\n  ribbonfab calibrate print -o calib\n\n\
+docs/making.md: \"Calibrating the strains\".")]
+    Print {
+        /// Filament profile.
+        #[arg(long, default_value = "pla")]
+        material: String,
+        /// Printer profile.
+        #[arg(long, default_value = "prusa-mk3s")]
+        printer: String,
+        /// Passive (first) layer height, as the ribbon's.
+        #[arg(long, default_value_t = 0.15)]
+        passive_layer_mm: f64,
+        /// Active layer height, as the ribbon's.
+        #[arg(long, default_value_t = 0.05)]
+        active_layer_mm: f64,
+        /// Coupons with 1..=N active layers.
+        #[arg(long, default_value_t = 6)]
+        layers: u32,
+        /// Coupons per layer count.
+        #[arg(long, default_value_t = 2)]
+        copies: u32,
+        /// Output folder.
+        #[arg(short, long, value_name = "DIR")]
+        output: PathBuf,
+    },
+    /// Fit the strains to MEASURED (the filled-in measuring.csv) and write a material profile.
+    #[command(after_help = "Example:\n  \
+ribbonfab calibrate fit calib/measuring.csv --material pla -o profiles/materials/my-pla.toml")]
+    Fit {
+        /// The measuring table, filled in.
+        measured: PathBuf,
+        /// The profile the coupons were printed with (the new one starts from it).
+        #[arg(long, default_value = "pla")]
+        material: String,
+        /// The new profile (its file name, less .toml, is its name).
+        #[arg(short, long, value_name = "FILE")]
+        output: PathBuf,
+    },
+}
+
+fn calibrate(c: &Calibrate, ctx: &Context) -> ribbonfab::Result<Outcome> {
+    match c {
+        Calibrate::Print {
+            material,
+            printer,
+            passive_layer_mm,
+            active_layer_mm,
+            layers,
+            copies,
+            output,
+        } => {
+            let o = ribbonfab::calibrate::Options {
+                printer: printer.clone(),
+                material: material.clone(),
+                passive_layer_mm: *passive_layer_mm,
+                active_layer_mm: *active_layer_mm,
+                max_layers: *layers,
+                copies: *copies,
+                ..Default::default()
+            };
+            commands::calibrate::print(&o, output, ctx)
+        }
+        Calibrate::Fit {
+            measured,
+            material,
+            output,
+        } => commands::calibrate::fit(measured, material, output, ctx),
+    }
 }
 
 fn show(outcome: Outcome) {
@@ -197,6 +274,7 @@ fn main() -> ExitCode {
             output,
             shard,
         } => commands::sweep::run(sweep, output, shard.as_deref(), &ctx),
+        Command::Calibrate(c) => calibrate(c, &ctx),
         Command::Merge { inputs, output } => commands::sweep::merge(inputs, output),
         Command::Bench {
             output,

@@ -3,6 +3,7 @@
 
 mod accuracy;
 mod active;
+mod calibrate;
 mod classify;
 mod common;
 mod cut;
@@ -21,3 +22,4 @@ mod states;
 mod stress;
 mod sweep;
 mod theory;
+mod uncertainty;

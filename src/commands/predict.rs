@@ -37,9 +37,18 @@ pub fn run_with(
             Ok((file("ply")?, file("obj")?))
         })
         .transpose()?;
-    let (inputs, w) = predict::inputs(&spec, &ctx.profiles(spec_path))?;
+    let profiles = ctx.profiles(spec_path);
+    let (inputs, w) = predict::inputs(&spec, &profiles)?;
     outcome.warnings.extend(w);
-    let p = super::progress::solve_with_bar(&inputs, ctx)?;
+    let solve = || super::progress::solve_with_bar(&inputs, ctx);
+    let (p, range) = match predict::uncertainty::strain_range(&spec, &profiles)? {
+        Some(range) => {
+            let (mut p, u) = predict::uncertainty::with_range(&spec, &profiles, &range, solve)?;
+            p.record.uncertainty = Some(u);
+            (p, true)
+        }
+        None => (solve()?, false),
+    };
     if let Some((ply, obj)) = mesh_paths {
         crate::io::write_all_atomic(&[
             (ply, record::ply(&p).into_bytes()),
@@ -61,6 +70,9 @@ pub fn run_with(
         outcome
             .summary
             .extend(table::lines(&table::prediction_rows(&spec.ribbon, r)));
+        if let Some(u) = r.uncertainty.as_ref().filter(|_| range) {
+            outcome.summary.extend(predict::uncertainty::lines(u));
+        }
     }
     Ok(outcome)
 }

@@ -16,6 +16,7 @@ pub mod record;
 pub mod resolve;
 pub mod solve;
 pub mod states;
+pub mod uncertainty;
 
 pub use record::{Attempt, KappaRecord, Prediction, Record};
 pub use resolve::{inputs, nucleation_candidates, Inputs};

@@ -94,6 +94,9 @@ pub struct Record {
     /// The estimated peak memory and time beside the measured peak.
     #[serde(default)]
     pub memory: MemoryRecord,
+    /// The prediction over the material's strain range, when its profile states one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub uncertainty: Option<super::uncertainty::Uncertainty>,
 }
 
 /// A finished prediction.

@@ -200,6 +200,7 @@ fn finish(
         attempts,
         states: Vec::new(),
         memory: Default::default(),
+        uncertainty: None,
     };
     Prediction {
         record,

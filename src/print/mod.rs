@@ -10,6 +10,7 @@
 #![warn(missing_docs)]
 
 pub mod bed;
+pub mod coupon;
 mod firmware;
 pub mod flow;
 pub mod gcode;

@@ -8,7 +8,7 @@
 
 use crate::error::{Error, Result};
 use serde::de::DeserializeOwned;
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
 /// A 3D printer.
@@ -131,7 +131,7 @@ pub struct MachineLimits {
 
 /// A material: a filament (PLA) or a sheet (latex, polypropylene). Fields that only make
 /// sense for one kind are optional.
-#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Material {
     /// Display name.
@@ -143,44 +143,70 @@ pub struct Material {
     /// Poisson ratio nu.
     pub poisson: f64,
     /// Density.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub density_g_cm3: Option<f64>,
     /// Default nozzle temperature.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub nozzle_temp_c: Option<f64>,
     /// Default bed temperature.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub bed_temp_c: Option<f64>,
     /// Hottest nozzle the material takes.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub max_nozzle_temp_c: Option<f64>,
     /// Hottest bed the material takes.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub max_bed_temp_c: Option<f64>,
     /// Default print speed.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub print_speed_mm_s: Option<f64>,
     /// Default first-layer speed.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub first_layer_speed_mm_s: Option<f64>,
     /// Part-cooling fan.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub fan_percent: Option<u32>,
     /// Layers printed with the fan off (default 1: the first layer).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub fan_off_layers: Option<u32>,
     /// 1-based layer from which the fan runs at `fan_percent`; it ramps up linearly from
     /// `fan_off_layers` to this layer (default: full at once after `fan_off_layers`).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub fan_full_layer: Option<u32>,
     /// Linear advance K for firmware with linear advance 1.5 (`M900 K`).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub linear_advance_k: Option<f64>,
     /// K for firmware with linear advance 1.0, written after the 1.5 value (firmware that
     /// took the first one ignores the second).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub linear_advance_k_la10: Option<f64>,
     /// Bath temperature that actuates the print.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub activation_temp_c: Option<f64>,
     /// Isotropic shrink strain of the passive layer (negative).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub passive_strain: Option<f64>,
     /// Along-line shrink strain of the active layers (negative).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub active_strain: Option<f64>,
     /// Most negative along-line strain the material reaches.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub active_strain_min: Option<f64>,
     /// Least negative along-line strain the material reaches.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub active_strain_max: Option<f64>,
+    /// One standard error of `passive_strain` (a calibrated profile's fit).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub passive_strain_se: Option<f64>,
+    /// One standard error of `active_strain` (a calibrated profile's fit); predictions then
+    /// span two standard errors of the mismatch either side of the nominal curvature.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub active_strain_se: Option<f64>,
     /// Sheet thickness.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub thickness_mm: Option<f64>,
     /// Largest pre-stretch the sheet takes.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub max_strain: Option<f64>,
 }
 

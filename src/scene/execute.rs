@@ -178,12 +178,43 @@ fn predict_cached(
 ) -> Result<(Prediction, bool)> {
     let (inputs, w) = predict::inputs(spec, profiles)?;
     warnings.extend(w.into_iter().map(|w| format!("{}: {w}", spec.name)));
-    let key = cache::cache_key(&inputs);
+    let (mut p, cached) = solve_cached(&inputs, &spec.name, dir, solver)?;
+    // The strain range's ends, each cached by its own inputs.
+    if let Some(range) = predict::uncertainty::strain_range(spec, profiles)? {
+        let ends = predict::uncertainty::end_inputs(spec, profiles, &range)?;
+        let mut solved = Vec::new();
+        for i in ends.iter().flatten() {
+            solved.push(solve_cached(i, &spec.name, dir, solver)?.0.record);
+        }
+        let mut it = solved.iter();
+        let low = if ends[0].is_some() { it.next() } else { None };
+        let high = if ends[1].is_some() { it.next() } else { None };
+        let u = predict::uncertainty::summarize(
+            &range,
+            [
+                low.unwrap_or(&p.record),
+                &p.record,
+                high.unwrap_or(&p.record),
+            ],
+        );
+        p.record.uncertainty = Some(u);
+    }
+    Ok((p, cached))
+}
+
+/// One solve from the cache when its inputs are unchanged, else solved and stored.
+fn solve_cached(
+    inputs: &Inputs,
+    name: &str,
+    dir: &Path,
+    solver: &dyn Solver,
+) -> Result<(Prediction, bool)> {
+    let key = cache::cache_key(inputs);
     if let Some(mut p) = cache::load(dir, &key) {
-        p.record.name = spec.name.clone();
+        p.record.name = name.to_string();
         return Ok((p, true));
     }
-    let p = solver.solve(&inputs)?;
+    let p = solver.solve(inputs)?;
     cache::store(dir, &key, &p)?;
     Ok((p, false))
 }

@@ -1,0 +1,96 @@
+//! A fitted material profile: the base profile with the fitted strains and their standard
+//! errors, and the fit's provenance (date, coupons, residuals) as TOML comments, so that
+//! `print`, `cut` and `predict` read it like any other profile.
+
+use super::fit::Fit;
+use crate::error::{Error, Result};
+use crate::print::gcode::num;
+use crate::profile::Material;
+
+/// Today's date (UTC) as `YYYY-MM-DD`, from the system clock (civil-from-days).
+pub fn today_utc() -> String {
+    let secs = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs()) as i64;
+    let z = secs.div_euclid(86_400) + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = doy - (153 * mp + 2) / 5 + 1;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 };
+    let y = yoe + era * 400 + i64::from(m <= 2);
+    format!("{y:04}-{m:02}-{d:02}")
+}
+
+/// The new profile's text: `base` with the fitted strains, named `name`, fitted from
+/// `source` on `date`.
+pub fn profile_text(
+    base: &Material,
+    fit: &Fit,
+    name: &str,
+    source: &str,
+    date: &str,
+) -> Result<String> {
+    if fit.active_strain >= fit.passive_strain {
+        return Err(Error::invalid(
+            "active_strain (fitted)",
+            num(fit.active_strain, 4),
+            format!(
+                "below the passive strain {}: these coupons curl the wrong way for a ribbon; check the layer counts in the table",
+                num(fit.passive_strain, 4)
+            ),
+        ));
+    }
+    let mut m = base.clone();
+    m.name = name.to_string();
+    m.passive_strain = Some(round(fit.passive_strain));
+    m.active_strain = Some(round(fit.active_strain));
+    m.passive_strain_se = fit.passive_strain_se.map(round);
+    m.active_strain_se = Some(round(fit.active_strain_se));
+    let body = toml::to_string(&m).map_err(|e| Error::Profile {
+        kind: "material".into(),
+        name: name.into(),
+        message: format!("could not be written as TOML: {e}"),
+    })?;
+    let mut out = format!(
+        "# {name}: calibrated from {source} on {date} by `ribbonfab calibrate fit`, based on the `{}` profile.\n",
+        base.name
+    );
+    let passive = match fit.passive_strain_se {
+        Some(se) => format!("{} +- {}", num(fit.passive_strain, 4), num(se, 4)),
+        None => format!(
+            "{} (the base profile's: no length was measured)",
+            num(fit.passive_strain, 4)
+        ),
+    };
+    out.push_str(&format!(
+        "# Strains (Timoshenko, least squares over {} coupons): passive {passive}, active {} +- {} (one standard error).\n",
+        fit.rows.len(),
+        num(fit.active_strain, 4),
+        num(fit.active_strain_se, 4)
+    ));
+    for r in &fit.rejected {
+        out.push_str(&format!("# Left out: {r}\n"));
+    }
+    out.push_str("# Residuals: line, coupon, concave radius measured / fitted (mm), mid-thickness strain measured / fitted\n");
+    for r in &fit.residuals {
+        let strain = r.length_strain.map_or("-".to_string(), |s| num(s, 4));
+        out.push_str(&format!(
+            "#   {}, {}, {} / {}, {strain} / {}\n",
+            r.line,
+            r.coupon,
+            num(r.radius_mm, 2),
+            num(r.fitted_radius_mm, 2),
+            num(r.fitted_length_strain, 4)
+        ));
+    }
+    out.push_str(&body);
+    Ok(out)
+}
+
+/// Five significant decimals: enough for a strain, short in the file.
+fn round(v: f64) -> f64 {
+    (v * 1e5).round() / 1e5
+}

@@ -1,0 +1,210 @@
+//! The prediction over the material's strain uncertainty: the printed curvature is
+//! Timoshenko's, linear in the mismatch `e_p - e_a` ([`crate::theory::Bilayer`]), so the
+//! spread of the active strain becomes a kappa range; the ribbon is solved at its low and
+//! high ends beside the nominal one, in parallel, and the record says whether the regime or
+//! the number of sides can change within it.
+//!
+//! The range, for the print route: a calibrated profile's `active_strain_se` (and
+//! `passive_strain_se`) give the mismatch's standard error `sqrt(se_a^2 + se_p^2)`, and the
+//! range spans two of them either side; otherwise the profile's `active_strain_min` to
+//! `active_strain_max` (the bundled PLA: the paper's -0.30 to -0.10, with the nominal -0.10
+//! at its low-curvature end). The other routes state no strain uncertainty.
+
+use super::resolve::{default_route, inputs, Inputs};
+use super::solve::predict;
+use super::{Prediction, Record};
+use crate::error::Result;
+use crate::profile::ProfileSet;
+use crate::spec::{Route, Spec};
+use crate::theory::transitions::Regime;
+use serde::{Deserialize, Serialize};
+
+/// Standard errors either side of the nominal mismatch that a calibrated range spans.
+pub const SPAN_STANDARD_ERRORS: f64 = 2.0;
+
+/// The prediction at the low, nominal and high ends of the curvature range.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Uncertainty {
+    /// Where the range comes from, e.g. "material active_strain_min..active_strain_max".
+    pub source: String,
+    /// The active strain at [low, nominal, high] curvature.
+    pub active_strain: [f64; 3],
+    /// The curvature at the midline.
+    pub kappa_per_mm: [f64; 3],
+    /// lambda (eq. lambda); null for rings.
+    pub overcurvature: [Option<f64>; 3],
+    /// Tubular sections, when faceted.
+    pub facets: [Option<usize>; 3],
+    /// The classified regimes.
+    pub regimes: [Regime; 3],
+}
+
+impl Uncertainty {
+    /// Whether the regime differs anywhere in the range.
+    pub fn regime_can_change(&self) -> bool {
+        self.regimes.iter().any(|r| *r != self.regimes[1])
+    }
+    /// Whether the number of sides differs anywhere in the range.
+    pub fn sides_can_change(&self) -> bool {
+        self.facets.iter().any(|f| *f != self.facets[1])
+    }
+}
+
+/// The strain range of a print-route spec.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Range {
+    /// The active strain at [low, nominal, high] curvature.
+    pub active_strain: [f64; 3],
+    /// The nominal plan's active layers (the range varies the strain of the same G-code).
+    pub active_layers: u32,
+    /// Where the range comes from.
+    pub source: String,
+}
+
+/// The active strains at the low and high curvature ends for a print-route spec, with the
+/// range's source; None when the route or the profile gives no range.
+pub fn strain_range(spec: &Spec, profiles: &ProfileSet) -> Result<Option<Range>> {
+    let route = spec.solver.route.unwrap_or_else(|| default_route(spec));
+    let Some(print) = spec.print.as_ref().filter(|_| route == Route::Print) else {
+        return Ok(None);
+    };
+    let (plan, _) = crate::print::plan(spec, profiles)?;
+    let m = profiles.material(&print.material)?;
+    let (ep, ea) = (plan.passive_strain, plan.active_strain);
+    let n = plan.active_layers;
+    let range = if let Some(se_a) = m.active_strain_se {
+        let se = se_a.hypot(m.passive_strain_se.unwrap_or(0.0));
+        let d = SPAN_STANDARD_ERRORS * se;
+        // A more negative active strain is a larger mismatch, so a larger kappa; the low end
+        // keeps a positive mismatch.
+        let low = (ea + d).min(ep - 0.05 * (ep - ea));
+        Some(Range {
+            active_strain: [low, ea, ea - d],
+            active_layers: n,
+            source: format!(
+                "material `{}`: active_strain {ea} +- {SPAN_STANDARD_ERRORS} x {se:.4} (standard error of the mismatch)",
+                print.material
+            ),
+        })
+    } else if let (Some(lo), Some(hi)) = (m.active_strain_min, m.active_strain_max) {
+        Some(Range {
+            active_strain: [hi.min(ep - 0.05 * (ep - ea)), ea, lo],
+            active_layers: n,
+            source: format!(
+                "material `{}`: active_strain_min..active_strain_max = {lo}..{hi}",
+                print.material
+            ),
+        })
+    } else {
+        None
+    };
+    Ok(range)
+}
+
+/// The inputs of `spec` printed with `layers` active layers (the nominal plan's: the G-code
+/// is the same, only its strain differs) and the active strain `ea`.
+fn inputs_at(spec: &Spec, profiles: &ProfileSet, layers: u32, ea: f64) -> Result<Inputs> {
+    let mut s = spec.clone();
+    if let Some(p) = s.print.as_mut() {
+        p.active_layers = Some(layers);
+        p.active_strain = Some(ea);
+    }
+    Ok(inputs(&s, profiles)?.0)
+}
+
+/// The inputs of the range's low and high ends; None for an end that coincides with the
+/// nominal strain (its prediction is the nominal one).
+pub fn end_inputs(
+    spec: &Spec,
+    profiles: &ProfileSet,
+    range: &Range,
+) -> Result<[Option<Inputs>; 2]> {
+    let end = |x: f64| -> Result<Option<Inputs>> {
+        if (x - range.active_strain[1]).abs() <= 1e-12 {
+            return Ok(None);
+        }
+        inputs_at(spec, profiles, range.active_layers, x).map(Some)
+    };
+    Ok([end(range.active_strain[0])?, end(range.active_strain[2])?])
+}
+
+/// The range's summary from the [low, nominal, high] records.
+pub fn summarize(range: &Range, records: [&Record; 3]) -> Uncertainty {
+    Uncertainty {
+        source: range.source.clone(),
+        active_strain: range.active_strain,
+        kappa_per_mm: records.map(|r| r.kappa.used_per_mm[1]),
+        overcurvature: records.map(|r| r.overcurvature),
+        facets: records.map(|r| r.facets),
+        regimes: records.map(|r| r.regime),
+    }
+}
+
+/// Solve the range's ends beside `nominal` (the caller's solve), all three in parallel.
+pub fn with_range<F>(
+    spec: &Spec,
+    profiles: &ProfileSet,
+    range: &Range,
+    nominal: F,
+) -> Result<(Prediction, Uncertainty)>
+where
+    F: FnOnce() -> Result<Prediction> + Send,
+{
+    let [low_in, high_in] = end_inputs(spec, profiles, range)?;
+    let end = |i: &Option<Inputs>| i.as_ref().map(|i| predict(i, None)).transpose();
+    let (nom, (low, high)) =
+        rayon::join(nominal, || rayon::join(|| end(&low_in), || end(&high_in)));
+    let nom = nom?;
+    let (low, high) = (low?, high?);
+    let u = summarize(
+        range,
+        [
+            pick(&low, &nom.record),
+            &nom.record,
+            pick(&high, &nom.record),
+        ],
+    );
+    Ok((nom, u))
+}
+
+/// An end's record, or the nominal one where the end coincides with it.
+fn pick<'a>(end: &'a Option<Prediction>, nominal: &'a Record) -> &'a Record {
+    end.as_ref().map_or(nominal, |p| &p.record)
+}
+
+/// The text lines for the summary: the kappa and lambda ranges, and what can change.
+pub fn lines(u: &Uncertainty) -> Vec<String> {
+    let lam = |v: Option<f64>| v.map_or("-".to_string(), |l| format!("{l:.3}"));
+    let sides = |v: Option<usize>| v.map_or("-".to_string(), |n| n.to_string());
+    vec![
+        format!(
+            "uncertainty ({}): kappa {:.4} .. {:.4} .. {:.4} /mm (low, nominal, high)",
+            u.source, u.kappa_per_mm[0], u.kappa_per_mm[1], u.kappa_per_mm[2]
+        ),
+        format!(
+            "  lambda {} .. {} .. {}; facets {} .. {} .. {}; regime {:?} .. {:?} .. {:?}",
+            lam(u.overcurvature[0]),
+            lam(u.overcurvature[1]),
+            lam(u.overcurvature[2]),
+            sides(u.facets[0]),
+            sides(u.facets[1]),
+            sides(u.facets[2]),
+            u.regimes[0],
+            u.regimes[1],
+            u.regimes[2]
+        ),
+        format!(
+            "  within this range the regime {} and the number of sides {}",
+            if u.regime_can_change() {
+                "can change"
+            } else {
+                "stays the same"
+            },
+            if u.sides_can_change() {
+                "can change"
+            } else {
+                "stays the same"
+            }
+        ),
+    ]
+}
