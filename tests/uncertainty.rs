@@ -66,15 +66,22 @@ fn the_kappa_range_is_timoshenkos_at_two_standard_errors() {
     assert_eq!(u.overcurvature[1], r.overcurvature);
     assert_eq!(u.facets[1], r.facets);
     assert_eq!(u.regimes[1], r.regime);
-    // The high end is what a prediction at that strain gives.
+    // The high end is what a prediction at that strain gives ...
     let mut spec = Spec::parse(&spec_text("pla-se")).unwrap();
     let print = spec.print.as_mut().unwrap();
     print.active_strain = Some(-0.10 - d);
     // The same G-code: the nominal plan's layers, whatever the strain would choose.
     print.active_layers = Some(n as u32);
     let profiles = ProfileSet::new(Some(&dir.join("profiles")), None);
-    let (i, _) = inputs(&spec, &profiles).unwrap();
+    let (mut i, _) = inputs(&spec, &profiles).unwrap();
+    // ... on the nominal solve's mesh, from its starts.
+    let nominal = Spec::parse(&spec_text("pla-se")).unwrap();
+    let (n_in, _) = inputs(&nominal, &profiles).unwrap();
+    i.options = n_in.options.clone();
+    i.candidates = n_in.candidates.clone();
+    i.fallback = n_in.fallback;
     let high = predict(&i, None).unwrap().record;
+    assert_eq!(high.triangles, r.triangles);
     assert_eq!(u.overcurvature[2], high.overcurvature);
     assert_eq!(u.regimes[2], high.regime);
     let text = uncertainty::lines(&u).join("\n");

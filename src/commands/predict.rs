@@ -43,7 +43,8 @@ pub fn run_with(
     let solve = || super::progress::solve_with_bar(&inputs, ctx);
     let (p, range) = match predict::uncertainty::strain_range(&spec, &profiles)? {
         Some(range) => {
-            let (mut p, u) = predict::uncertainty::with_range(&spec, &profiles, &range, solve)?;
+            let (mut p, u) =
+                predict::uncertainty::with_range(&spec, &profiles, &range, &inputs, solve)?;
             p.record.uncertainty = Some(u);
             (p, true)
         }

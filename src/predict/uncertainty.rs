@@ -101,15 +101,28 @@ pub fn strain_range(spec: &Spec, profiles: &ProfileSet) -> Result<Option<Range>>
     Ok(range)
 }
 
-/// The inputs of `spec` printed with `layers` active layers (the nominal plan's: the G-code
-/// is the same, only its strain differs) and the active strain `ea`.
-fn inputs_at(spec: &Spec, profiles: &ProfileSet, layers: u32, ea: f64) -> Result<Inputs> {
+/// The inputs of `spec` printed with `nominal`'s layers (the G-code is the same, only its
+/// strain differs) and the active strain `ea`, solved on `nominal`'s mesh from its starts:
+/// the ends then cost about what the nominal solve does (a larger kappa would otherwise
+/// choose a finer mesh and more seeds), at the price of a state that only another seed finds.
+fn inputs_at(
+    spec: &Spec,
+    profiles: &ProfileSet,
+    range: &Range,
+    nominal: &Inputs,
+    ea: f64,
+) -> Result<Inputs> {
     let mut s = spec.clone();
     if let Some(p) = s.print.as_mut() {
-        p.active_layers = Some(layers);
+        p.active_layers = Some(range.active_layers);
         p.active_strain = Some(ea);
     }
-    Ok(inputs(&s, profiles)?.0)
+    let mut i = inputs(&s, profiles)?.0;
+    i.options = nominal.options.clone();
+    i.candidates = nominal.candidates.clone();
+    i.fallback = nominal.fallback;
+    i.accuracy = nominal.accuracy.clone();
+    Ok(i)
 }
 
 /// The inputs of the range's low and high ends; None for an end that coincides with the
@@ -118,12 +131,13 @@ pub fn end_inputs(
     spec: &Spec,
     profiles: &ProfileSet,
     range: &Range,
+    nominal: &Inputs,
 ) -> Result<[Option<Inputs>; 2]> {
     let end = |x: f64| -> Result<Option<Inputs>> {
         if (x - range.active_strain[1]).abs() <= 1e-12 {
             return Ok(None);
         }
-        inputs_at(spec, profiles, range.active_layers, x).map(Some)
+        inputs_at(spec, profiles, range, nominal, x).map(Some)
     };
     Ok([end(range.active_strain[0])?, end(range.active_strain[2])?])
 }
@@ -145,12 +159,13 @@ pub fn with_range<F>(
     spec: &Spec,
     profiles: &ProfileSet,
     range: &Range,
+    nominal_inputs: &Inputs,
     nominal: F,
 ) -> Result<(Prediction, Uncertainty)>
 where
     F: FnOnce() -> Result<Prediction> + Send,
 {
-    let [low_in, high_in] = end_inputs(spec, profiles, range)?;
+    let [low_in, high_in] = end_inputs(spec, profiles, range, nominal_inputs)?;
     let end = |i: &Option<Inputs>| i.as_ref().map(|i| predict(i, None)).transpose();
     let (nom, (low, high)) =
         rayon::join(nominal, || rayon::join(|| end(&low_in), || end(&high_in)));

@@ -181,7 +181,7 @@ fn predict_cached(
     let (mut p, cached) = solve_cached(&inputs, &spec.name, dir, solver)?;
     // The strain range's ends, each cached by its own inputs.
     if let Some(range) = predict::uncertainty::strain_range(spec, profiles)? {
-        let ends = predict::uncertainty::end_inputs(spec, profiles, &range)?;
+        let ends = predict::uncertainty::end_inputs(spec, profiles, &range, &inputs)?;
         let mut solved = Vec::new();
         for i in ends.iter().flatten() {
             solved.push(solve_cached(i, &spec.name, dir, solver)?.0.record);
