@@ -280,10 +280,10 @@ fn solve(eqs: &[Equation], p: usize) -> Option<Solution> {
         let mut n = [[0.0f64; 2]; 2];
         let mut b = [0.0f64; 2];
         for e in eqs {
-            for i in 0..p {
+            for (i, row) in n.iter_mut().enumerate().take(p) {
                 b[i] += w(e) * e.a[i] * e.y;
-                for j in 0..p {
-                    n[i][j] += w(e) * e.a[i] * e.a[j];
+                for (j, v) in row.iter_mut().enumerate().take(p) {
+                    *v += w(e) * e.a[i] * e.a[j];
                 }
             }
         }

@@ -34,9 +34,10 @@ pub fn print(o: &calibrate::Options, dir: &Path, ctx: &Context) -> Result<Outcom
     let radii: Vec<String> = (1..=o.max_layers)
         .filter_map(|n| cp.coupons.iter().find(|c| c.active_layers == n))
         .map(|c| {
-            format!(
-                "{}",
-                num(1.0 / coupons::nominal_kappa_per_mm(c, &cp.plan), 1)
+            let h = cp.plan.passive_layer_mm + c.active_layers as f64 * cp.plan.active_layer_mm;
+            num(
+                1.0 / coupons::nominal_kappa_per_mm(c, &cp.plan) - 0.5 * h,
+                1,
             )
         })
         .collect();
@@ -56,7 +57,7 @@ pub fn print(o: &calibrate::Options, dir: &Path, ctx: &Context) -> Result<Outcom
                 duration(st.time_s)
             ),
             format!(
-                "nominal radii for 1..{} active layers (strains {} passive / {} active): {} mm",
+                "nominal concave radii for 1..{} active layers (strains {} passive / {} active): {} mm",
                 o.max_layers,
                 cp.plan.passive_strain,
                 cp.plan.active_strain,

@@ -121,7 +121,7 @@ fn inputs_at(
     i.options = nominal.options.clone();
     i.candidates = nominal.candidates.clone();
     i.fallback = nominal.fallback;
-    i.accuracy = nominal.accuracy.clone();
+    i.accuracy = nominal.accuracy;
     Ok(i)
 }
 
