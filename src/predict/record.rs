@@ -97,6 +97,9 @@ pub struct Record {
     /// The measurements a design target is stated in (top-level keys in JSON).
     #[serde(flatten)]
     pub shape: ShapeMeasures,
+    /// The prediction over the material's strain range, when its profile states one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub uncertainty: Option<super::uncertainty::Uncertainty>,
 }
 
 /// The actuated shape in the units a user states a target in, measured on the kept

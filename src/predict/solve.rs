@@ -206,6 +206,7 @@ fn finish(
             sol.cross_section_curvature_per_mm,
             &cls.corners_rad,
         ),
+        uncertainty: None,
     };
     Prediction {
         record,
