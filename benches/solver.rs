@@ -7,7 +7,8 @@
 //! budget, `--once` for one run instead of three, `--toroidal` / `--overcurved` for the
 //! initial state, `--descent N` for N steps of steepest descent (the paper's method) with
 //! lambda along the way, `--coarse N` to solve on N triangles first and prolongate that
-//! state to each target mesh (coarse-to-fine continuation).
+//! state to each target mesh (coarse-to-fine continuation), `--straight` for straight
+//! Gauss-Newton steps (no geodesic acceleration), `--tol X` for Newton's tolerance.
 use ribbonfab::shell::{solve, Initial, Kappa, Problem, Solution, SolveOptions, Span};
 
 fn main() {
@@ -25,6 +26,8 @@ fn main() {
     let mut exact_below = SolveOptions::default().exact_below;
     let mut initial = Initial::Flat;
     let mut coarse = None;
+    let mut geodesic = SolveOptions::default().geodesic;
+    let mut tolerance = SolveOptions::default().tolerance;
     let mut it = args.iter();
     while let Some(a) = it.next() {
         match a.as_str() {
@@ -53,6 +56,8 @@ fn main() {
                 max_iterations = it.next().and_then(|v| v.parse().ok()).expect("a number")
             }
             "--once" => runs = 1,
+            "--straight" => geodesic = false,
+            "--tol" => tolerance = it.next().and_then(|v| v.parse().ok()).expect("a number"),
             "--coarse" => coarse = it.next().and_then(|v| v.parse().ok()),
             "--descent" => descent = it.next().and_then(|v| v.parse().ok()),
             "--toroidal" => initial = Initial::Toroidal,
@@ -110,6 +115,8 @@ fn main() {
             initial,
             exact_below,
             max_iterations,
+            geodesic,
+            tolerance,
             ..SolveOptions::default()
         };
         // Three runs: the machine is shared, so report the fastest and the median wall time.

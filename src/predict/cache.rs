@@ -91,7 +91,8 @@ pub(crate) fn cache_key(i: &Inputs) -> String {
         .field("maxit", &o.max_iterations.to_string())
         .field("convexify", &format!("{:?}", o.convexify))
         .f64("exact_below", o.exact_below)
-        .field("saddle_escapes", &o.max_saddle_escapes.to_string());
+        .field("saddle_escapes", &o.max_saddle_escapes.to_string())
+        .field("geodesic", &o.geodesic.to_string());
     h.field("candidates", &format!("{:?}", i.candidates))
         .field("fallback", &format!("{:?}", i.fallback));
     h.hex()

@@ -339,15 +339,7 @@ pub(crate) fn evaluate_into(
         ja: std::array::from_fn(|k| a_d[k].0),
         jb: bending_jacobian(&dirs.ds),
     };
-    let mut grad = [0.0; NDOF];
-    for k in 0..NDOF {
-        let (ga, gb, ja, jb) = (&strains.ga, &strains.gb, &strains.ja, &strains.jb);
-        let mut v = gb[0] * jb[0][k] + gb[1] * jb[1][k] + gb[2] * jb[2][k];
-        if k < 9 {
-            v += ga[0] * ja[0][k] + ga[1] * ja[1][k] + ga[2] * ja[2][k];
-        }
-        grad[k] = v;
-    }
+    let grad = strains.pull_back();
     if kind != HessianKind::None {
         gauss_newton_into(&mut out.hess, r, &strains);
         if second {
@@ -374,6 +366,52 @@ struct Strains {
     gb: [f64; 3],
     ja: [[f64; 9]; 3],
     jb: [[f64; NDOF]; 3],
+}
+
+impl Strains {
+    /// `J^T` applied to the weighted stresses: the face gradient `ja^T ga + jb^T gb`.
+    fn pull_back(&self) -> [f64; NDOF] {
+        let (ga, gb, ja, jb) = (&self.ga, &self.gb, &self.ja, &self.jb);
+        std::array::from_fn(|k| {
+            let mut v = gb[0] * jb[0][k] + gb[1] * jb[1][k] + gb[2] * jb[2][k];
+            if k < 9 {
+                v += ga[0] * ja[0][k] + ga[1] * ja[1][k] + ga[2] * ja[2][k];
+            }
+            v
+        })
+    }
+}
+
+/// The face's strains (a, b) in its (e1, e2) basis given the bend angles of its edges.
+pub(crate) fn strains(local: &Local, alpha: [f64; 3]) -> ([f64; 3], [f64; 3]) {
+    let (a, h) = metric_f64(&local.x);
+    (a, curvature(local, alpha, h))
+}
+
+/// `J^T W Q (da, db)`: the face gradient with the strain residuals `a - abar`, `b - bbar`
+/// replaced by `da`, `db` (the same weights, the Jacobians at `local`). With the second
+/// directional derivative of the strains along a Gauss-Newton step it is the right-hand
+/// side of that step's geodesic acceleration.
+pub(crate) fn pull_back(
+    local: &Local,
+    hinges: [Option<&Hinge>; 3],
+    r: &FaceRef,
+    da: [f64; 3],
+    db: [f64; 3],
+) -> [f64; NDOF] {
+    let (_, h_v, a_d, h_d) = metric_lifted(local, false);
+    let dirs = directors(local, hinges, &h_v, &h_d, false);
+    let wa = 2.0 * r.weight;
+    let wb = 2.0 * r.weight * r.bend_factor;
+    Strains {
+        wa,
+        wb,
+        ga: qmul(&r.quad, da).map(|v| wa * v),
+        gb: qmul(&r.quad, db).map(|v| wb * v),
+        ja: std::array::from_fn(|k| a_d[k].0),
+        jb: bending_jacobian(&dirs.ds),
+    }
+    .pull_back()
 }
 
 /// The metric a and altitudes h with their derivatives over (e1, e2), lifted to (x0, x1,

@@ -270,7 +270,17 @@ impl Model {
     /// [`Model::evaluate`] into reused buffers (no per-iteration allocation of the per-edge
     /// hinge derivatives and per-face Hessians).
     pub(crate) fn evaluate_into(&self, q: &[f64], kind: HessianKind, ws: &mut Workspace) {
-        let second = kind == HessianKind::Exact;
+        self.hinges_into(q, kind == HessianKind::Exact, ws);
+        let hinges = &ws.hinges;
+        ws.faces.par_iter_mut().enumerate().for_each(|(f, o)| {
+            let h = self.face_hinges(hinges, f);
+            element::evaluate_into(&self.local(q, f), h, &self.refs[f], kind, o);
+        });
+    }
+
+    /// Every interior edge's hinge derivatives at `q` (second order when `second`) into
+    /// `ws`, and `ws.faces` sized to the mesh.
+    fn hinges_into(&self, q: &[f64], second: bool, ws: &mut Workspace) {
         ws.hinges.resize(self.hinge_vertices.len(), None);
         ws.hinges
             .par_iter_mut()
@@ -290,11 +300,35 @@ impl Model {
             ws.faces.clear();
             ws.faces.resize(nf, FaceOut::zero());
         }
+    }
+
+    fn face_hinges<'h>(&self, hinges: &'h [Option<Hinge>], f: usize) -> [Option<&'h Hinge>; 3] {
+        std::array::from_fn(|i| hinges[self.mesh.face_edges[f][i]].as_ref())
+    }
+
+    /// Every face's strains (a, b) at `q`, in its (e1, e2) basis.
+    pub(crate) fn face_strains(&self, q: &[f64]) -> Vec<([f64; 3], [f64; 3])> {
+        let angles = self.edge_angles(q);
+        (0..self.mesh.faces.len())
+            .into_par_iter()
+            .map(|f| element::strains(&self.local(q, f), self.face_alphas(&angles, f)))
+            .collect()
+    }
+
+    /// Each face's [`element::pull_back`] of the strain changes `dr[f]` at `q` into
+    /// `ws.faces[f].grad` (the energies and Hessians there are left as they were).
+    pub(crate) fn pull_back_into(
+        &self,
+        q: &[f64],
+        dr: &[([f64; 3], [f64; 3])],
+        ws: &mut Workspace,
+    ) {
+        self.hinges_into(q, false, ws);
         let hinges = &ws.hinges;
         ws.faces.par_iter_mut().enumerate().for_each(|(f, o)| {
-            let h: [Option<&Hinge>; 3] =
-                std::array::from_fn(|i| hinges[self.mesh.face_edges[f][i]].as_ref());
-            element::evaluate_into(&self.local(q, f), h, &self.refs[f], kind, o);
+            let h = self.face_hinges(hinges, f);
+            let (da, db) = dr[f];
+            o.grad = element::pull_back(&self.local(q, f), h, &self.refs[f], da, db);
         });
     }
 

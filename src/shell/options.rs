@@ -23,6 +23,8 @@ pub struct SolveOptions {
     pub exact_below: f64,
     /// Saddle points left along negative curvature before giving up (0: no Hessian test).
     pub max_saddle_escapes: usize,
+    /// Bend Gauss-Newton steps along their geodesic acceleration.
+    pub geodesic: bool,
 }
 
 impl Default for SolveOptions {
@@ -38,6 +40,7 @@ impl Default for SolveOptions {
             convexify: d.convexify,
             exact_below: d.exact_below,
             max_saddle_escapes: d.max_saddle_escapes,
+            geodesic: d.geodesic,
         }
     }
 }
@@ -51,6 +54,7 @@ impl SolveOptions {
             convexify: self.convexify,
             exact_below: self.exact_below,
             max_saddle_escapes: self.max_saddle_escapes,
+            geodesic: self.geodesic,
         }
     }
 }

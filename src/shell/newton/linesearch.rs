@@ -22,27 +22,48 @@ impl Step {
     }
 }
 
-/// `q` with its free DOFs moved by `t d` (`free[i]`: the global DOF of free DOF i).
-fn place(out: &mut [f64], q: &[f64], free: &[usize], t: f64, d: &[f64]) {
-    for (i, &gi) in free.iter().enumerate() {
-        out[gi] = q[gi] + t * d[i];
+/// The path a search follows: the line `q + t d`, or with an acceleration `a` the
+/// parabola `q + t d + t^2/2 a` (whose tangent at t = 0 is still d).
+#[derive(Clone, Copy)]
+pub(crate) struct Path<'a> {
+    /// The direction, over the free DOFs.
+    pub(crate) d: &'a [f64],
+    /// The second-order correction, when there is one.
+    pub(crate) a: Option<&'a [f64]>,
+}
+
+/// `q` with its free DOFs moved to the point `t` of `path` (`free[i]`: the global DOF of
+/// free DOF i).
+fn place(out: &mut [f64], q: &[f64], free: &[usize], t: f64, path: Path<'_>) {
+    match path.a {
+        None => {
+            for (i, &gi) in free.iter().enumerate() {
+                out[gi] = q[gi] + t * path.d[i];
+            }
+        }
+        Some(a) => {
+            let half_t2 = 0.5 * t * t;
+            for (i, &gi) in free.iter().enumerate() {
+                out[gi] = q[gi] + t * path.d[i] + half_t2 * a[i];
+            }
+        }
     }
 }
 
-/// Armijo backtracking from `q` (energy `energy`) along `d`, whose slope g.d is `slope` < 0,
-/// halving from a full step; then, for an accepted full step, the expansion.
+/// Armijo backtracking from `q` (energy `energy`) along `path`, whose slope g.d is
+/// `slope` < 0, halving from a full step; then, for an accepted full step, the expansion.
 pub(crate) fn search(
     q: &[f64],
     energy: f64,
     free: &[usize],
-    d: &[f64],
+    path: Path<'_>,
     slope: f64,
     total: &dyn Fn(&[f64]) -> f64,
 ) -> Step {
-    let mut step = backtrack(q, energy, free, d, slope, total);
+    let mut step = backtrack(q, energy, free, path, slope, total);
     if let Some(e) = step.energy {
         if step.t == 1.0 && energy - e > 0.9 * (-slope) {
-            step.energy = Some(expand(q, e, free, d, &mut step.state, total));
+            step.energy = Some(expand(q, e, free, path, &mut step.state, total));
         }
     }
     step
@@ -53,14 +74,14 @@ fn backtrack(
     q: &[f64],
     energy: f64,
     free: &[usize],
-    d: &[f64],
+    path: Path<'_>,
     slope: f64,
     total: &dyn Fn(&[f64]) -> f64,
 ) -> Step {
     let mut t = 1.0;
     let mut trial = q.to_vec();
     for _ in 0..40 {
-        place(&mut trial, q, free, t, d);
+        place(&mut trial, q, free, t, path);
         let e = total(&trial);
         if e.is_finite() && e <= energy + 1e-4 * t * slope {
             return Step {
@@ -98,7 +119,7 @@ fn expand(
     q: &[f64],
     mut best: f64,
     free: &[usize],
-    d: &[f64],
+    path: Path<'_>,
     state: &mut Vec<f64>,
     total: &dyn Fn(&[f64]) -> f64,
 ) -> f64 {
@@ -106,7 +127,7 @@ fn expand(
     let mut tk = 1.0;
     for _ in 0..10 {
         tk *= 2.0;
-        place(&mut longer, q, free, tk, d);
+        place(&mut longer, q, free, tk, path);
         let e = total(&longer);
         if !(e.is_finite() && e < best) {
             break;
@@ -121,6 +142,10 @@ fn expand(
 mod tests {
     use super::*;
 
+    fn line(d: &[f64]) -> Path<'_> {
+        Path { d, a: None }
+    }
+
     /// U = |q - c|^2 / 2, whose Newton step from anywhere is exactly c - q.
     fn bowl(q: &[f64]) -> f64 {
         0.5 * ((q[0] - 1.0).powi(2) + (q[1] + 2.0).powi(2))
@@ -131,7 +156,7 @@ mod tests {
         let q = [0.0, 0.0];
         let d = [1.0, -2.0];
         let slope = -(1.0 + 4.0);
-        let step = search(&q, bowl(&q), &[0, 1], &d, slope, &bowl);
+        let step = search(&q, bowl(&q), &[0, 1], line(&d), slope, &bowl);
         assert_eq!(step.t, 1.0);
         assert_eq!(step.energy, Some(0.0));
         assert_eq!(step.state, vec![1.0, -2.0]);
@@ -142,7 +167,7 @@ mod tests {
     fn an_overlong_step_is_halved_until_armijo_holds() {
         let q = [0.0, 0.0];
         let d = [4.0, -8.0];
-        let step = search(&q, bowl(&q), &[0, 1], &d, -20.0, &bowl);
+        let step = search(&q, bowl(&q), &[0, 1], line(&d), -20.0, &bowl);
         assert_eq!(step.t, 0.25);
         assert_eq!(step.state, vec![1.0, -2.0]);
     }
@@ -152,7 +177,7 @@ mod tests {
         // U linear in q[0] down to a wall at 5: the doubled steps 2 and 4 keep lowering it,
         // 8 is past the wall.
         let ramp = |q: &[f64]| if q[0] > 5.0 { f64::INFINITY } else { -q[0] };
-        let step = search(&[0.0], 0.0, &[0], &[1.0], -1.0, &ramp);
+        let step = search(&[0.0], 0.0, &[0], line(&[1.0]), -1.0, &ramp);
         assert_eq!(step.t, 1.0);
         assert_eq!(step.energy, Some(-4.0));
         assert_eq!(step.state, vec![4.0]);
@@ -161,7 +186,7 @@ mod tests {
     #[test]
     fn an_ascent_direction_stalls() {
         let q = [0.0, 0.0];
-        let step = search(&q, bowl(&q), &[0, 1], &[-1.0, 2.0], -5.0, &bowl);
+        let step = search(&q, bowl(&q), &[0, 1], line(&[-1.0, 2.0]), -5.0, &bowl);
         assert_eq!(step.energy, None);
         assert!(step.stalled(bowl(&q)));
     }

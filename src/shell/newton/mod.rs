@@ -4,7 +4,10 @@
 //! minimum (PSD by construction, since the energy is a PSD quadratic form Q in the strains)
 //! and the true Hessian near it, where Newton converges quadratically — factors the free
 //! block (`cholesky`: symbolic analysis once, a diagonal shift when the true Hessian is
-//! indefinite) and takes an Armijo step (`linesearch`). It stops at the tolerance on
+//! indefinite) and takes an Armijo step (`linesearch`). A Gauss-Newton step is taken along
+//! the parabola of its geodesic acceleration (`system`): the linearised strains miss the
+//! second-order stretch of a large rotation, which is what a thin ribbon's rolling is made
+//! of, and the straight step is cut back to 1e-3..1e-2 there. It stops at the tolerance on
 //! |g| / |g0| or at the round-off floor below which the tolerance cannot be met
 //! (`converge`).
 //!
@@ -64,6 +67,10 @@ pub struct NewtonSettings {
     /// At convergence, test the true Hessian and leave saddle points along their direction of
     /// negative curvature at most this many times (0: accept any stationary point).
     pub max_saddle_escapes: usize,
+    /// Bend Gauss-Newton steps along their geodesic acceleration (the second-order
+    /// correction that keeps the strains of a large rotation unchanged); the true-Hessian
+    /// steps near the minimum stay straight.
+    pub geodesic: bool,
 }
 
 impl Default for NewtonSettings {
@@ -74,6 +81,7 @@ impl Default for NewtonSettings {
             convexify: Convexify::GaussNewton,
             exact_below: 1e-2,
             max_saddle_escapes: 8,
+            geodesic: true,
         }
     }
 }
@@ -152,9 +160,17 @@ pub fn minimize(
         }
         run.iterations = it + 1;
         let (d, slope, shift) = sys.newton_direction(&run.g, run.gnorm, &clocks)?;
+        let accel = (settings.geodesic && !exact).then(|| {
+            let _c = clock(&clocks.solve);
+            sys.acceleration(&run.q, &d)
+        });
+        let path = linesearch::Path {
+            d: &d,
+            a: accel.as_deref(),
+        };
         let step = {
             let _c = clock(&clocks.line_search);
-            linesearch::search(&run.q, run.energy, &sys.free, &d, slope, &total)
+            linesearch::search(&run.q, run.energy, &sys.free, path, slope, &total)
         };
         match step.energy {
             Some(e) if !step.stalled(run.energy) => run.accept(step.state, e),

@@ -122,6 +122,56 @@ impl<'m> System<'m> {
     }
 }
 
+impl System<'_> {
+    /// The geodesic acceleration `a` of the Gauss-Newton step `d` at `q`, from the factor
+    /// [`System::newton_direction`] left: `H a = -J^T W r''`, with r'' the second
+    /// directional derivative of every face's strains along d (central differences). A
+    /// near-isometric step (the rolling of a thin ribbon) stretches its faces only at second
+    /// order, which the linearised strains of Gauss-Newton do not see; the path
+    /// `q + t d + t^2/2 a` removes that second-order stretch, so much longer steps pass the
+    /// line search.
+    pub(crate) fn acceleration(&mut self, q: &[f64], d: &[f64]) -> Vec<f64> {
+        let largest = d.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        if largest == 0.0 {
+            return vec![0.0; d.len()];
+        }
+        // A probe moving no DOF by more than a small fraction of the model's size: the
+        // difference quotient is then the local second derivative, far above round-off.
+        let h = ACCELERATION_PROBE * self.length_mm / largest;
+        let moved = |sign: f64| {
+            let mut out = q.to_vec();
+            for (i, &gi) in self.free.iter().enumerate() {
+                out[gi] += sign * h * d[i];
+            }
+            out
+        };
+        let r0 = self.model.face_strains(q);
+        let rp = self.model.face_strains(&moved(1.0));
+        let rm = self.model.face_strains(&moved(-1.0));
+        let second = |p: [f64; 3], z: [f64; 3], m: [f64; 3]| -> [f64; 3] {
+            std::array::from_fn(|k| (p[k] - 2.0 * z[k] + m[k]) / (h * h))
+        };
+        let dr: Vec<([f64; 3], [f64; 3])> = (0..r0.len())
+            .map(|f| {
+                (
+                    second(rp[f].0, r0[f].0, rm[f].0),
+                    second(rp[f].1, r0[f].1, rm[f].1),
+                )
+            })
+            .collect();
+        self.model.pull_back_into(q, &dr, &mut self.ws);
+        let mut rhs = vec![0.0; self.n()];
+        self.pattern
+            .scatter(self.model, &self.free_of, &self.ws, &mut rhs, None);
+        rhs.iter_mut().for_each(|v| *v = -*v);
+        self.chol.solve_vec(&rhs)
+    }
+}
+
+/// The acceleration's difference step: the largest DOF change as a fraction of the model's
+/// length.
+const ACCELERATION_PROBE: f64 = 1e-5;
+
 /// The model's largest coordinate extent in mm, in its flat state.
 fn model_length_mm(model: &Model) -> f64 {
     let q = model.flat_state();
@@ -134,4 +184,79 @@ fn model_length_mm(model: &Model) -> f64 {
         }
     }
     (0..3).map(|k| hi[k] - lo[k]).fold(0.0, f64::max).max(1e-12)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::timings::Clocks;
+    use super::*;
+    use crate::shell::{build_model, Kappa, Problem, SolveOptions, Span};
+
+    /// The largest change of any face's metric between states `q` and `p`, relative to its
+    /// size.
+    fn stretch(model: &Model, q: &[f64], p: &[f64]) -> f64 {
+        let (s0, s1) = (model.face_strains(q), model.face_strains(p));
+        s0.iter()
+            .zip(&s1)
+            .map(|(x, y)| {
+                let size = x.0[0].abs() + x.0[2].abs();
+                (0..3)
+                    .map(|k| (x.0[k] - y.0[k]).abs() / size)
+                    .fold(0.0, f64::max)
+            })
+            .fold(0.0, f64::max)
+    }
+
+    #[test]
+    fn the_acceleration_bends_a_rotation_onto_its_circle() {
+        // A straight step along an infinitesimal rotation stretches every face at second
+        // order in the step; along q + t d + t^2/2 a the stretch is third order.
+        let problem = Problem {
+            mid_radius_mm: 30.0,
+            width_mm: 10.0,
+            span: Span::Arc { opening_rad: 1.0 },
+            thickness_mm: 0.5,
+            poisson: 0.3,
+            kappa: Kappa::Constant(0.1),
+        };
+        let options = SolveOptions {
+            target_triangles: 200,
+            ..SolveOptions::default()
+        };
+        let model = build_model(&problem, &options).unwrap();
+        let q = model.flat_state();
+        let mut sys = System::new(&model, &[]).unwrap();
+        let mut g = vec![0.0; sys.n()];
+        let gnorm = sys.assemble(&q, HessianKind::GaussNewton, &mut g);
+        sys.newton_direction(&g, gnorm, &Clocks::default()).unwrap();
+        // d = omega x x with omega along x: a tilt about an axis in the ribbon's plane.
+        let mut d = vec![0.0; sys.n()];
+        for v in 0..model.vertex_count() {
+            d[3 * v + 1] = -q[3 * v + 2];
+            d[3 * v + 2] = q[3 * v + 1];
+        }
+        let a = sys.acceleration(&q, &d);
+        let at = |t: f64, curved: bool| -> Vec<f64> {
+            let mut p = q.clone();
+            for i in 0..d.len() {
+                p[i] += t * d[i] + if curved { 0.5 * t * t * a[i] } else { 0.0 };
+            }
+            p
+        };
+        let (t1, t2) = (0.02, 0.01);
+        let line = [
+            stretch(&model, &q, &at(t1, false)),
+            stretch(&model, &q, &at(t2, false)),
+        ];
+        let curve = [
+            stretch(&model, &q, &at(t1, true)),
+            stretch(&model, &q, &at(t2, true)),
+        ];
+        assert!((line[0] / line[1] - 4.0).abs() < 0.2, "line: {line:?}");
+        assert!(curve[0] / curve[1] > 6.0, "curve: {curve:?}");
+        assert!(
+            curve[0] < 0.05 * line[0],
+            "curve {curve:?} against line {line:?}"
+        );
+    }
 }

@@ -12,7 +12,8 @@ pub struct Timings {
     pub assembly_s: f64,
     /// Numeric Cholesky factorisations, shifted retries included.
     pub factorisation_s: f64,
-    /// Triangular solves for the Newton direction.
+    /// Triangular solves for the Newton direction, and its geodesic acceleration (strain
+    /// differences, their pull-back and one more solve).
     pub solve_s: f64,
     /// Energy evaluations of the backtracking line search and the step expansion.
     pub line_search_s: f64,
