@@ -159,6 +159,9 @@ pub fn minimize(
             break;
         }
         run.iterations = it + 1;
+        // A large mesh's assembly, factorisation and line search are each long: a Ctrl-C
+        // is honoured between them, not only once per iteration.
+        crate::interrupt::check()?;
         let (d, slope, shift) = sys.newton_direction(&run.g, run.gnorm, &clocks)?;
         let accel = (settings.geodesic && !exact).then(|| {
             let _c = clock(&clocks.solve);
@@ -168,6 +171,7 @@ pub fn minimize(
             d: &d,
             a: accel.as_deref(),
         };
+        crate::interrupt::check()?;
         let step = {
             let _c = clock(&clocks.line_search);
             linesearch::search(&run.q, run.energy, &sys.free, path, slope, &total)
