@@ -7,8 +7,8 @@
 //! budget, `--once` for one run instead of three, `--toroidal` / `--overcurved` for the
 //! initial state, `--descent N` for N steps of steepest descent (the paper's method) with
 //! lambda along the way, `--coarse N` to solve on N triangles first and prolongate that
-//! state to each target mesh (coarse-to-fine continuation), `--straight` for straight
-//! Gauss-Newton steps (no geodesic acceleration), `--tol X` for Newton's tolerance.
+//! state to each target mesh (coarse-to-fine continuation), `--geodesic` for
+//! Gauss-Newton steps along their geodesic acceleration, `--tol X` for Newton's tolerance.
 use ribbonfab::shell::{solve, Initial, Kappa, Problem, Solution, SolveOptions, Span};
 
 fn main() {
@@ -56,7 +56,7 @@ fn main() {
                 max_iterations = it.next().and_then(|v| v.parse().ok()).expect("a number")
             }
             "--once" => runs = 1,
-            "--straight" => geodesic = false,
+            "--geodesic" => geodesic = true,
             "--tol" => tolerance = it.next().and_then(|v| v.parse().ok()).expect("a number"),
             "--coarse" => coarse = it.next().and_then(|v| v.parse().ok()),
             "--descent" => descent = it.next().and_then(|v| v.parse().ok()),

@@ -23,7 +23,7 @@ pub struct SolveOptions {
     pub exact_below: f64,
     /// Saddle points left along negative curvature before giving up (0: no Hessian test).
     pub max_saddle_escapes: usize,
-    /// Bend Gauss-Newton steps along their geodesic acceleration.
+    /// Bend Gauss-Newton steps along their geodesic acceleration (off by default).
     pub geodesic: bool,
 }
 

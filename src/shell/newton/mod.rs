@@ -4,8 +4,8 @@
 //! minimum (PSD by construction, since the energy is a PSD quadratic form Q in the strains)
 //! and the true Hessian near it, where Newton converges quadratically — factors the free
 //! block (`cholesky`: symbolic analysis once, a diagonal shift when the true Hessian is
-//! indefinite) and takes an Armijo step (`linesearch`). A Gauss-Newton step is taken along
-//! the parabola of its geodesic acceleration (`system`): the linearised strains miss the
+//! indefinite) and takes an Armijo step (`linesearch`), optionally along the parabola of
+//! the step's geodesic acceleration (`system`): the linearised strains miss the
 //! second-order stretch of a large rotation, which is what a thin ribbon's rolling is made
 //! of, and the straight step is cut back to 1e-3..1e-2 there. It stops at the tolerance on
 //! |g| / |g0| or at the round-off floor below which the tolerance cannot be met
@@ -69,7 +69,9 @@ pub struct NewtonSettings {
     pub max_saddle_escapes: usize,
     /// Bend Gauss-Newton steps along their geodesic acceleration (the second-order
     /// correction that keeps the strains of a large rotation unchanged); the true-Hessian
-    /// steps near the minimum stay straight.
+    /// steps near the minimum stay straight. Off by default: it halves the iterations of
+    /// toroidal arcs and cuts those of thin ribbons from flat sixfold, but reaches other,
+    /// slightly higher minima there and is slower from polygon seeds.
     pub geodesic: bool,
 }
 
@@ -81,7 +83,7 @@ impl Default for NewtonSettings {
             convexify: Convexify::GaussNewton,
             exact_below: 1e-2,
             max_saddle_escapes: 8,
-            geodesic: true,
+            geodesic: false,
         }
     }
 }
