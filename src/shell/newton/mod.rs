@@ -4,7 +4,10 @@
 //! minimum (PSD by construction, since the energy is a PSD quadratic form Q in the strains)
 //! and the true Hessian near it, where Newton converges quadratically — factors the free
 //! block (`cholesky`: symbolic analysis once, a diagonal shift when the true Hessian is
-//! indefinite) and takes an Armijo step (`linesearch`). It stops at the tolerance on
+//! indefinite) and takes an Armijo step (`linesearch`), optionally along the parabola of
+//! the step's geodesic acceleration (`system`): the linearised strains miss the
+//! second-order stretch of a large rotation, which is what a thin ribbon's rolling is made
+//! of, and the straight step is cut back to 1e-3..1e-2 there. It stops at the tolerance on
 //! |g| / |g0| or at the round-off floor below which the tolerance cannot be met
 //! (`converge`).
 //!
@@ -64,6 +67,12 @@ pub struct NewtonSettings {
     /// At convergence, test the true Hessian and leave saddle points along their direction of
     /// negative curvature at most this many times (0: accept any stationary point).
     pub max_saddle_escapes: usize,
+    /// Bend Gauss-Newton steps along their geodesic acceleration (the second-order
+    /// correction that keeps the strains of a large rotation unchanged); the true-Hessian
+    /// steps near the minimum stay straight. Off by default: it halves the iterations of
+    /// toroidal arcs and cuts those of thin ribbons from flat sixfold, but reaches other,
+    /// slightly higher minima there and is slower from polygon seeds.
+    pub geodesic: bool,
 }
 
 impl Default for NewtonSettings {
@@ -74,6 +83,7 @@ impl Default for NewtonSettings {
             convexify: Convexify::GaussNewton,
             exact_below: 1e-2,
             max_saddle_escapes: 8,
+            geodesic: false,
         }
     }
 }
@@ -151,10 +161,22 @@ pub fn minimize(
             break;
         }
         run.iterations = it + 1;
+        // A large mesh's assembly, factorisation and line search are each long: a Ctrl-C
+        // is honoured between them, not only once per iteration.
+        crate::interrupt::check()?;
         let (d, slope, shift) = sys.newton_direction(&run.g, run.gnorm, &clocks)?;
+        let accel = (settings.geodesic && !exact).then(|| {
+            let _c = clock(&clocks.solve);
+            sys.acceleration(&run.q, &d)
+        });
+        let path = linesearch::Path {
+            d: &d,
+            a: accel.as_deref(),
+        };
+        crate::interrupt::check()?;
         let step = {
             let _c = clock(&clocks.line_search);
-            linesearch::search(&run.q, run.energy, &sys.free, &d, slope, &total)
+            linesearch::search(&run.q, run.energy, &sys.free, path, slope, &total)
         };
         match step.energy {
             Some(e) if !step.stalled(run.energy) => run.accept(step.state, e),
