@@ -72,7 +72,7 @@ pub fn profile_text(
         num(fit.active_strain_se, 4)
     ));
     for r in &fit.rejected {
-        out.push_str(&format!("# Left out: {r}\n"));
+        out.push_str(&format!("# {r}\n"));
     }
     out.push_str("# Residuals: line, coupon, concave radius measured / fitted (mm), mid-thickness strain measured / fitted\n");
     for r in &fit.residuals {
