@@ -1093,3 +1093,91 @@ fn prolongation_reproduces_a_rolled_state() {
         assert!(self_gap < 1e-9, "{span:?}: onto its own mesh {self_gap} mm");
     }
 }
+
+/// A polygon seed is solved on columns graded at its own corners: the same triangle budget
+/// as the uniform grid, enough cells across for the rolled cross-section, columns at each mitre finer than the corner width sqrt(t w),
+/// neighbours within the growth factor (across the seam too), a closed surface with no seam
+/// boundary, and the reference area of the annulus.
+#[test]
+fn polygon_seeds_get_columns_graded_at_their_corners() {
+    let (r, w, t) = (50.0, 10.0, 0.05);
+    let problem = Problem {
+        mid_radius_mm: r,
+        width_mm: w,
+        span: Span::Closed,
+        thickness_mm: t,
+        poisson: 0.5,
+        kappa: Kappa::Constant(PI / w),
+    };
+    let seed = shell::Initial::Polygon { sides: 6 };
+    let graded = SolveOptions {
+        initial: seed,
+        ..SolveOptions::default()
+    };
+    let uniform = SolveOptions {
+        grading: shell::Grading::Uniform,
+        ..graded.clone()
+    };
+    let g = shell::build_model(&problem, &graded).unwrap();
+    let u = shell::build_model(&problem, &uniform).unwrap();
+    let (ng, nu) = (g.mesh.faces.len() as f64, u.mesh.faces.len() as f64);
+    assert!((ng / nu - 1.0).abs() < 0.02, "{ng} triangles against {nu}");
+    // The cross-section turns by kappa w = pi: three cells per radian across.
+    assert_eq!(g.mesh.nu - 1, 10);
+    assert!(
+        g.mesh.nt % 2 == 0,
+        "a closed ring keeps an even column count"
+    );
+    let nt = g.mesh.nt;
+    let theta: Vec<f64> = (0..nt)
+        .map(|j| g.mesh.coords[g.mesh.vertex(0, j)][1])
+        .collect();
+    let width = |j: usize| {
+        let next = if j + 1 < nt { theta[j + 1] } else { 2.0 * PI };
+        r * (next - theta[j])
+    };
+    for j in 0..nt {
+        let ratio = width(j) / width((j + 1) % nt);
+        assert!((1.0 / 1.3..1.3).contains(&ratio), "column {j}: {ratio}");
+    }
+    let uniform_mm = 2.0 * PI * r / nt as f64;
+    for k in 0..6 {
+        let corner = k as f64 * PI / 3.0;
+        let j = theta.partition_point(|&x| x <= corner + 1e-12) - 1;
+        assert!(
+            width(j) < (t * w).sqrt() && width(j) < 0.5 * uniform_mm,
+            "corner {k}: column {:.3} mm, uniform {uniform_mm:.3} mm",
+            width(j)
+        );
+    }
+    let mid_section = theta.partition_point(|&x| x <= PI / 6.0) - 1;
+    assert!(width(mid_section) > 2.0 * uniform_mm);
+    // Every edge has two faces except the two rims, which have one column of edges each.
+    let boundary = g
+        .mesh
+        .edge_faces
+        .iter()
+        .filter(|f| f[1] == usize::MAX)
+        .count();
+    assert_eq!(boundary, 2 * nt);
+    // The faces tile the annulus: their reference areas sum to it up to the chords' sag.
+    let area: f64 = g
+        .mesh
+        .faces
+        .iter()
+        .map(|f| {
+            let p = f.map(|v| g.geometry.point(g.mesh.coords[v]));
+            let (a, b) = (common_sub(p[1], p[0]), common_sub(p[2], p[0]));
+            0.5 * (a[0] * b[1] - a[1] * b[0])
+        })
+        .sum();
+    let annulus = PI * ((r + 0.5 * w).powi(2) - (r - 0.5 * w).powi(2));
+    assert!(
+        (area / annulus - 1.0).abs() < 2e-3,
+        "{area} against {annulus}"
+    );
+}
+
+fn common_sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}

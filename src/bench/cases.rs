@@ -6,7 +6,8 @@
 //! lambda, so its measured quantity is the energy U (eq. energy); it is seeded with the
 //! faceted ansatz of six sides, as facet nucleation needs (it reaches the lowest energy of
 //! the 4-, 5- and 6-sided seeds, where a lobed seed leaves the ladder without a monotone
-//! energy). The latex ribbon is the
+//! energy). Its meshes are graded at the seed's corners (`shell::grade`), as `predict`
+//! grades every polygon seed. The latex ribbon is the
 //! example spec `examples/latex-half-ring.toml` with the radial curvature kappa(r) of its
 //! stretched strips.
 
@@ -97,7 +98,7 @@ pub(crate) fn faceted_ring() -> Case {
     let w = 10.0;
     Case {
         id: "faceted-ring",
-        title: "closed ring R=50 w=10 t=0.05 nu=0.5, kappa w = pi (6-sided polygon seed)".into(),
+        title: "closed ring R=50 w=10 t=0.05 nu=0.5, kappa w = pi (6-sided polygon seed, graded at its corners)".into(),
         problem: Problem {
             mid_radius_mm: 50.0,
             width_mm: w,

@@ -38,7 +38,7 @@ impl Plan {
             across: vec![2, 4, 6, 8, 12, 16, 24],
             tolerances: vec![1e-2, 1e-4, 1e-9],
             tolerance_sweep_max_across: 12,
-            slow_max_across: 8,
+            slow_max_across: 12,
             max_iterations: 200,
         }
     }
@@ -228,7 +228,15 @@ pub fn run_case(case: &Case, plan: &Plan, each: &mut dyn FnMut(&Run)) -> Result<
             if tol != reference_tol && (case.slow || across > plan.tolerance_sweep_max_across) {
                 continue;
             }
-            let run = solve_one(case, across, tol, plan.max_iterations)?;
+            // A slow case needs hundreds of iterations per rung; an unconverged rung would
+            // put Newton's error into the extrapolation, so it gets the solver's own budget.
+            let budget = if case.slow {
+                plan.max_iterations
+                    .max(SolveOptions::default().max_iterations)
+            } else {
+                plan.max_iterations
+            };
+            let run = solve_one(case, across, tol, budget)?;
             each(&run);
             runs.push(run);
         }
@@ -291,6 +299,17 @@ pub(crate) fn solve_one(
     )
 }
 
+/// The facets of a solve: on a mesh graded at the seed's corners, as the prediction's
+/// classifier counts them (it bins by angle, so fine and coarse columns weigh alike).
+fn facets(case: &Case, sol: &shell::Solution) -> Option<usize> {
+    let p = &case.problem;
+    let corners = shell::initial::corners_rad(case.initial, p.span.angle_rad(), p.span.is_closed());
+    if corners.is_empty() {
+        return sol.facets;
+    }
+    crate::predict::solve::classify_solution(sol, p.span, p.mid_radius_mm, p.width_mm).facets
+}
+
 fn solve_with(case: &Case, across: usize, o: &SolveOptions) -> Result<Run> {
     let sol = shell::solve(&case.problem, o)?;
     let value = match case.quantity {
@@ -308,7 +327,7 @@ fn solve_with(case: &Case, across: usize, o: &SolveOptions) -> Result<Run> {
         stop: sol.stop,
         overcurvature: sol.overcurvature,
         energy: sol.energy.total,
-        facets: sol.facets,
+        facets: facets(case, &sol),
         value,
     })
 }

@@ -1,5 +1,7 @@
-//! One prediction, end to end: solve every initial state of the [`Inputs`] in parallel, keep the lowest energy, classify it, list
-//! every distinct converged state, and set them beside the analytic model.
+//! One prediction, end to end: solve every initial state of the [`Inputs`] in parallel (one
+//! polygon further out when the lowest state has the most or fewest sides tried), keep the
+//! lowest energy, classify it, list every distinct converged state, and set them beside the
+//! analytic model.
 
 use super::classify::{classify, Classification, FaceSample};
 use super::memory;
@@ -45,12 +47,7 @@ pub(crate) fn classify_solution(
         Span::Arc { opening_rad } => (-0.5 * opening_rad, false),
         Span::Closed => (0.0, true),
     };
-    let th_bins = {
-        let mut ths: Vec<f64> = m.coords.iter().map(|c| c[1]).collect();
-        ths.sort_by(|a, b| a.total_cmp(b));
-        ths.dedup();
-        ths.len().max(16)
-    };
+    let th_bins = theta_bins(&m.coords, span.angle_rad(), closed);
     classify(
         &faces,
         theta_min,
@@ -61,6 +58,34 @@ pub(crate) fn classify_solution(
         sol.energy.bending,
         0.5 * crate::theory::facet_angle_rad(mid_radius_mm, width_mm),
     )
+}
+
+/// Bins along theta for the classifier: as many as the mesh has columns when they are
+/// equal, and no narrower than the widest column when they are graded (a bin narrower than
+/// its column may hold no face, and the empty bins beside a full one would make it a peak).
+fn theta_bins(coords: &[[f64; 2]], span_rad: f64, closed: bool) -> usize {
+    let mut ths: Vec<f64> = coords.iter().map(|c| c[1]).collect();
+    ths.sort_by(|a, b| a.total_cmp(b));
+    ths.dedup();
+    let mut widest = ths.windows(2).map(|w| w[1] - w[0]).fold(0.0, f64::max);
+    if closed {
+        if let (Some(first), Some(last)) = (ths.first(), ths.last()) {
+            widest = widest.max(first + span_rad - last);
+        }
+    }
+    let columns = if closed {
+        ths.len()
+    } else {
+        ths.len().saturating_sub(1)
+    };
+    let fit = if widest > 0.0 {
+        ((span_rad / widest) * (1.0 + 1e-9)).floor() as usize
+    } else {
+        columns
+    };
+    // Equal columns (whatever the round-off in their widths): one bin per vertex column.
+    let bins = if fit >= columns { ths.len() } else { fit };
+    bins.max(16)
 }
 
 /// Solve every candidate (in parallel), keep the lowest total energy; when none converged
@@ -79,6 +104,10 @@ pub fn predict(i: &Inputs, progress: Option<ProgressFn>) -> Result<Prediction> {
         tried.solve(i, &[f], progress);
         crate::interrupt::check()?;
     }
+    if let Some(further) = further_seed(&i.candidates, &tried, i.problem.span) {
+        tried.solve(i, &[further], progress);
+        crate::interrupt::check()?;
+    }
     let states = distinct(&tried.found, &i.analytic);
     let (sol, cls) = match tried.best {
         Some(b) => b,
@@ -88,6 +117,34 @@ pub fn predict(i: &Inputs, progress: Option<ProgressFn>) -> Result<Prediction> {
     p.record.states = states;
     p.record.memory = memory::record(&cost);
     Ok(p)
+}
+
+/// The polygon one side further out when the lowest converged state sits at an edge of the
+/// polygon seeds tried (as many facets as the most sides tried, or as few as the fewest), so
+/// that the answer is not the edge of the seed range; None when the seeds are not a range
+/// of polygons (the spec named its start) or the lowest state lies inside it.
+fn further_seed(candidates: &[Initial], tried: &Tried, span: Span) -> Option<Initial> {
+    let sides: Vec<u32> = candidates
+        .iter()
+        .filter_map(|c| match c {
+            Initial::Polygon { sides } => Some(*sides),
+            _ => None,
+        })
+        .collect();
+    let (lo, hi) = (*sides.iter().min()?, *sides.iter().max()?);
+    if lo == hi {
+        return None;
+    }
+    let (best, cls) = tried.best.as_ref()?;
+    let facets = cls.facets.filter(|_| best.converged)? as u32;
+    let fewest = if span.is_closed() { 3 } else { 1 };
+    if facets >= hi {
+        Some(Initial::Polygon { sides: hi + 1 })
+    } else if facets <= lo && lo > fewest {
+        Some(Initial::Polygon { sides: lo - 1 })
+    } else {
+        None
+    }
 }
 
 /// The starts solved so far.

@@ -121,9 +121,7 @@ fn polygon_point(
     u: f64,
     theta: f64,
 ) -> [f64; 3] {
-    let n = (sides as f64).max((span_rad / (std::f64::consts::TAU / 3.0)).ceil());
-    let d = span_rad / n;
-    let start = if closed { 0.0 } else { -0.5 * span_rad };
+    let (n, d, start) = sectors(span_rad, closed, sides);
     let k = ((theta - start) / d).floor().clamp(0.0, n - 1.0);
     let phi = start + (k + 0.5) * d;
     let apothem = r * (0.5 * d) / (0.5 * d).tan();
@@ -132,6 +130,27 @@ fn polygon_point(
     let (c, s) = (phi.cos(), phi.sin());
     let scale = apothem + sx;
     [scale * (c - along * s), scale * (s + along * c), sz]
+}
+
+/// The sectors of the faceted ansatz: their number (`sides`, or more where a sector would
+/// span over 120 degrees), their angle and where the first one starts.
+fn sectors(span_rad: f64, closed: bool, sides: u32) -> (f64, f64, f64) {
+    let n = (sides as f64).max((span_rad / (std::f64::consts::TAU / 3.0)).ceil());
+    let start = if closed { 0.0 } else { -0.5 * span_rad };
+    (n, span_rad / n, start)
+}
+
+/// theta (rad) of the corners an initial state puts in the ribbon, increasing: the mitres
+/// between the sectors of a polygon (an open arc's free ends are not corners), none for the
+/// smooth starts.
+pub fn corners_rad(initial: Initial, span_rad: f64, closed: bool) -> Vec<f64> {
+    let Initial::Polygon { sides } = initial else {
+        return Vec::new();
+    };
+    let (n, d, start) = sectors(span_rad, closed, sides);
+    let n = n as usize;
+    let first = if closed { 0 } else { 1 };
+    (first..n).map(|k| start + k as f64 * d).collect()
 }
 
 /// Six coordinates that pin the rigid motions: all of vertex A, the two coordinates of B

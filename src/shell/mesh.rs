@@ -47,10 +47,22 @@ impl Mesh {
             (s_range[1] - s_range[0]) / (nt - 1) as f64
         };
         let du = (u_range[1] - u_range[0]) / (nu - 1) as f64;
+        let us: Vec<f64> = (0..nu).map(|i| u_range[0] + i as f64 * du).collect();
+        let ss: Vec<f64> = (0..nt).map(|j| s_range[0] + j as f64 * ds).collect();
+        Self::tensor(&us, &ss, closed)
+    }
+
+    /// A structured mesh on the tensor product of increasing knots `us` (across) and `ss`
+    /// (along; for a closed ring the last column of cells joins `ss`'s last knot to its
+    /// first, one period on). The cells are split by the same alternating diagonals as
+    /// [`Mesh::grid`], whatever the spacing, so a graded mesh keeps the grid's symmetry.
+    pub fn tensor(us: &[f64], ss: &[f64], closed: bool) -> Mesh {
+        let (nu, nt) = (us.len(), ss.len());
+        assert!(nu >= 2 && nt >= 2, "grid needs at least 2 x 2 vertices");
         let mut coords = Vec::with_capacity(nu * nt);
-        for j in 0..nt {
-            for i in 0..nu {
-                coords.push([u_range[0] + i as f64 * du, s_range[0] + j as f64 * ds]);
+        for &s in ss {
+            for &u in us {
+                coords.push([u, s]);
             }
         }
         let id = |i: usize, j: usize| (j % nt) * nu + i;

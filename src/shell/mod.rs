@@ -19,6 +19,7 @@ pub mod budget;
 pub mod descent;
 pub mod element;
 pub mod export;
+pub mod grade;
 pub mod hinge;
 pub mod initial;
 pub mod measure;
@@ -30,6 +31,7 @@ mod problem;
 pub mod prolong;
 mod solution;
 
+pub use grade::{Grading, Refinement};
 pub use initial::Initial;
 pub use newton::{Convexify, Progress, StopReason, Timings};
 pub use options::SolveOptions;
@@ -46,13 +48,21 @@ pub fn build_model(problem: &Problem, options: &SolveOptions) -> Result<Model> {
     let closed = problem.span.is_closed();
     let span = problem.span.angle_rad();
     let length = problem.mid_radius_mm * span;
-    let (across, along) = mesh::resolution(
+    let (mut across, mut along) = mesh::resolution(
         problem.width_mm,
         length,
         options.target_triangles,
         options.mesh_size_mm,
         closed,
     );
+    let corners = initial::corners_rad(options.initial, span, closed);
+    let graded = matches!(options.grading, Grading::SeedCorners(_)) && !corners.is_empty();
+    if graded && options.mesh_size_mm.is_none() {
+        // The same budget, spent where a faceted shape needs it: the graded columns free
+        // triangles from the sections, and the rolled cross-section takes them.
+        let kappa_w = problem.kappa.at(problem.mid_radius_mm, 0.0).abs() * problem.width_mm;
+        (across, along) = grade::budget(across, kappa_w, options.target_triangles, closed);
+    }
     if 2 * across * along > 5_000_000 {
         return Err(Error::invalid(
             "solver.mesh_size_mm",
@@ -66,7 +76,16 @@ pub fn build_model(problem: &Problem, options: &SolveOptions) -> Result<Model> {
     } else {
         ([-0.5 * span, 0.5 * span], along + 1)
     };
-    let mesh = Mesh::grid(across + 1, nt, [-half_w, half_w], s_range, closed);
+    let mesh = match options.grading {
+        Grading::Uniform => Mesh::grid(across + 1, nt, [-half_w, half_w], s_range, closed),
+        Grading::SeedCorners(refinement) => {
+            let us = grade::knots([-half_w, half_w], false, across, &[], 0.0, &refinement);
+            let core =
+                refinement.core_half_widths * corner_width_mm(problem) / problem.mid_radius_mm;
+            let ss = grade::knots(s_range, closed, along, &corners, core, &refinement);
+            Mesh::tensor(&us, &ss, closed)
+        }
+    };
     let r = problem.mid_radius_mm;
     let kappa = problem.kappa;
     Ok(Model::new(
@@ -76,6 +95,13 @@ pub fn build_model(problem: &Problem, options: &SolveOptions) -> Result<Model> {
         problem.poisson,
         problem.thickness_mm,
     ))
+}
+
+/// The width of a faceted ribbon's corners, `sqrt(t w)`: the boundary layer over which a
+/// cross-section rolled to kappa unrolls to turn the tube's axis (bending `t^2 kappa^2`
+/// against stretching over the width, "Shape transitions").
+pub fn corner_width_mm(problem: &Problem) -> f64 {
+    (problem.thickness_mm * problem.width_mm).sqrt()
 }
 
 /// Solve a problem.

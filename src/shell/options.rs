@@ -1,5 +1,6 @@
 //! The solve's settings: mesh resolution, Newton's stopping rule and the initial state.
 
+use super::grade::Grading;
 use super::initial::Initial;
 use super::newton::{Convexify, NewtonSettings};
 
@@ -17,6 +18,9 @@ pub struct SolveOptions {
     pub max_iterations: usize,
     /// The state Newton starts from.
     pub initial: Initial,
+    /// How the columns along the ribbon are spaced (graded at a polygon seed's corners by
+    /// default; the budget is the same either way).
+    pub grading: Grading,
     /// How Newton makes the Hessian PSD away from the minimum.
     pub convexify: Convexify,
     /// Switch to the true Hessian below this relative gradient.
@@ -35,6 +39,7 @@ impl Default for SolveOptions {
             tolerance: d.tolerance,
             max_iterations: d.max_iterations,
             initial: Initial::Flat,
+            grading: Grading::default(),
             convexify: d.convexify,
             exact_below: d.exact_below,
             max_saddle_escapes: d.max_saddle_escapes,
