@@ -1112,6 +1112,7 @@ fn polygon_seeds_get_columns_graded_at_their_corners() {
     let seed = shell::Initial::Polygon { sides: 6 };
     let graded = SolveOptions {
         initial: seed,
+        grading: shell::Grading::SeedCorners(shell::Refinement::DEFAULT),
         ..SolveOptions::default()
     };
     let uniform = SolveOptions {
@@ -1125,7 +1126,7 @@ fn polygon_seeds_get_columns_graded_at_their_corners() {
     // The cross-section turns by kappa w = pi: three cells per radian across.
     assert_eq!(g.mesh.nu - 1, 10);
     assert!(
-        g.mesh.nt % 2 == 0,
+        g.mesh.nt.is_multiple_of(2),
         "a closed ring keeps an even column count"
     );
     let nt = g.mesh.nt;

@@ -6,8 +6,8 @@
 //! lambda, so its measured quantity is the energy U (eq. energy); it is seeded with the
 //! faceted ansatz of six sides, as facet nucleation needs (it reaches the lowest energy of
 //! the 4-, 5- and 6-sided seeds, where a lobed seed leaves the ladder without a monotone
-//! energy). Its meshes are graded at the seed's corners (`shell::grade`), as `predict`
-//! grades every polygon seed. The latex ribbon is the
+//! energy). Its meshes are graded at the seed's corners (`shell::grade`). The latex ribbon
+//! is the
 //! example spec `examples/latex-half-ring.toml` with the radial curvature kappa(r) of its
 //! stretched strips.
 

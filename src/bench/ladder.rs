@@ -273,6 +273,7 @@ pub(crate) fn options(
         tolerance,
         max_iterations,
         initial: case.initial,
+        grading: shell::Grading::SeedCorners(shell::Refinement::DEFAULT),
         ..SolveOptions::default()
     }
 }
@@ -281,6 +282,7 @@ pub(crate) fn options(
 pub(crate) fn default_options(case: &Case) -> SolveOptions {
     SolveOptions {
         initial: case.initial,
+        grading: shell::Grading::SeedCorners(shell::Refinement::DEFAULT),
         ..SolveOptions::default()
     }
 }

@@ -1,7 +1,6 @@
-//! One prediction, end to end: solve every initial state of the [`Inputs`] in parallel (one
-//! polygon further out when the lowest state has the most or fewest sides tried), keep the
-//! lowest energy, classify it, list every distinct converged state, and set them beside the
-//! analytic model.
+//! One prediction, end to end: solve every initial state of the [`Inputs`] in parallel, keep
+//! the lowest energy, classify it, list every distinct converged state, and set them beside
+//! the analytic model.
 
 use super::classify::{classify, Classification, FaceSample};
 use super::memory;
@@ -104,10 +103,6 @@ pub fn predict(i: &Inputs, progress: Option<ProgressFn>) -> Result<Prediction> {
         tried.solve(i, &[f], progress);
         crate::interrupt::check()?;
     }
-    if let Some(further) = further_seed(&i.candidates, &tried, i.problem.span) {
-        tried.solve(i, &[further], progress);
-        crate::interrupt::check()?;
-    }
     let states = distinct(&tried.found, &i.analytic);
     let (sol, cls) = match tried.best {
         Some(b) => b,
@@ -117,34 +112,6 @@ pub fn predict(i: &Inputs, progress: Option<ProgressFn>) -> Result<Prediction> {
     p.record.states = states;
     p.record.memory = memory::record(&cost);
     Ok(p)
-}
-
-/// The polygon one side further out when the lowest converged state sits at an edge of the
-/// polygon seeds tried (as many facets as the most sides tried, or as few as the fewest), so
-/// that the answer is not the edge of the seed range; None when the seeds are not a range
-/// of polygons (the spec named its start) or the lowest state lies inside it.
-fn further_seed(candidates: &[Initial], tried: &Tried, span: Span) -> Option<Initial> {
-    let sides: Vec<u32> = candidates
-        .iter()
-        .filter_map(|c| match c {
-            Initial::Polygon { sides } => Some(*sides),
-            _ => None,
-        })
-        .collect();
-    let (lo, hi) = (*sides.iter().min()?, *sides.iter().max()?);
-    if lo == hi {
-        return None;
-    }
-    let (best, cls) = tried.best.as_ref()?;
-    let facets = cls.facets.filter(|_| best.converged)? as u32;
-    let fewest = if span.is_closed() { 3 } else { 1 };
-    if facets >= hi {
-        Some(Initial::Polygon { sides: hi + 1 })
-    } else if facets <= lo && lo > fewest {
-        Some(Initial::Polygon { sides: lo - 1 })
-    } else {
-        None
-    }
 }
 
 /// The starts solved so far.

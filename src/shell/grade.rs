@@ -25,9 +25,10 @@ pub enum Grading {
 }
 
 impl Default for Grading {
-    /// Graded at the seed's corners with the default refinement.
+    /// Equal columns: `predict` keeps them until graded seeds are measured to find the
+    /// same states (on 1520 triangles at R/w = 5 they did not).
     fn default() -> Self {
-        Grading::SeedCorners(Refinement::DEFAULT)
+        Grading::Uniform
     }
 }
 

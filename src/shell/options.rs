@@ -18,8 +18,8 @@ pub struct SolveOptions {
     pub max_iterations: usize,
     /// The state Newton starts from.
     pub initial: Initial,
-    /// How the columns along the ribbon are spaced (graded at a polygon seed's corners by
-    /// default; the budget is the same either way).
+    /// How the columns along the ribbon are spaced (equal by default; the budget is the
+    /// same either way).
     pub grading: Grading,
     /// How Newton makes the Hessian PSD away from the minimum.
     pub convexify: Convexify,
