@@ -59,13 +59,8 @@ fn the_end_retracts_before_the_final_lift() {
     let printed = print::generate(&example(), &ProfileSet::bundled()).unwrap();
     let p = &printed.plan.printer;
     let g = parse::parse(&printed.gcode.text).unwrap();
-    let last = g.moves.iter().rposition(|m| m.is_extrusion()).unwrap();
+    let (last, lift) = common::last_bead_and_lift(&g);
     let z = g.moves[last].to[2];
-    let lift = last
-        + g.moves[last..]
-            .iter()
-            .position(|m| m.to[2] > m.from[2] + 1e-9)
-            .unwrap();
     let between = &g.moves[last + 1..lift];
     let pulled: f64 = between.iter().map(|m| m.e_mm).sum();
     assert!(

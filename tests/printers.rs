@@ -208,13 +208,8 @@ fn check_advance(name: &str, text: &str, printed: &print::Printed) {
 }
 
 fn check_final_retraction(name: &str, g: &Gcode, retract_mm: f64) {
-    let last = g.moves.iter().rposition(|m| m.is_extrusion()).unwrap();
+    let (last, lift) = common::last_bead_and_lift(g);
     let z = g.moves[last].to[2];
-    let lift = last
-        + g.moves[last..]
-            .iter()
-            .position(|m| m.to[2] > m.from[2] + 1e-9)
-            .unwrap();
     let pulled: f64 = g.moves[last + 1..lift].iter().map(|m| m.e_mm).sum();
     assert!(
         (pulled + retract_mm).abs() < 1e-4,

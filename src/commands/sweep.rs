@@ -2,6 +2,7 @@
 
 use super::{Context, Outcome};
 use crate::error::{Error, Result};
+use crate::report::number::num;
 use crate::report::phase::phase_svg;
 use crate::sweep::{fit, row, runner, solve_point, Row, Shard, Sweep, SweepPoint};
 use crate::theory::transitions::{boundary_x, Calibration};
@@ -69,25 +70,6 @@ pub fn slope_lines(rows: &[Row], hint: &str) -> Vec<String> {
     lines
 }
 
-/// `v` to 4 significant digits, plain where that reads well (0.001 to 10 000), else as
-/// 1.234e-5.
-fn sig(v: f64) -> String {
-    let a = v.abs();
-    if a == 0.0 {
-        return "0".into();
-    }
-    if !(1e-3..1e4).contains(&a) {
-        return format!("{v:.3e}").replace(".000e", "e");
-    }
-    let decimals = (3 - a.log10().floor() as i32).max(0) as usize;
-    let s = format!("{v:.decimals$}");
-    if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        s
-    }
-}
-
 /// Fewest boundary points a slope or the model's constant is fitted from.
 const MIN_FIT_POINTS: usize = 3;
 
@@ -148,9 +130,9 @@ pub fn run(path: &Path, out: &Path, shard: Option<&str>, ctx: &Context) -> Resul
             format!(
                 "  point {}: kappa w = {}, R t kappa^2 = {}, t = {} mm: {}",
                 p.index,
-                sig(p.kappa_w),
-                sig(p.rtk2),
-                sig(p.thickness_mm),
+                num(p.kappa_w, 4),
+                num(p.rtk2, 4),
+                num(p.thickness_mm, 4),
                 p.reason
             )
         }));

@@ -197,7 +197,7 @@ pub fn lines(u: &Uncertainty) -> Vec<String> {
             u.source, u.kappa_per_mm[0], u.kappa_per_mm[1], u.kappa_per_mm[2]
         ),
         format!(
-            "  lambda {} .. {} .. {}; facets {} .. {} .. {}; regime {:?} .. {:?} .. {:?}",
+            "  lambda {} .. {} .. {}; facets {} .. {} .. {}; regime {} .. {} .. {}",
             lam(u.overcurvature[0]),
             lam(u.overcurvature[1]),
             lam(u.overcurvature[2]),

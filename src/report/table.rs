@@ -29,7 +29,11 @@ pub(crate) fn prediction_rows(ribbon: &Ribbon, r: &Record) -> Vec<(String, Strin
             "R, w, t (mm)",
             format!(
                 "{}, {}, {}",
-                ribbon.mid_radius_mm, ribbon.width_mm, r.thickness_mm
+                ribbon.mid_radius_mm,
+                ribbon.width_mm,
+                // A thickness summed from layer heights carries round-off: 0.45, not
+                // 0.45000000000000007.
+                (r.thickness_mm * 1e9).round() / 1e9
             ),
         ),
         row(

@@ -328,17 +328,7 @@ pub(crate) fn evaluate_into(
     let (stretching, bending) = strains_energy(a, b, r);
     let da = [a[0] - r.abar[0], a[1] - r.abar[1], a[2] - r.abar[2]];
     let db = [b[0] - r.bbar[0], b[1] - r.bbar[1], b[2] - r.bbar[2]];
-    let wa = 2.0 * r.weight;
-    let wb = 2.0 * r.weight * r.bend_factor;
-    let strains = Strains {
-        wa,
-        wb,
-        ga: qmul(&r.quad, da).map(|v| wa * v),
-        gb: qmul(&r.quad, db).map(|v| wb * v),
-        // Strain Jacobians: ja (3 x 9, positions of own vertices), jb (3 x 21).
-        ja: std::array::from_fn(|k| a_d[k].0),
-        jb: bending_jacobian(&dirs.ds),
-    };
+    let strains = Strains::new(r, da, db, &a_d, &dirs);
     let grad = strains.pull_back();
     if kind != HessianKind::None {
         gauss_newton_into(&mut out.hess, r, &strains);
@@ -369,6 +359,27 @@ struct Strains {
 }
 
 impl Strains {
+    /// The weighted stresses of residuals `da`, `db` and the strain Jacobians: ja (3 x 9,
+    /// positions of own vertices) from the lifted metric `a_d`, jb (3 x 21) from the directors.
+    fn new(
+        r: &FaceRef,
+        da: [f64; 3],
+        db: [f64; 3],
+        a_d: &[Lifted; 3],
+        dirs: &Directors,
+    ) -> Strains {
+        let wa = 2.0 * r.weight;
+        let wb = 2.0 * r.weight * r.bend_factor;
+        Strains {
+            wa,
+            wb,
+            ga: qmul(&r.quad, da).map(|v| wa * v),
+            gb: qmul(&r.quad, db).map(|v| wb * v),
+            ja: std::array::from_fn(|k| a_d[k].0),
+            jb: bending_jacobian(&dirs.ds),
+        }
+    }
+
     /// `J^T` applied to the weighted stresses: the face gradient `ja^T ga + jb^T gb`.
     fn pull_back(&self) -> [f64; NDOF] {
         let (ga, gb, ja, jb) = (&self.ga, &self.gb, &self.ja, &self.jb);
@@ -401,17 +412,7 @@ pub(crate) fn pull_back(
 ) -> [f64; NDOF] {
     let (_, h_v, a_d, h_d) = metric_lifted(local, false);
     let dirs = directors(local, hinges, &h_v, &h_d, false);
-    let wa = 2.0 * r.weight;
-    let wb = 2.0 * r.weight * r.bend_factor;
-    Strains {
-        wa,
-        wb,
-        ga: qmul(&r.quad, da).map(|v| wa * v),
-        gb: qmul(&r.quad, db).map(|v| wb * v),
-        ja: std::array::from_fn(|k| a_d[k].0),
-        jb: bending_jacobian(&dirs.ds),
-    }
-    .pull_back()
+    Strains::new(r, da, db, &a_d, &dirs).pull_back()
 }
 
 /// The metric a and altitudes h with their derivatives over (e1, e2), lifted to (x0, x1,

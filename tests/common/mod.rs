@@ -42,3 +42,15 @@ pub fn walk(dir: &Path) -> Vec<PathBuf> {
     out.sort();
     out
 }
+
+/// In a parsed G-code file: the index of the last extrusion and of the first move after it
+/// that lifts the nozzle (the end sequence's lift).
+pub fn last_bead_and_lift(g: &ribbonfab::print::parse::Gcode) -> (usize, usize) {
+    let last = g.moves.iter().rposition(|m| m.is_extrusion()).unwrap();
+    let lift = last
+        + g.moves[last..]
+            .iter()
+            .position(|m| m.to[2] > m.from[2] + 1e-9)
+            .unwrap();
+    (last, lift)
+}
