@@ -4,7 +4,7 @@
 //! `--kw X` for another kappa w, `--t T` for another thickness, `--nu N` for another Poisson ratio, `--r R` for another
 //! mid-radius, `--closed` for a ring, `--opening-deg D` for another arc, `--exact-below X`
 //! for the true-Hessian switch, `--max-it N` for the iteration
-//! budget, `--once` for one run instead of three, `--toroidal` / `--overcurved` for the
+//! budget, `--once` for one run instead of three, `--toroidal` / `--overcurved` / `--polygon N` for the
 //! initial state, `--descent N` for N steps of steepest descent (the paper's method) with
 //! lambda along the way, `--coarse N` to solve on N triangles first and prolongate that
 //! state to each target mesh (coarse-to-fine continuation), `--geodesic` for
@@ -62,6 +62,14 @@ fn main() {
             "--descent" => descent = it.next().and_then(|v| v.parse().ok()),
             "--toroidal" => initial = Initial::Toroidal,
             "--overcurved" => initial = Initial::Overcurved,
+            "--polygon" => {
+                initial = Initial::Polygon {
+                    sides: it
+                        .next()
+                        .and_then(|v| v.parse().ok())
+                        .expect("a side count"),
+                }
+            }
             "--bench" => {}
             s => {
                 if let Ok(n) = s.parse::<usize>() {
