@@ -18,7 +18,7 @@ use std::path::{Path, PathBuf};
 /// 6: the mesh is stored as the solver's own type, stop reasons and starts typed.
 /// 7: every distinct converged state (`states`).
 /// 8: the estimated and measured memory (`memory`).
-pub(crate) const CACHE_VERSION: u32 = 9;
+pub(crate) const CACHE_VERSION: u32 = 10;
 
 /// A 128-bit FNV-1a hash (two 64-bit lanes with different offsets), hex encoded. Not
 /// cryptographic: it only has to tell inputs apart.
@@ -92,7 +92,8 @@ pub(crate) fn cache_key(i: &Inputs) -> String {
         .field("convexify", &format!("{:?}", o.convexify))
         .f64("exact_below", o.exact_below)
         .field("saddle_escapes", &o.max_saddle_escapes.to_string())
-        .field("geodesic", &o.geodesic.to_string());
+        .field("geodesic", &o.geodesic.to_string())
+        .field("grading", &format!("{:?}", o.grading));
     h.field("candidates", &format!("{:?}", i.candidates))
         .field("fallback", &format!("{:?}", i.fallback));
     h.hex()

@@ -49,7 +49,7 @@ pub const PEAK_RATIO: f64 = 3.0;
 /// t/w = 0.004, kappa w = 0.5 with 14 small edge defects and lambda = 1.005 has 0.64.
 pub const FACETED_STRETCH_RATIO: f64 = 0.3;
 
-/// Classify a solved ribbon.
+/// Classify a solved ribbon on `bins` equal theta bins.
 ///
 /// `span_rad` is theta0 (arc) or 2 pi (ring); `theta_min_rad` is where the span starts;
 /// `bins` the number of theta bins (use about the mesh's theta resolution);
@@ -67,14 +67,97 @@ pub fn classify(
     min_separation_rad: f64,
 ) -> Classification {
     let bins = bins.max(8);
-    let mut wsum = vec![0.0; bins];
-    let mut asum = vec![0.0; bins];
-    for f in faces {
-        let mut x = (f.theta_rad - theta_min_rad) / span_rad;
+    let edges: Vec<f64> = (0..=bins)
+        .map(|i| theta_min_rad + i as f64 / bins as f64 * span_rad)
+        .collect();
+    let centres: Vec<f64> = (0..bins)
+        .map(|i| theta_min_rad + (i as f64 + 0.5) / bins as f64 * span_rad)
+        .collect();
+    let bin_of = |th: f64| {
+        let mut x = (th - theta_min_rad) / span_rad;
         if closed {
             x = x.rem_euclid(1.0);
         }
-        let k = ((x * bins as f64).floor() as isize).clamp(0, bins as isize - 1) as usize;
+        ((x * bins as f64).floor() as isize).clamp(0, bins as isize - 1) as usize
+    };
+    let split = Split {
+        stretching,
+        bending,
+        min_separation_rad,
+    };
+    classify_bins(faces, &edges, &centres, closed, &bin_of, split)
+}
+
+/// Classify on the bins a graded mesh's own columns make: `edges` are the sorted column
+/// boundaries in theta (a ring's last edge is its first plus 2 pi). Columns of unequal
+/// widths are compared by their density, and the median is weighted by width, so the many
+/// narrow columns around a corner do not raise it.
+pub fn classify_columns(
+    faces: &[FaceSample],
+    edges: &[f64],
+    closed: bool,
+    stretching: f64,
+    bending: f64,
+    min_separation_rad: f64,
+) -> Classification {
+    let bins = edges.len().saturating_sub(1).max(1);
+    let centres: Vec<f64> = edges.windows(2).map(|w| 0.5 * (w[0] + w[1])).collect();
+    let (lo, span) = (edges[0], edges[edges.len() - 1] - edges[0]);
+    let bin_of = |th: f64| {
+        let x = if closed {
+            lo + (th - lo).rem_euclid(span)
+        } else {
+            th
+        };
+        edges
+            .partition_point(|&e| e <= x)
+            .saturating_sub(1)
+            .min(bins - 1)
+    };
+    let split = Split {
+        stretching,
+        bending,
+        min_separation_rad,
+    };
+    classify_bins(faces, edges, &centres, closed, &bin_of, split)
+}
+
+/// The energy split and the corner merge distance.
+#[derive(Clone, Copy)]
+struct Split {
+    stretching: f64,
+    bending: f64,
+    min_separation_rad: f64,
+}
+
+/// The value below which half the total weight lies (the upper median for equal weights).
+fn weighted_median(values: &[f64], weights: &[f64]) -> f64 {
+    let mut order: Vec<usize> = (0..values.len()).collect();
+    order.sort_by(|&a, &b| values[a].total_cmp(&values[b]));
+    let total: f64 = weights.iter().sum();
+    let mut cum = 0.0;
+    for &i in &order {
+        cum += weights[i];
+        if cum > 0.5 * total * (1.0 + 1e-12) {
+            return values[i];
+        }
+    }
+    order.last().map_or(0.0, |&i| values[i])
+}
+
+fn classify_bins(
+    faces: &[FaceSample],
+    edges: &[f64],
+    centres: &[f64],
+    closed: bool,
+    bin_of: &dyn Fn(f64) -> usize,
+    split: Split,
+) -> Classification {
+    let bins = centres.len();
+    let mut wsum = vec![0.0; bins];
+    let mut asum = vec![0.0; bins];
+    for f in faces {
+        let k = bin_of(f.theta_rad);
         wsum[k] += f.bending_density * f.area_mm2;
         asum[k] += f.area_mm2;
     }
@@ -83,12 +166,17 @@ pub fn classify(
         .zip(&asum)
         .map(|(w, a)| if *a > 0.0 { w / a } else { 0.0 })
         .collect();
-    let mut sorted = profile.clone();
-    sorted.sort_by(|a, b| a.total_cmp(b));
-    let median = sorted[bins / 2];
+    let widths: Vec<f64> = edges.windows(2).map(|w| w[1] - w[0]).collect();
+    let median = weighted_median(&profile, &widths);
     let peak_floor = PEAK_RATIO * median.max(1e-300);
-    // An arc's free ends carry their own boundary layer: ignore peaks in the end bins.
-    let guard = if closed { 0 } else { (bins / 40).max(1) };
+    // An arc's free ends carry their own boundary layer: ignore peaks within a fortieth of
+    // the span (at least one equal bin) of either end.
+    let (lo, hi) = (edges[0], edges[bins]);
+    let guard = if closed {
+        0.0
+    } else {
+        ((bins / 40).max(1)) as f64 * (hi - lo) / bins as f64
+    };
     let at = |i: isize| -> f64 {
         if closed {
             profile[i.rem_euclid(bins as isize) as usize]
@@ -99,7 +187,10 @@ pub fn classify(
         }
     };
     let mut corners = Vec::new();
-    for (i, &v) in profile.iter().enumerate().take(bins - guard).skip(guard) {
+    for (i, &v) in profile.iter().enumerate() {
+        if !closed && (centres[i] - lo < guard || hi - centres[i] < guard) {
+            continue;
+        }
         let ii = i as isize;
         // A strict maximum over a +-2 bin window (ties broken towards the lower index).
         let is_max = (-2..=2isize).filter(|d| *d != 0).all(|d| {
@@ -110,9 +201,14 @@ pub fn classify(
             }
         });
         if v > peak_floor && is_max {
-            corners.push((v, theta_min_rad + (i as f64 + 0.5) / bins as f64 * span_rad));
+            corners.push((v, centres[i]));
         }
     }
+    let Split {
+        stretching,
+        bending,
+        min_separation_rad,
+    } = split;
     // Non-maximum suppression: keep the highest of corners closer than the separation.
     corners.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.total_cmp(&b.1)));
     let mut kept: Vec<f64> = Vec::new();

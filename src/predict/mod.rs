@@ -13,6 +13,7 @@ pub mod classify;
 pub(crate) mod coarse;
 pub mod memory;
 pub mod record;
+pub(crate) mod regrade;
 pub mod resolve;
 pub mod solve;
 pub mod states;

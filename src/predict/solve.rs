@@ -30,7 +30,7 @@ pub(crate) fn classify_solution(
         .iter()
         .enumerate()
         .map(|(k, f)| {
-            let th = f.iter().map(|&v| m.coords[v][1]).sum::<f64>() / 3.0;
+            let th = face_theta(f.map(|v| m.coords[v][1]), span.is_closed());
             // Reference areas are near uniform by construction; the classifier only needs
             // relative weights, so the actuated area serves.
             let p = |i: usize| m.positions[f[i]];
@@ -46,45 +46,67 @@ pub(crate) fn classify_solution(
         Span::Arc { opening_rad } => (-0.5 * opening_rad, false),
         Span::Closed => (0.0, true),
     };
-    let th_bins = theta_bins(&m.coords, span.angle_rad(), closed);
-    classify(
-        &faces,
-        theta_min,
-        span.angle_rad(),
-        closed,
-        th_bins,
-        sol.energy.stretching,
-        sol.energy.bending,
-        0.5 * crate::theory::facet_angle_rad(mid_radius_mm, width_mm),
-    )
+    let min_separation = 0.5 * crate::theory::facet_angle_rad(mid_radius_mm, width_mm);
+    let (s, b) = (sol.energy.stretching, sol.energy.bending);
+    match column_edges(&m.coords, span.angle_rad(), closed) {
+        Some(edges) => {
+            super::classify::classify_columns(&faces, &edges, closed, s, b, min_separation)
+        }
+        None => classify(
+            &faces,
+            theta_min,
+            span.angle_rad(),
+            closed,
+            theta_bins(&m.coords),
+            s,
+            b,
+            min_separation,
+        ),
+    }
 }
 
-/// Bins along theta for the classifier: as many as the mesh has columns when they are
-/// equal, and no narrower than the widest column when they are graded (a bin narrower than
-/// its column may hold no face, and the empty bins beside a full one would make it a peak).
-fn theta_bins(coords: &[[f64; 2]], span_rad: f64, closed: bool) -> usize {
+/// A face's centroid theta. A ring's last column joins theta near 2 pi to theta = 0: its
+/// vertices are unwrapped first, or the mean would put the face half way round the ring.
+fn face_theta(th: [f64; 3], closed: bool) -> f64 {
+    let lo = th.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = th.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let wrap = closed && hi - lo > std::f64::consts::PI;
+    let unwrapped = th.map(|t| {
+        if wrap && t < lo + std::f64::consts::PI {
+            t + std::f64::consts::TAU
+        } else {
+            t
+        }
+    });
+    (unwrapped[0] + unwrapped[1] + unwrapped[2]) / 3.0
+}
+
+/// The distinct theta of the mesh's vertex columns, sorted.
+fn columns(coords: &[[f64; 2]]) -> Vec<f64> {
     let mut ths: Vec<f64> = coords.iter().map(|c| c[1]).collect();
     ths.sort_by(|a, b| a.total_cmp(b));
     ths.dedup();
-    let mut widest = ths.windows(2).map(|w| w[1] - w[0]).fold(0.0, f64::max);
+    ths
+}
+
+/// Bins along theta for the classifier on equal columns: one per vertex column.
+fn theta_bins(coords: &[[f64; 2]]) -> usize {
+    columns(coords).len().max(16)
+}
+
+/// The column boundaries of a graded mesh (a ring's closed by its first plus 2 pi), or None
+/// when the columns are equal (whatever the round-off in their widths), which the classifier
+/// bins equally.
+fn column_edges(coords: &[[f64; 2]], span_rad: f64, closed: bool) -> Option<Vec<f64>> {
+    let mut ths = columns(coords);
     if closed {
-        if let (Some(first), Some(last)) = (ths.first(), ths.last()) {
-            widest = widest.max(first + span_rad - last);
-        }
+        let first = *ths.first()?;
+        ths.push(first + span_rad);
     }
-    let columns = if closed {
-        ths.len()
-    } else {
-        ths.len().saturating_sub(1)
-    };
-    let fit = if widest > 0.0 {
-        ((span_rad / widest) * (1.0 + 1e-9)).floor() as usize
-    } else {
-        columns
-    };
-    // Equal columns (whatever the round-off in their widths): one bin per vertex column.
-    let bins = if fit >= columns { ths.len() } else { fit };
-    bins.max(16)
+    let widths: Vec<f64> = ths.windows(2).map(|w| w[1] - w[0]).collect();
+    let widest = widths.iter().copied().fold(0.0, f64::max);
+    let narrowest = widths.iter().copied().fold(f64::INFINITY, f64::min);
+    (widths.len() >= 2 && narrowest < widest * (1.0 - 1e-6)).then_some(ths)
 }
 
 /// Solve every candidate (in parallel), keep the lowest total energy; when none converged
@@ -133,7 +155,9 @@ impl Tried {
             .map(|c| {
                 let mut o = i.options.clone();
                 o.initial = *c;
-                (*c, shell::solve_with_progress(&i.problem, &o, progress))
+                let sol = shell::solve_with_progress(&i.problem, &o, progress)
+                    .and_then(|s| super::regrade::regraded(i, &o, s, progress));
+                (*c, sol)
             })
             .collect();
         for (c, r) in results {

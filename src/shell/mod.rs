@@ -44,6 +44,14 @@ use model::{Geometry, Model};
 
 /// The mesh and model of a problem (the solve's first step; exposed for tests and tools).
 pub fn build_model(problem: &Problem, options: &SolveOptions) -> Result<Model> {
+    let span = problem.span.angle_rad();
+    let corners = initial::corners_rad(options.initial, span, problem.span.is_closed());
+    build_model_at(problem, options, &corners)
+}
+
+/// The mesh and model of a problem with its columns graded at `corners` (theta, rad) when
+/// `options.grading` grades, whatever the initial state.
+pub fn build_model_at(problem: &Problem, options: &SolveOptions, corners: &[f64]) -> Result<Model> {
     problem.check()?;
     let closed = problem.span.is_closed();
     let span = problem.span.angle_rad();
@@ -55,7 +63,6 @@ pub fn build_model(problem: &Problem, options: &SolveOptions) -> Result<Model> {
         options.mesh_size_mm,
         closed,
     );
-    let corners = initial::corners_rad(options.initial, span, closed);
     let graded = matches!(options.grading, Grading::SeedCorners(_)) && !corners.is_empty();
     if graded && options.mesh_size_mm.is_none() {
         // The same budget, spent where a faceted shape needs it: the graded columns free
@@ -82,7 +89,7 @@ pub fn build_model(problem: &Problem, options: &SolveOptions) -> Result<Model> {
             let us = grade::knots([-half_w, half_w], false, across, &[], 0.0, &refinement);
             let core =
                 refinement.core_half_widths * corner_width_mm(problem) / problem.mid_radius_mm;
-            let ss = grade::knots(s_range, closed, along, &corners, core, &refinement);
+            let ss = grade::knots(s_range, closed, along, corners, core, &refinement);
             Mesh::tensor(&us, &ss, closed)
         }
     };
@@ -134,6 +141,62 @@ pub fn solve_with_progress(
     sol.overcurvature = theta0.and_then(|t0| measure::overcurvature(&mid, t0));
     sol.wall_s = start.elapsed().as_secs_f64();
     Ok(sol)
+}
+
+/// Solve `problem` again from `previous`, solved with `options` on a mesh graded at
+/// `previous_corners`, on a mesh graded at `corners` (theta, rad): a faceted state found on
+/// equal columns, or with its corners away from where its seed graded the mesh, is re-solved
+/// where its own corners are resolved, starting from the previous state carried over
+/// ([`prolong`]). The iterations and wall time reported are both solves'.
+pub fn solve_regraded(
+    problem: &Problem,
+    options: &SolveOptions,
+    previous: (&Solution, &[f64]),
+    corners: &[f64],
+    progress: Option<&(dyn Fn(Progress) + Sync)>,
+) -> Result<Solution> {
+    let start = std::time::Instant::now();
+    let (previous, previous_corners) = previous;
+    let from = build_model_at(problem, options, previous_corners)?;
+    let model = build_model_at(problem, &regrading(options), corners)?;
+    let q0 = prolong::prolong(&from, &previous.state, &model);
+    // Converged as far as the previous solve was: relative to its first gradient.
+    let warm = SolveOptions {
+        reference_gradient: Some(previous.gradient_norm_absolute / previous.gradient_norm),
+        ..options.clone()
+    };
+    let mut sol = solve_model(&model, q0, &warm, progress)?;
+    if let Span::Arc { opening_rad } = problem.span {
+        let mid = measure::midline(&model, &sol.state);
+        sol.overcurvature = measure::overcurvature(&mid, opening_rad);
+    }
+    sol.iterations += previous.iterations;
+    sol.wall_s = previous.wall_s + start.elapsed().as_secs_f64();
+    Ok(sol)
+}
+
+/// `options` with the columns graded (the default refinement where they were equal).
+pub fn regrading(options: &SolveOptions) -> SolveOptions {
+    SolveOptions {
+        grading: match options.grading {
+            Grading::Uniform => Grading::SeedCorners(Refinement::DEFAULT),
+            g => g,
+        },
+        ..options.clone()
+    }
+}
+
+/// The theta (rad) of the corners `options` grades the mesh at: the initial state's, when
+/// the grading is on.
+pub fn graded_corners(problem: &Problem, options: &SolveOptions) -> Vec<f64> {
+    match options.grading {
+        Grading::Uniform => Vec::new(),
+        Grading::SeedCorners(_) => initial::corners_rad(
+            options.initial,
+            problem.span.angle_rad(),
+            problem.span.is_closed(),
+        ),
+    }
 }
 
 /// `q` translated so that its vertices' centroid is the origin. U is translation-invariant,

@@ -29,6 +29,9 @@ pub struct SolveOptions {
     pub max_saddle_escapes: usize,
     /// Bend Gauss-Newton steps along their geodesic acceleration (off by default).
     pub geodesic: bool,
+    /// The |g0| the tolerance is relative to (None: the first iterate's); see
+    /// [`NewtonSettings::reference_gradient`].
+    pub reference_gradient: Option<f64>,
 }
 
 impl Default for SolveOptions {
@@ -46,6 +49,7 @@ impl Default for SolveOptions {
             exact_below: d.exact_below,
             max_saddle_escapes: d.max_saddle_escapes,
             geodesic: d.geodesic,
+            reference_gradient: d.reference_gradient,
         }
     }
 }
@@ -60,6 +64,7 @@ impl SolveOptions {
             exact_below: self.exact_below,
             max_saddle_escapes: self.max_saddle_escapes,
             geodesic: self.geodesic,
+            reference_gradient: self.reference_gradient,
         }
     }
 }

@@ -40,6 +40,9 @@ impl From<&SolverSettings> for SolveOptions {
             tolerance: s.tolerance,
             max_iterations: s.max_iterations,
             initial: s.initial,
+            // A polygon seed's mesh is graded at its corners, where bending concentrates;
+            // other starts have no corners, and their columns stay equal.
+            grading: shell::Grading::SeedCorners(shell::Refinement::DEFAULT),
             ..shell::SolveOptions::default()
         }
     }

@@ -73,6 +73,10 @@ pub struct NewtonSettings {
     /// toroidal arcs and cuts those of thin ribbons from flat sixfold, but reaches other,
     /// slightly higher minima there and is slower from polygon seeds.
     pub geodesic: bool,
+    /// The |g0| the tolerance is relative to, when given: a warm start (a state carried over
+    /// from another mesh) begins near a minimum, and a tolerance relative to its own small
+    /// first gradient would ask for far more than the cold solve did.
+    pub reference_gradient: Option<f64>,
 }
 
 impl Default for NewtonSettings {
@@ -84,6 +88,7 @@ impl Default for NewtonSettings {
             exact_below: 1e-2,
             max_saddle_escapes: 8,
             geodesic: false,
+            reference_gradient: None,
         }
     }
 }
@@ -144,6 +149,9 @@ pub fn minimize(
         s + b
     };
     let mut run = Run::start(q0, &total, sys.n())?;
+    run.g0 = settings
+        .reference_gradient
+        .filter(|g| *g > 0.0 && g.is_finite());
     for it in 0..=settings.max_iterations {
         crate::interrupt::check()?;
         let exact = run.rel < settings.exact_below;
