@@ -1,6 +1,6 @@
 //! The regime classifier on synthetic bending-density profiles.
 
-use ribbonfab::predict::classify::{classify, FaceSample};
+use ribbonfab::predict::classify::{classify, classify_columns, FaceSample};
 use ribbonfab::theory::transitions::Regime;
 use std::f64::consts::TAU;
 
@@ -77,4 +77,44 @@ fn arc_sections_are_corners_plus_one() {
         .collect();
     let c = classify(&f, -span / 2.0, span, false, 150, 0.0, 1.0, 0.1);
     assert_eq!(c.facets, Some(3));
+}
+
+/// On a graded mesh the classifier bins by the mesh's own columns: five corners, each under
+/// a cluster of narrow columns, are five facets, though the narrow columns around them
+/// outnumber the wide ones (a count-based median would sit in a corner's flank and hide
+/// them), and their thetas are the peak columns'.
+#[test]
+fn graded_columns_show_their_corners_and_a_width_weighted_median() {
+    let corners: Vec<f64> = (0..5).map(|k| (k as f64 + 0.3) * TAU / 5.0).collect();
+    let near = |t: f64| {
+        corners
+            .iter()
+            .map(|c| ((t - c + TAU / 2.0).rem_euclid(TAU) - TAU / 2.0).abs())
+            .fold(f64::INFINITY, f64::min)
+    };
+    // Columns 0.002 rad wide within 0.06 of a corner, 0.1 wide elsewhere.
+    let mut edges = vec![0.0];
+    while *edges.last().unwrap() < TAU - 1e-9 {
+        let t: f64 = *edges.last().unwrap();
+        let h: f64 = if near(t) < 0.06 { 0.002 } else { 0.1 };
+        edges.push((t + h).min(TAU));
+    }
+    let narrow = edges.windows(2).filter(|w| w[1] - w[0] < 0.01).count();
+    assert!(2 * narrow > edges.len(), "most columns are narrow");
+    let faces: Vec<FaceSample> = edges
+        .windows(2)
+        .map(|w| {
+            let t = 0.5 * (w[0] + w[1]);
+            FaceSample {
+                theta_rad: t,
+                area_mm2: w[1] - w[0],
+                bending_density: 0.05 + (-(near(t) / 0.04).powi(2)).exp(),
+            }
+        })
+        .collect();
+    let c = classify_columns(&faces, &edges, true, 0.1, 1.0, 0.3);
+    assert_eq!(c.facets, Some(5), "{:?}", c.corners_rad);
+    for (found, want) in c.corners_rad.iter().zip(&corners) {
+        assert!((found - want).abs() < 0.003, "{found} vs {want}");
+    }
 }

@@ -1054,9 +1054,10 @@ fn max_vertex_gap(a: &[f64], b: &[f64], nv: usize) -> f64 {
 }
 
 /// Prolongation carries a coarse state onto a finer mesh of the same domain: a rolled
-/// (toroidal) state interpolated from 900 to 3500 triangles sits within the bilinear
-/// interpolation error (h^2 kappa / 8 across the width: 0.12 mm for the coarse h = 2.5 mm) of the same state
-/// built on the fine mesh, for an arc and across a ring's seam; onto its own mesh it is exact.
+/// (toroidal) state interpolated from 900 to 3500 triangles sits well within the bilinear
+/// interpolation error (h^2 kappa / 8 across the width: 0.12 mm for the coarse h = 2.5 mm;
+/// the cubic's is third order in h) of the same state built on the fine mesh, for an arc and
+/// across a ring's seam, onto equal and onto graded columns; onto its own mesh it is exact.
 #[test]
 fn prolongation_reproduces_a_rolled_state() {
     use ribbonfab::shell::{build_model, initial, prolong::prolong, Initial};
@@ -1084,10 +1085,33 @@ fn prolongation_reproduces_a_rolled_state() {
         let onto_fine = prolong(&coarse, &qc, &fine);
         let gap = max_vertex_gap(&onto_fine, &qf, nv);
         assert!(
-            gap < 0.2 && gap > 0.0,
+            gap < 0.03 && gap > 0.0,
             "{span:?}: prolonged state {gap} mm from the fine one"
         );
         assert!(onto_fine[3 * nv..].iter().all(|&a| a == 0.0));
+        // Columns graded at three corners (unequal theta knots, across the seam on a ring).
+        let graded_opts = SolveOptions {
+            target_triangles: 3500,
+            grading: shell::Grading::SeedCorners(shell::Refinement::DEFAULT),
+            ..SolveOptions::default()
+        };
+        let corners = [-0.5, 0.1, 1.2].map(|c: f64| match span {
+            shell::Span::Closed => c.rem_euclid(std::f64::consts::TAU),
+            _ => c,
+        });
+        let mut corners = corners.to_vec();
+        corners.sort_by(f64::total_cmp);
+        let graded = shell::build_model_at(&problem, &graded_opts, &corners).expect("model");
+        let qg = initial::state(
+            &graded,
+            Initial::Toroidal,
+            PI / 20.0,
+            span.angle_rad(),
+            10.0,
+        );
+        let onto_graded = prolong(&coarse, &qc, &graded);
+        let gap = max_vertex_gap(&onto_graded, &qg, graded.vertex_count());
+        assert!(gap < 0.03, "{span:?}: onto graded columns {gap} mm");
         let onto_self = prolong(&coarse, &qc, &coarse);
         let self_gap = max_vertex_gap(&onto_self, &qc, coarse.vertex_count());
         assert!(self_gap < 1e-9, "{span:?}: onto its own mesh {self_gap} mm");

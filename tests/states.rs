@@ -291,3 +291,13 @@ fn no_bundled_example_is_refused_as_too_coarse() {
     }
     assert!(checked > 100, "{checked} specs checked");
 }
+
+/// `solver.grading` takes "uniform" or "corners"; anything else is refused by name.
+#[test]
+fn an_unknown_grading_is_refused_by_name() {
+    let text = thin_ring(5.0, 900) + "grading = \"adaptive\"\n";
+    let e = ribbonfab::spec::Spec::parse(&text).unwrap_err().to_string();
+    assert!(e.contains("solver.grading") && e.contains("corners"), "{e}");
+    let ok = thin_ring(5.0, 900) + "grading = \"corners\"\n";
+    assert!(ribbonfab::spec::Spec::parse(&ok).unwrap().solver.graded);
+}

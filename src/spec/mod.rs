@@ -144,6 +144,9 @@ pub struct SolverSettings {
     pub route: Option<Route>,
     /// Y, when given (it only scales the energy, like `ribbon.young_mpa`).
     pub young_mpa: Option<f64>,
+    /// Columns graded at the corners of each faceted state (`solver.grading = "corners"`)
+    /// instead of equal columns.
+    pub graded: bool,
 }
 
 impl Default for SolverSettings {
@@ -161,6 +164,7 @@ impl Default for SolverSettings {
             resolution_given: false,
             route: None,
             young_mpa: None,
+            graded: false,
         }
     }
 }

@@ -80,6 +80,8 @@ pub struct SolverToml {
     /// "print" or "cut".
     pub route: Option<String>,
     pub young_mpa: Option<f64>,
+    /// "uniform" (default) or "corners": columns graded at each faceted state's corners.
+    pub grading: Option<String>,
 }
 
 /// `initial = "flat" | "toroidal" | "overcurved"`, `initial = { lobes = 5, amplitude_mm = 0.5 }`

@@ -40,9 +40,13 @@ impl From<&SolverSettings> for SolveOptions {
             tolerance: s.tolerance,
             max_iterations: s.max_iterations,
             initial: s.initial,
-            // A polygon seed's mesh is graded at its corners, where bending concentrates;
-            // other starts have no corners, and their columns stay equal.
-            grading: shell::Grading::SeedCorners(shell::Refinement::DEFAULT),
+            // Graded: a polygon seed's mesh at its corners, where bending concentrates, and
+            // every faceted state re-solved at its own (predict).
+            grading: if s.graded {
+                shell::Grading::SeedCorners(shell::Refinement::DEFAULT)
+            } else {
+                shell::Grading::Uniform
+            },
             ..shell::SolveOptions::default()
         }
     }

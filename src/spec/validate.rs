@@ -419,6 +419,17 @@ fn validate_solver(s: &raw::SolverToml) -> Result<SolverSettings> {
         out.young_mpa = Some(positive("solver.young_mpa", y, " MPa")?);
     }
     out.route = s.route.as_deref().map(validate_route).transpose()?;
+    out.graded = match s.grading.as_deref() {
+        None | Some("uniform") => false,
+        Some("corners") => true,
+        Some(o) => {
+            return Err(Error::invalid(
+                "solver.grading",
+                format!("{o:?}"),
+                "expected \"uniform\" (equal columns) or \"corners\" (columns graded at each faceted state's corners)",
+            ))
+        }
+    };
     out.auto_initial = s.initial.is_none();
     out.initial = s
         .initial
