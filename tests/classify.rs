@@ -92,11 +92,16 @@ fn graded_columns_show_their_corners_and_a_width_weighted_median() {
             .map(|c| ((t - c + TAU / 2.0).rem_euclid(TAU) - TAU / 2.0).abs())
             .fold(f64::INFINITY, f64::min)
     };
-    // Columns 0.002 rad wide within 0.06 of a corner, 0.1 wide elsewhere.
+    // Columns 0.002 rad wide within 0.06 of a corner, up to 0.1 wide elsewhere.
     let mut edges = vec![0.0];
     while *edges.last().unwrap() < TAU - 1e-9 {
         let t: f64 = *edges.last().unwrap();
-        let h: f64 = if near(t) < 0.06 { 0.002 } else { 0.1 };
+        // Wide columns shrink as they approach a corner's zone, so none spans a corner.
+        let h: f64 = if near(t) < 0.06 {
+            0.002
+        } else {
+            (near(t) - 0.058).clamp(0.002, 0.1)
+        };
         edges.push((t + h).min(TAU));
     }
     let narrow = edges.windows(2).filter(|w| w[1] - w[0] < 0.01).count();

@@ -3,7 +3,8 @@
 //! state moved onto columns graded at its own corners).
 //!
 //! The positions are interpolated by cubic Hermite splines in u and in theta (tangents from
-//! the neighbouring knots, one-sided at an arc's ends and across the width's edges).
+//! the parabola through each knot and its neighbours, one-sided at an arc's ends and the
+//! width's edges).
 //! Piecewise-linear interpolation would put the fine vertices inside a coarse cell on its
 //! chords: a rolled cross-section turning by 20 degrees per cell then loses 0.5% of its
 //! length to the chord, a membrane strain whose energy exceeds the whole converged energy
@@ -62,13 +63,25 @@ impl Axis {
         let (x0, x1) = (self.at(i), self.at(i + 1));
         let h = x1 - x0;
         let (p0, p1) = (p(self.index(i)), p(self.index(i + 1)));
-        // The slope at knot j from its neighbours (one-sided at an open end).
+        // The slope at knot j: the derivative of the parabola through it and its two
+        // neighbours (the next two at an open end), second order on any spacing.
         let slope = |j: isize, pj: [f64; 3]| -> [f64; 3] {
-            let (lo, hi) = (self.get(j - 1), self.get(j + 1));
-            let (xa, pa) = lo.map_or((self.at(j), pj), |x| (x, p(self.index(j - 1))));
-            let (xb, pb) = hi.map_or((self.at(j), pj), |x| (x, p(self.index(j + 1))));
-            let d = xb - xa;
-            std::array::from_fn(|c| if d > 0.0 { (pb[c] - pa[c]) / d } else { 0.0 })
+            let picks = match (self.get(j - 1), self.get(j + 1)) {
+                (Some(_), Some(_)) => [j - 1, j, j + 1],
+                (None, Some(_)) if self.get(j + 2).is_some() => [j, j + 1, j + 2],
+                (Some(_), None) if self.get(j - 2).is_some() => [j - 2, j - 1, j],
+                // Two knots only: the chord.
+                (None, Some(_)) => {
+                    return chord(self.at(j), pj, self.at(j + 1), p(self.index(j + 1)))
+                }
+                (Some(_), None) => {
+                    return chord(self.at(j - 1), p(self.index(j - 1)), self.at(j), pj)
+                }
+                (None, None) => return [0.0; 3],
+            };
+            let xs = picks.map(|k| self.at(k));
+            let ps = picks.map(|k| if k == j { pj } else { p(self.index(k)) });
+            parabola_slope(xs, ps, self.at(j))
         };
         let (m0, m1) = (slope(i, p0), slope(i + 1, p1));
         let (f2, f3) = (f * f, f * f * f);
@@ -78,6 +91,24 @@ impl Axis {
         let h11 = f3 - f2;
         std::array::from_fn(|c| h00 * p0[c] + h10 * h * m0[c] + h01 * p1[c] + h11 * h * m1[c])
     }
+}
+
+/// The slope of the chord from (xa, pa) to (xb, pb).
+fn chord(xa: f64, pa: [f64; 3], xb: f64, pb: [f64; 3]) -> [f64; 3] {
+    std::array::from_fn(|c| (pb[c] - pa[c]) / (xb - xa))
+}
+
+/// The derivative at `x` of the parabola through three points (Lagrange form).
+fn parabola_slope(xs: [f64; 3], ps: [[f64; 3]; 3], x: f64) -> [f64; 3] {
+    let mut out = [0.0; 3];
+    for k in 0..3 {
+        let (l, m) = ((k + 1) % 3, (k + 2) % 3);
+        let w = ((x - xs[l]) + (x - xs[m])) / ((xs[k] - xs[l]) * (xs[k] - xs[m]));
+        for c in 0..3 {
+            out[c] += w * ps[k][c];
+        }
+    }
+    out
 }
 
 /// The state of `coarse` (`q`) carried onto `fine`: each fine vertex gets the bicubic
