@@ -136,6 +136,10 @@ fn main() {
             .collect();
         match &runs[0] {
             Ok(s) => {
+                eprintln!(
+                    "{} triangles: facets {:?}, stable {:?}, |g|/|g0| {:.2e}, {} factorisations",
+                    s.triangles, s.facets, s.stable, s.gradient_norm, s.timings.factorisations
+                );
                 let mut walls: Vec<f64> = runs
                     .iter()
                     .map(|r| r.as_ref().map_or(f64::NAN, |s| s.wall_s))

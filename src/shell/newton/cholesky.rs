@@ -22,6 +22,22 @@ pub(crate) struct Cholesky {
     solve_mem: MemBuffer,
     /// Scratch for shifted copies of the matrix.
     shifted: Vec<f64>,
+    /// The ladder rung of the last [`Cholesky::factor_shifted`] when it needed a shift.
+    last_rung: Option<usize>,
+    /// Numeric factorisations attempted, failed ones included.
+    pub(crate) factorisations: usize,
+}
+
+/// The shifts `factor_shifted` tries: tenfold from 1e-10 of `floor` while at most 1e10 of
+/// it (built by repeated multiplication, so every rung is the same number on every call).
+fn ladder(floor: f64) -> Vec<f64> {
+    let mut rungs = Vec::with_capacity(21);
+    let mut sigma = 1e-10 * floor;
+    while sigma <= 1e10 * floor {
+        rungs.push(sigma);
+        sigma *= 10.0;
+    }
+    rungs
 }
 
 /// The symbolic analysis the solve uses (AMD ordering, forced supernodal) of `pattern`
@@ -51,11 +67,14 @@ impl Cholesky {
             factor_mem,
             solve_mem,
             shifted: Vec::new(),
+            last_rung: None,
+            factorisations: 0,
         })
     }
 
     /// Factor `a`; false when it is not numerically positive definite.
     pub(crate) fn factor(&mut self, a: SparseColMatRef<'_, usize, f64>) -> bool {
+        self.factorisations += 1;
         self.symbolic
             .factorize_numeric_llt(
                 &mut self.values,
@@ -89,10 +108,17 @@ impl Cholesky {
     }
 
     /// Factor `values`, or when it is not positive definite `values + sigma I` with sigma
-    /// growing tenfold from 1e-10 of `scale` (the mean |diagonal|) up to 1e10 of it. An
-    /// indefinite true Hessian is thus kept, shifted, rather than swapped for Gauss-Newton:
-    /// on thin rings that converges in far fewer iterations. Returns the shift used (0 when
-    /// none was needed); an error when even the largest shift fails.
+    /// the smallest rung of a tenfold ladder from 1e-10 of `scale` (the mean |diagonal|) up
+    /// to 1e10 of it. An indefinite true Hessian is thus kept, shifted, rather than swapped
+    /// for Gauss-Newton: on thin rings that converges in far fewer iterations. Returns the
+    /// shift used (0 when none was needed); an error when even the largest shift fails.
+    ///
+    /// Successive Hessians of a solve need about the same shift, and a failed factorisation
+    /// costs as much as one that succeeds: after a shifted factorisation at rung k the next
+    /// call starts by testing rung k - 1. When that fails, the climb starts at rung k
+    /// (success is monotone in sigma, so no lower rung can succeed): two factorisations
+    /// instead of k + 2. When it succeeds, the shift fell and [`Cholesky::descend`] finds
+    /// how far, so the shift is the smallest that works either way.
     pub(crate) fn factor_shifted(
         &mut self,
         pattern: SymbolicSparseColMatRef<'_, usize>,
@@ -100,18 +126,58 @@ impl Cholesky {
         values: &[f64],
         scale: f64,
     ) -> Result<f64> {
-        if self.factor(SparseColMatRef::new(pattern, values)) {
+        let rungs = ladder(scale.max(1e-300));
+        let mut from = 0;
+        if let Some(k) = self.last_rung.filter(|&k| k > 0 && k <= rungs.len()) {
+            if !self.factor_with_shift(pattern, diag_pos, values, rungs[k - 1]) {
+                from = k;
+            } else {
+                self.last_rung = None;
+                return Ok(self.descend(pattern, diag_pos, values, &rungs, k - 1));
+            }
+        }
+        self.last_rung = None;
+        if from == 0 && self.factor(SparseColMatRef::new(pattern, values)) {
             return Ok(0.0);
         }
-        let floor = scale.max(1e-300);
-        let mut sigma = 1e-10 * floor;
-        while sigma <= 1e10 * floor {
+        for (k, &sigma) in rungs.iter().enumerate().skip(from) {
             if self.factor_with_shift(pattern, diag_pos, values, sigma) {
+                self.last_rung = Some(k);
                 return Ok(sigma);
             }
-            sigma *= 10.0;
         }
         Err(Error::Solver("Hessian factorisation failed".into()))
+    }
+
+    /// The smallest shift that factors when rung `ok` is known to: the unshifted matrix
+    /// first (the shift often falls to zero at once), then down the ladder from `ok` while
+    /// rungs factor. The factor left in place is the one of the shift returned.
+    fn descend(
+        &mut self,
+        pattern: SymbolicSparseColMatRef<'_, usize>,
+        diag_pos: &[usize],
+        values: &[f64],
+        rungs: &[f64],
+        ok: usize,
+    ) -> f64 {
+        if self.factor(SparseColMatRef::new(pattern, values)) {
+            return 0.0;
+        }
+        let mut lowest = ok;
+        let mut in_place = false;
+        while lowest > 0 {
+            in_place = self.factor_with_shift(pattern, diag_pos, values, rungs[lowest - 1]);
+            if !in_place {
+                break;
+            }
+            lowest -= 1;
+        }
+        if !in_place {
+            // The last factorisation tried failed: redo the lowest that succeeded.
+            self.factor_with_shift(pattern, diag_pos, values, rungs[lowest]);
+        }
+        self.last_rung = Some(lowest);
+        rungs[lowest]
     }
 
     /// Solve `A x = rhs` in place with the last successful factorisation.
@@ -169,6 +235,48 @@ mod tests {
         // The solve is with the shifted matrix [[11, 3], [3, 11]].
         let x = chol.solve_vec(&[14.0, 14.0]);
         assert!((x[0] - 1.0).abs() < 1e-12 && (x[1] - 1.0).abs() < 1e-12);
+    }
+
+    /// Factor `values` with a fresh ladder and with `chol`'s remembered one: the shifts must
+    /// agree. Returns the factorisations `chol` spent.
+    fn same_shift_as_fresh(chol: &mut Cholesky, values: &[f64]) -> usize {
+        let pattern = two_by_two();
+        let mut fresh = Cholesky::new(pattern.as_ref()).unwrap();
+        let expected = fresh
+            .factor_shifted(pattern.as_ref(), &[0, 2], values, 1.0)
+            .unwrap();
+        let before = chol.factorisations;
+        let shift = chol
+            .factor_shifted(pattern.as_ref(), &[0, 2], values, 1.0)
+            .unwrap();
+        assert_eq!(shift, expected, "{values:?}");
+        // The factor left in place is that of the shifted matrix.
+        let x = chol.solve_vec(&[values[0] + shift + values[1], values[1] + values[2] + shift]);
+        assert!(
+            (x[0] - 1.0).abs() < 1e-9 && (x[1] - 1.0).abs() < 1e-9,
+            "{x:?}"
+        );
+        chol.factorisations - before
+    }
+
+    #[test]
+    fn the_shift_search_starts_next_to_the_last_shift_and_finds_the_same_one() {
+        let pattern = two_by_two();
+        let mut chol = Cholesky::new(pattern.as_ref()).unwrap();
+        // Lowest eigenvalue -2: rung 1e1 factors (the unshifted try and 11 rungs first).
+        let deep = [1.0, 3.0, 1.0];
+        assert_eq!(same_shift_as_fresh(&mut chol, &deep), 13);
+        // The same matrix again: the rung below fails, the rung itself succeeds.
+        assert_eq!(same_shift_as_fresh(&mut chol, &deep), 2);
+        // A milder one (lowest eigenvalue -0.02, rung 1e-1): found going down.
+        let mild = [1.0, 1.02, 1.0];
+        same_shift_as_fresh(&mut chol, &mild);
+        // A deeper one than last time: found going up.
+        same_shift_as_fresh(&mut chol, &deep);
+        // Positive definite after a shift: unshifted.
+        let pd = [4.0, 1.0, 3.0];
+        assert_eq!(same_shift_as_fresh(&mut chol, &pd), 2);
+        assert_eq!(same_shift_as_fresh(&mut chol, &pd), 1);
     }
 
     #[test]

@@ -165,6 +165,15 @@ pub fn minimize(
         // is honoured between them, not only once per iteration.
         crate::interrupt::check()?;
         let (d, slope, shift) = sys.newton_direction(&run.g, run.gnorm, &clocks)?;
+        if converge::at_energy_floor(exact, shift, slope, run.energy) {
+            // Already as low as U resolves: no step can pass Armijo, so take none.
+            run.iterations = it;
+            let _c = clock(&clocks.checks);
+            if run.leave_saddle(&mut sys, it, settings, &total) {
+                continue;
+            }
+            break;
+        }
         let accel = (settings.geodesic && !exact).then(|| {
             let _c = clock(&clocks.solve);
             sys.acceleration(&run.q, &d)
@@ -187,7 +196,9 @@ pub fn minimize(
             }
         }
     }
-    Ok(run.finish(clocks.timings()))
+    let mut timings = clocks.timings();
+    timings.factorisations = sys.chol.factorisations;
+    Ok(run.finish(timings))
 }
 
 /// The iterate and what has been learnt about it.

@@ -19,6 +19,9 @@ pub struct Timings {
     pub line_search_s: f64,
     /// The stability test at convergence, saddle escapes and round-off probes.
     pub checks_s: f64,
+    /// Numeric Cholesky factorisations, failed shifted tries and the stability test's
+    /// included.
+    pub factorisations: usize,
 }
 
 impl Timings {
@@ -69,6 +72,7 @@ impl Clocks {
             solve_s: self.solve.get(),
             line_search_s: self.line_search.get(),
             checks_s: self.checks.get(),
+            factorisations: 0,
         }
     }
 }
