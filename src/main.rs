@@ -80,7 +80,8 @@ the paper's analytic values. The solve uses the curvature the fabrication route 
 ([solver] route).",
         after_help = "Examples:\n  \
 ribbonfab predict examples/pla-half-ring.toml\n  \
-ribbonfab predict examples/pla-half-ring.toml --json -o shape\n\n\
+ribbonfab predict examples/pla-half-ring.toml --json -o shape\n  \
+ribbonfab predict examples/pla-half-ring.toml --as-built\n\n\
 README.md: \"A five-minute tour\" (predict) and \"The spec\" ([solver]); docs/solver.md: the \
 JSON fields and the solver; docs/making.md: comparing a real ribbon with the prediction."
     )]
@@ -93,6 +94,10 @@ JSON fields and the solver; docs/making.md: comparing a real ribbon with the pre
         /// Also write the actuated mesh (PLY, OBJ) into this folder.
         #[arg(short, long, value_name = "DIR")]
         output: Option<PathBuf>,
+        /// Also solve on the reference fields the written G-code really gives (read back
+        /// band by band: kappa(u) and the in-plane shrink), beside the nominal prediction.
+        #[arg(long)]
+        as_built: bool,
     },
     /// Design a ribbon from the shape wanted: a torus segment or a faceted polygon.
     #[command(
@@ -298,9 +303,12 @@ fn main() -> ExitCode {
             report,
         } => commands::print::run_with(spec, Some(output), *report, &ctx),
         Command::Cut { spec, output } => commands::cut::run(spec, Some(output), &ctx),
-        Command::Predict { spec, json, output } => {
-            commands::predict::run_with(spec, output.as_deref(), *json, &ctx)
-        }
+        Command::Predict {
+            spec,
+            json,
+            output,
+            as_built,
+        } => commands::predict::run_with_flags(spec, output.as_deref(), *json, *as_built, &ctx),
         Command::Design {
             target,
             output,

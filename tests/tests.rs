@@ -3,6 +3,7 @@
 
 mod accuracy;
 mod active;
+mod asbuilt;
 mod calibrate;
 mod classify;
 mod common;

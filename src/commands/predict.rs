@@ -23,6 +23,18 @@ pub fn run_with(
     json: bool,
     ctx: &Context,
 ) -> Result<Outcome> {
+    run_with_flags(spec_path, out, json, false, ctx)
+}
+
+/// [`run_with`]; with `as_built` also the prediction on the reference fields of the
+/// G-code the spec writes ([`predict::asbuilt`], JSON key `as_built`).
+pub fn run_with_flags(
+    spec_path: &Path,
+    out: Option<&Path>,
+    json: bool,
+    as_built: bool,
+    ctx: &Context,
+) -> Result<Outcome> {
     let (spec, warnings) = Spec::load(spec_path)?;
     let mut outcome = Outcome {
         warnings: super::lines(warnings),
@@ -50,6 +62,13 @@ pub fn run_with(
         }
         None => (solve()?, false),
     };
+    let built = as_built
+        .then(|| {
+            predict::asbuilt::predict(&spec, &profiles, &inputs, &p.record, |i| {
+                super::progress::solve_with_bar(i, ctx)
+            })
+        })
+        .transpose()?;
     if let Some((ply, obj, glb)) = mesh_paths {
         crate::io::write_all_atomic(&[
             (ply, record::ply(&p).into_bytes()),
@@ -60,7 +79,7 @@ pub fn run_with(
     let r = &p.record;
     outcome.warnings.extend(solve_warnings(&spec, r));
     if json {
-        let text = serde_json::to_string_pretty(r).map_err(|source| Error::Json {
+        let text = json_text(r, built.as_ref()).map_err(|source| Error::Json {
             what: format!("the prediction of {}", spec.name),
             source,
         })?;
@@ -75,10 +94,33 @@ pub fn run_with(
         if let Some(u) = r.uncertainty.as_ref().filter(|_| range) {
             outcome.summary.extend(predict::uncertainty::lines(u));
         }
+        if let Some(a) = &built {
+            outcome.summary.extend(predict::asbuilt::lines(a));
+        }
     }
     Ok(outcome)
 }
 
+/// The record as JSON, with the as-built prediction under `as_built` when there is one
+/// (after the record's own keys, in their order).
+fn json_text(
+    r: &Record,
+    built: Option<&predict::asbuilt::AsBuilt>,
+) -> std::result::Result<String, serde_json::Error> {
+    #[derive(serde::Serialize)]
+    struct WithAsBuilt<'a> {
+        #[serde(flatten)]
+        record: &'a Record,
+        as_built: &'a predict::asbuilt::AsBuilt,
+    }
+    match built {
+        Some(a) => serde_json::to_string_pretty(&WithAsBuilt {
+            record: r,
+            as_built: a,
+        }),
+        None => serde_json::to_string_pretty(r),
+    }
+}
 /// What the user should know about how the solve ended, and which setting to change.
 fn solve_warnings(spec: &Spec, r: &Record) -> Vec<String> {
     let mut warnings = Vec::new();

@@ -83,6 +83,15 @@ pub(crate) fn cache_key(i: &Inputs) -> String {
             .f64("rmax", l.profile.r_max_mm)
             .f64("eps0", l.profile.eps0)
             .f64("gain", l.bilayer.gain_per_mm()),
+        Kappa::Table(t) => {
+            h.f64("u_lo", t.u_lo_mm).f64("u_hi", t.u_hi_mm);
+            for k in 0..t.len {
+                h.f64("k", t.kappa_per_mm[k])
+                    .f64("er", t.radial_strain[k])
+                    .f64("eh", t.hoop_strain[k]);
+            }
+            &mut h
+        }
     };
     let o = &i.options;
     h.field("tri", &o.target_triangles.to_string())

@@ -8,6 +8,7 @@
 
 pub mod accuracy;
 pub mod analytic;
+pub mod asbuilt;
 pub mod cache;
 pub mod classify;
 pub(crate) mod coarse;

@@ -35,7 +35,7 @@ pub use grade::{Grading, Refinement};
 pub use initial::Initial;
 pub use newton::{Convexify, Progress, StopReason, Timings};
 pub use options::SolveOptions;
-pub use problem::{Kappa, Problem, Span};
+pub use problem::{Kappa, Problem, RadialTable, Span, TABLE_BANDS};
 pub use solution::{ActuatedMesh, Energy, Solution};
 
 use crate::error::{Error, Result};
@@ -88,13 +88,15 @@ pub fn build_model(problem: &Problem, options: &SolveOptions) -> Result<Model> {
     };
     let r = problem.mid_radius_mm;
     let kappa = problem.kappa;
-    Ok(Model::new(
-        mesh,
-        Geometry::Arc { mid_radius_mm: r },
-        &move |u| kappa.at(r, u),
-        problem.poisson,
-        problem.thickness_mm,
-    ))
+    let geometry = Geometry::Arc { mid_radius_mm: r };
+    let (nu, t) = (problem.poisson, problem.thickness_mm);
+    Ok(match problem.kappa.in_plane_strain() {
+        Some(table) => {
+            let strain = move |u| table.strain_at(u);
+            Model::with_strain(mesh, geometry, &move |u| kappa.at(r, u), &strain, nu, t)
+        }
+        None => Model::new(mesh, geometry, &move |u| kappa.at(r, u), nu, t),
+    })
 }
 
 /// The width of a faceted ribbon's corners, `sqrt(t w)`: the boundary layer over which a

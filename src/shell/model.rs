@@ -52,6 +52,29 @@ impl Geometry {
             Geometry::Straight => ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2)).sqrt(),
         }
     }
+
+    /// The factor by which the strain `[e_r, e_h]` (along u, along the second coordinate)
+    /// stretches the segment p-q: the metric's ratio along it at its midpoint.
+    pub(crate) fn stretch(&self, p: [f64; 2], q: [f64; 2], strain: [f64; 2]) -> f64 {
+        let du = q[0] - p[0];
+        let ds = match *self {
+            Geometry::Arc { mid_radius_mm } => {
+                // A ring's seam joins theta near 2 pi to theta near 0: the angle between is
+                // the short way round, as in `distance`.
+                let dt = q[1] - p[1];
+                let dt = dt - std::f64::consts::TAU * (dt / std::f64::consts::TAU).round();
+                (mid_radius_mm + 0.5 * (p[0] + q[0])) * dt
+            }
+            Geometry::Straight => q[1] - p[1],
+        };
+        let (a, b) = ((1.0 + strain[0]) * du, (1.0 + strain[1]) * ds);
+        let l2 = du * du + ds * ds;
+        if l2 > 0.0 {
+            ((a * a + b * b) / l2).sqrt()
+        } else {
+            1.0
+        }
+    }
 }
 
 /// Buffers reused across evaluations.
@@ -88,16 +111,46 @@ impl Model {
         poisson: f64,
         thickness_mm: f64,
     ) -> Model {
+        Self::build(mesh, geometry, kappa, None, poisson, thickness_mm)
+    }
+
+    /// [`Model::new`] on a mid-surface that shrinks in its plane: `strain(u)` = (e_r, e_h),
+    /// the strain along u and along the ribbon, so that the reference metric is
+    /// `diag((1+e_r)^2, (1+e_h)^2 (R+u)^2)` (for a ring, e_h != e_r is an angular excess or
+    /// deficit). Each edge length of the flat embedding is stretched by the metric's ratio
+    /// along that edge at its midpoint, so abar still comes from lengths.
+    pub fn with_strain(
+        mesh: Mesh,
+        geometry: Geometry,
+        kappa: &dyn Fn(f64) -> f64,
+        strain: &dyn Fn(f64) -> [f64; 2],
+        poisson: f64,
+        thickness_mm: f64,
+    ) -> Model {
+        Self::build(mesh, geometry, kappa, Some(strain), poisson, thickness_mm)
+    }
+
+    fn build(
+        mesh: Mesh,
+        geometry: Geometry,
+        kappa: &dyn Fn(f64) -> f64,
+        strain: Option<&dyn Fn(f64) -> [f64; 2]>,
+        poisson: f64,
+        thickness_mm: f64,
+    ) -> Model {
+        let length = |p: [f64; 2], q: [f64; 2]| {
+            let l = geometry.distance(p, q);
+            match strain {
+                Some(e) => l * geometry.stretch(p, q, e(0.5 * (p[0] + q[0]))),
+                None => l,
+            }
+        };
         let mut refs: Vec<FaceRef> = mesh
             .faces
             .iter()
             .map(|&[v0, v1, v2]| {
                 let (c0, c1, c2) = (mesh.coords[v0], mesh.coords[v1], mesh.coords[v2]);
-                let lengths = [
-                    geometry.distance(c0, c1),
-                    geometry.distance(c0, c2),
-                    geometry.distance(c1, c2),
-                ];
+                let lengths = [length(c0, c1), length(c0, c2), length(c1, c2)];
                 let du = [c1[0] - c0[0], c2[0] - c0[0]];
                 let uc = (c0[0] + c1[0] + c2[0]) / 3.0;
                 FaceRef::new(lengths, du, kappa(uc), poisson, thickness_mm)

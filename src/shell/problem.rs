@@ -40,6 +40,91 @@ pub enum Kappa {
     Constant(f64),
     /// kappa(r = R + u) of a stretched-latex bilayer.
     Latex(LatexCurvature),
+    /// kappa(u) and the mid-surface's in-plane shrink measured band by band (the as-built
+    /// reference fields of a toolpath).
+    Table(RadialTable),
+}
+
+/// Most bands a [`RadialTable`] holds (a fixed array keeps [`Kappa`] `Copy`).
+pub const TABLE_BANDS: usize = 32;
+
+/// Reference fields measured in `len` equal bands of u across `[u_lo, u_hi]`: each band's
+/// curvature and its mid-surface strain along u (radial) and along the ribbon (hoop).
+/// Between band centres the fields are interpolated linearly, beyond the outermost centres
+/// they are held, so a face samples the band its centroid falls in without steps at the
+/// band edges.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RadialTable {
+    /// Inner end of the first band (coordinate u).
+    pub u_lo_mm: f64,
+    /// Outer end of the last band.
+    pub u_hi_mm: f64,
+    /// Bands in use (1..=[`TABLE_BANDS`]).
+    pub len: usize,
+    /// kappa of each band (eq. abbb's bbar = diag(kappa, 0)).
+    pub kappa_per_mm: [f64; TABLE_BANDS],
+    /// Mid-surface strain along u: abar's radial entry becomes (1 + e_r)^2.
+    pub radial_strain: [f64; TABLE_BANDS],
+    /// Mid-surface strain along the ribbon: abar's hoop entry becomes (1 + e_h)^2 (R + u)^2.
+    pub hoop_strain: [f64; TABLE_BANDS],
+}
+
+impl RadialTable {
+    /// A table of `kappa` and strains per band, the first `TABLE_BANDS` bands kept.
+    pub fn new(u_range_mm: [f64; 2], kappa: &[f64], radial: &[f64], hoop: &[f64]) -> Self {
+        let len = kappa.len().min(TABLE_BANDS).max(1);
+        let fill = |v: &[f64]| {
+            let mut a = [0.0; TABLE_BANDS];
+            for (d, s) in a.iter_mut().zip(v.iter()).take(len) {
+                *d = *s;
+            }
+            a
+        };
+        RadialTable {
+            u_lo_mm: u_range_mm[0],
+            u_hi_mm: u_range_mm[1],
+            len,
+            kappa_per_mm: fill(kappa),
+            radial_strain: fill(radial),
+            hoop_strain: fill(hoop),
+        }
+    }
+
+    /// `values` (one per band) at coordinate u.
+    fn sample(&self, values: &[f64; TABLE_BANDS], u_mm: f64) -> f64 {
+        let n = self.len.clamp(1, TABLE_BANDS);
+        let du = (self.u_hi_mm - self.u_lo_mm) / n as f64;
+        // Position in units of bands, measured from the first band's centre.
+        let x = ((u_mm - self.u_lo_mm) / du - 0.5).clamp(0.0, (n - 1) as f64);
+        let i = (x.floor() as usize).min(n - 1);
+        if i + 1 >= n {
+            return values[n - 1];
+        }
+        let f = x - i as f64;
+        values[i] + f * (values[i + 1] - values[i])
+    }
+
+    /// kappa at coordinate u.
+    pub fn kappa_at(&self, u_mm: f64) -> f64 {
+        self.sample(&self.kappa_per_mm, u_mm)
+    }
+
+    /// (radial, hoop) mid-surface strain at coordinate u.
+    pub fn strain_at(&self, u_mm: f64) -> [f64; 2] {
+        [
+            self.sample(&self.radial_strain, u_mm),
+            self.sample(&self.hoop_strain, u_mm),
+        ]
+    }
+
+    /// Whether any band shrinks or stretches the mid-surface.
+    pub fn has_strain(&self) -> bool {
+        let n = self.len.clamp(1, TABLE_BANDS);
+        self.radial_strain[..n]
+            .iter()
+            .chain(&self.hoop_strain[..n])
+            .any(|e| *e != 0.0)
+    }
 }
 
 impl Kappa {
@@ -48,6 +133,16 @@ impl Kappa {
         match self {
             Kappa::Constant(k) => *k,
             Kappa::Latex(l) => l.kappa_per_mm(mid_radius_mm + u_mm),
+            Kappa::Table(t) => t.kappa_at(u_mm),
+        }
+    }
+
+    /// The measured table whose in-plane (radial, hoop) strain changes the reference metric
+    /// from the flat ribbon's, if there is one.
+    pub fn in_plane_strain(&self) -> Option<&RadialTable> {
+        match self {
+            Kappa::Table(t) if t.has_strain() => Some(t),
+            _ => None,
         }
     }
 }

@@ -1,0 +1,169 @@
+//! Which features of the toolpaths move the as-built shape, and the summary lines.
+//!
+//! The curvature field's share of the lambda change is split between the edge bands and
+//! the interior in proportion to their part of the change of the width-mean kappa (lambda
+//! follows the mean kappa to first order, eq. lambda); the in-plane shrink's share is what
+//! the second solve adds to the first.
+
+use super::{AsBuilt, Band, Shape};
+use crate::shell::Problem;
+
+/// One cause, its estimated share of the relative lambda change (None for a ring), and
+/// its share of the relative change of the mean kappa.
+struct Cause {
+    text: String,
+    lambda: Option<f64>,
+    weight: f64,
+}
+
+fn area(b: &Band) -> f64 {
+    b.r_mm[1] * b.r_mm[1] - b.r_mm[0] * b.r_mm[0]
+}
+
+fn mean_active(b: &Band) -> f64 {
+    let n = b.active_volume.len().max(1) as f64;
+    b.active_volume.iter().sum::<f64>() / n
+}
+
+/// The bands' area-weighted kappa change over the nominal kappa.
+fn kappa_share(a: &AsBuilt, bands: &[Band]) -> f64 {
+    let total: f64 = a.bands.iter().map(area).sum();
+    bands
+        .iter()
+        .map(|b| (b.kappa_per_mm - a.nominal_kappa_per_mm) * area(b))
+        .sum::<f64>()
+        / (total * a.nominal_kappa_per_mm)
+}
+
+/// The causes, largest estimated effect first.
+pub(super) fn list(a: &AsBuilt, problem: &Problem) -> Vec<String> {
+    let n = a.bands.len();
+    let (edges, interior) = if n >= 3 {
+        (
+            vec![a.bands[0].clone(), a.bands[n - 1].clone()],
+            &a.bands[1..n - 1],
+        )
+    } else {
+        (Vec::new(), &a.bands[..])
+    };
+    let k_total = kappa_share(a, &a.bands);
+    let split = |w: f64| {
+        a.overcurvature_change_curvature.map(|c| {
+            if k_total.abs() > 1e-12 {
+                c * w / k_total
+            } else {
+                0.0
+            }
+        })
+    };
+    let mut out = Vec::new();
+    if n >= 3 {
+        let w = kappa_share(a, &edges);
+        out.push(Cause {
+            text: format!(
+                "the active beads stop short of the edges: the edge bands hold {:.2} and {:.2} of each active layer, kappa {:.4} and {:.4} /mm",
+                mean_active(&edges[0]),
+                mean_active(&edges[1]),
+                edges[0].kappa_per_mm,
+                edges[1].kappa_per_mm
+            ),
+            lambda: split(w),
+            weight: w,
+        });
+    }
+    let inner = interior;
+    if let (Some(first), Some(last)) = (inner.first(), inner.last()) {
+        let w = kappa_share(a, inner);
+        let passive = inner.iter().map(|b| b.passive_volume);
+        out.push(Cause {
+            text: format!(
+                "inside the edges the active layers lay {:.3} (inner) to {:.3} (outer) of a layer, the passive layer {:.3} to {:.3}, the lines' radial alignment is at least {:.4}",
+                mean_active(first),
+                mean_active(last),
+                passive.clone().fold(f64::INFINITY, f64::min),
+                passive.fold(f64::NEG_INFINITY, f64::max),
+                inner
+                    .iter()
+                    .map(|b| b.radial_alignment)
+                    .fold(f64::INFINITY, f64::min)
+            ),
+            lambda: split(w),
+            weight: w,
+        });
+    }
+    out.push(shrink(a, problem));
+    let size = |c: &Cause| c.lambda.unwrap_or(c.weight).abs();
+    out.sort_by(|x, y| size(y).total_cmp(&size(x)));
+    out.into_iter()
+        .map(|c| match c.lambda {
+            Some(l) => format!("{}: lambda {:+.2}%", c.text, 100.0 * l),
+            None => format!("{}: mean kappa {:+.2}%", c.text, 100.0 * c.weight),
+        })
+        .collect()
+}
+
+/// The in-plane shrink: radial and hoop shrink differ, so the flat midline turns by
+/// `(1 + e_h) / (1 + e_r)` x theta0 (a ring gains that excess over 2 pi).
+fn shrink(a: &AsBuilt, problem: &Problem) -> Cause {
+    let [er, eh] = a.in_plane_strain;
+    let turn = (1.0 + eh) / (1.0 + er);
+    let excess = (turn - 1.0) * problem.span.angle_rad().to_degrees();
+    let lambda = a
+        .overcurvature_change
+        .zip(a.overcurvature_change_curvature)
+        .map(|(f, c)| f - c);
+    Cause {
+        text: format!(
+            "the mid-surface shrinks {:.2}% radially and {:.2}% along the ribbon (the active lines shrink along themselves): the flat midline turns {turn:.4} x its angle, {excess:+.2} deg{}",
+            -100.0 * er,
+            -100.0 * eh,
+            if problem.span.is_closed() {
+                " of angular excess"
+            } else {
+                ""
+            }
+        ),
+        lambda,
+        weight: 0.0,
+    }
+}
+
+fn shape_text(s: &Shape) -> (String, String, String) {
+    (
+        s.overcurvature.map_or("-".into(), |l| format!("{l:.4}")),
+        s.facets.map_or("-".into(), |n| n.to_string()),
+        s.regime.to_string(),
+    )
+}
+
+fn pct(v: Option<f64>) -> String {
+    v.map_or(String::new(), |v| format!(" ({:+.2}%)", 100.0 * v))
+}
+
+/// The summary lines: the fields used, the three shapes, the causes.
+pub(super) fn lines(a: &AsBuilt) -> Vec<String> {
+    let band_mm = a.bands.first().map_or(0.0, |b| b.r_mm[1] - b.r_mm[0]);
+    let (nl, nf, nr) = shape_text(&a.nominal);
+    let (cl, cf, cr) = shape_text(&a.curvature_only);
+    let (fl, ff, fr) = shape_text(&a.shape);
+    let mut v = vec![
+        format!(
+            "as built ({}, {} bands of {band_mm:.2} mm): kappa {:.4} .. {:.4} /mm, width mean {:.4} (nominal {:.4}, {:+.2}%)",
+            a.source,
+            a.bands.len(),
+            a.kappa_per_mm[0],
+            a.kappa_per_mm[1],
+            a.kappa_mean_per_mm,
+            a.nominal_kappa_per_mm,
+            100.0 * (a.kappa_mean_per_mm / a.nominal_kappa_per_mm - 1.0)
+        ),
+        format!(
+            "  lambda: nominal / curvature field / with in-plane shrink: {nl} / {cl}{} / {fl}{}",
+            pct(a.overcurvature_change_curvature),
+            pct(a.overcurvature_change)
+        ),
+        format!("  facets {nf} / {cf} / {ff}; regime {nr} / {cr} / {fr}"),
+    ];
+    v.extend(a.causes.iter().map(|c| format!("  cause: {c}")));
+    v
+}
