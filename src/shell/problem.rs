@@ -34,6 +34,9 @@ impl Span {
 }
 
 /// The reference curvature across the width.
+// The table's fixed arrays keep the type `Copy` (no allocation behind a problem); it is
+// copied a few times per solve, never per face.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Kappa {
     /// Constant kappa (PLA, or the target of a spec).
@@ -72,7 +75,7 @@ pub struct RadialTable {
 impl RadialTable {
     /// A table of `kappa` and strains per band, the first `TABLE_BANDS` bands kept.
     pub fn new(u_range_mm: [f64; 2], kappa: &[f64], radial: &[f64], hoop: &[f64]) -> Self {
-        let len = kappa.len().min(TABLE_BANDS).max(1);
+        let len = kappa.len().clamp(1, TABLE_BANDS);
         let fill = |v: &[f64]| {
             let mut a = [0.0; TABLE_BANDS];
             for (d, s) in a.iter_mut().zip(v.iter()).take(len) {
