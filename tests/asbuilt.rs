@@ -244,3 +244,40 @@ fn bands_of_the_written_gcode_show_the_fan_and_the_edges() {
         assert!((mean(b) - 1.0).abs() < 0.15, "{b:?}");
     }
 }
+
+#[test]
+fn a_scene_ribbon_with_as_built_writes_its_comparison_and_caches_it() {
+    use ribbonfab::predict::asbuilt::AsBuilt;
+    use ribbonfab::scene::{self, Scene};
+    let d = crate::common::tempdir("asbuilt-scene");
+    let p = d.join("scene.toml");
+    std::fs::write(
+        &p,
+        "name = \"s\"\noutputs = [\"predict\"]\n[[ribbons]]\nname = \"a\"\n[ribbons.ribbon]\n\
+         mid_radius_mm = 30.0\nwidth_mm = 6.0\nopening_deg = 180.0\nkappa_per_mm = 0.25\npoisson = 0.36\n\
+         [ribbons.print]\nactive_layers = 3\n[ribbons.solver]\ntarget_triangles = 600\nas_built = true\n",
+    )
+    .unwrap();
+    let out = d.join("out");
+    let r1 = scene::execute(&Scene::load(&p).unwrap(), &out, &scene::Options::default()).unwrap();
+    assert_eq!((r1.solves_run, r1.solves_cached), (3, 0));
+    let text = std::fs::read_to_string(out.join("a/as_built.json")).unwrap();
+    let a: AsBuilt = serde_json::from_str(&text).unwrap();
+    let nominal: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("a/prediction.json")).unwrap())
+            .unwrap();
+    let ln = nominal["overcurvature"].as_f64().unwrap();
+    assert_eq!(a.nominal.overcurvature, Some(ln));
+    let lf = a.shape.overcurvature.unwrap();
+    assert!((a.overcurvature_change.unwrap() - (lf / ln - 1.0)).abs() < 1e-12);
+    // The radial lines shrink the mid-surface more across than along the ribbon: the flat
+    // midline turns further, and the ribbon closes up more than on the curvature alone.
+    assert!(a.in_plane_strain[0] < a.in_plane_strain[1]);
+    assert!(lf > a.curvature_only.overcurvature.unwrap());
+    let r2 = scene::execute(&Scene::load(&p).unwrap(), &out, &scene::Options::default()).unwrap();
+    assert_eq!((r2.solves_run, r2.solves_cached), (0, 3));
+    assert_eq!(
+        std::fs::read_to_string(out.join("a/as_built.json")).unwrap(),
+        text
+    );
+}

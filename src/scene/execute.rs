@@ -111,6 +111,9 @@ pub fn execute(scene: &Scene, dir: &Path, opts: &Options) -> Result<SceneReport>
             let p = prediction(s, &profiles(s), dir, opts.solver, &mut rep)?;
             if scene.wants(Output::Predict) {
                 write_prediction(s, &p, dir, &mut rep)?;
+                if s.solver.as_built {
+                    as_built(s, &profiles(s), dir, opts.solver, &p, &mut rep)?;
+                }
             }
             predictions.push((s, p));
         }
@@ -220,6 +223,51 @@ fn solve_cached(
     let p = solver.solve(inputs)?;
     cache::store(dir, &key, &p)?;
     Ok((p, false))
+}
+
+/// `as_built.json` of one ribbon (`[solver] as_built = true`): its two solves cached like
+/// any other, and a summary line.
+fn as_built(
+    s: &Spec,
+    profiles: &ProfileSet,
+    dir: &Path,
+    solver: &dyn Solver,
+    nominal: &Prediction,
+    rep: &mut SceneReport,
+) -> Result<()> {
+    let (inputs, _) = predict::inputs(s, profiles)?;
+    let prep = predict::asbuilt::prepare(s, profiles, &inputs)?;
+    let mut solve = |i: &Inputs| -> Result<Prediction> {
+        let (p, cached) = solve_cached(i, &s.name, dir, solver)?;
+        if cached {
+            rep.solves_cached += 1;
+        } else {
+            rep.solves_run += 1;
+        }
+        Ok(p)
+    };
+    let c = solve(&prep.curvature_only)?;
+    let f = solve(&prep.full)?;
+    let a = predict::asbuilt::compare(prep, &nominal.record, &c.record, &f.record);
+    let json = serde_json::to_string_pretty(&a).map_err(|source| Error::Json {
+        what: format!("the as-built prediction of {}", s.name),
+        source,
+    })?;
+    let path = dir.join(&s.name).join("as_built.json");
+    crate::io::write_atomic(&path, (json + "\n").as_bytes())?;
+    rep.summary.push(format!(
+        "{}: as built, lambda {}{}",
+        s.name,
+        a.shape
+            .overcurvature
+            .map_or("-".into(), |l| format!("{l:.4}")),
+        a.overcurvature_change.map_or(String::new(), |d| format!(
+            " ({:+.2}% from nominal)",
+            100.0 * d
+        ))
+    ));
+    rep.files.push(path);
+    Ok(())
 }
 
 /// `prediction.json` and the mesh files of one ribbon.

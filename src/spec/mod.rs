@@ -144,6 +144,9 @@ pub struct SolverSettings {
     pub route: Option<Route>,
     /// Y, when given (it only scales the energy, like `ribbon.young_mpa`).
     pub young_mpa: Option<f64>,
+    /// Also predict on the reference fields the written G-code gives (`as_built = true`,
+    /// [`crate::predict::asbuilt`]).
+    pub as_built: bool,
 }
 
 impl Default for SolverSettings {
@@ -161,6 +164,7 @@ impl Default for SolverSettings {
             resolution_given: false,
             route: None,
             young_mpa: None,
+            as_built: false,
         }
     }
 }

@@ -80,6 +80,8 @@ pub struct SolverToml {
     /// "print" or "cut".
     pub route: Option<String>,
     pub young_mpa: Option<f64>,
+    /// Also predict on the reference fields the G-code really lays (print route).
+    pub as_built: Option<bool>,
 }
 
 /// `initial = "flat" | "toroidal" | "overcurved"`, `initial = { lobes = 5, amplitude_mm = 0.5 }`

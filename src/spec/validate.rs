@@ -419,6 +419,7 @@ fn validate_solver(s: &raw::SolverToml) -> Result<SolverSettings> {
         out.young_mpa = Some(positive("solver.young_mpa", y, " MPa")?);
     }
     out.route = s.route.as_deref().map(validate_route).transpose()?;
+    out.as_built = s.as_built.unwrap_or(false);
     out.auto_initial = s.initial.is_none();
     out.initial = s
         .initial

@@ -122,6 +122,31 @@ pub fn inputs_with(nominal: &Inputs, table: RadialTable) -> Inputs {
     i
 }
 
+/// The measured bands, the nominal kappa, and the inputs of the two as-built solves
+/// (curvature alone, curvature and shrink).
+pub struct Prepared {
+    /// What each band of the G-code holds.
+    pub bands: Vec<Band>,
+    /// The plan's kappa.
+    pub nominal_kappa_per_mm: f64,
+    /// The solve on the measured curvature alone.
+    pub curvature_only: Inputs,
+    /// The solve on the curvature and the in-plane shrink.
+    pub full: Inputs,
+}
+
+/// Measure `spec`'s G-code and set up the two as-built solves beside `nominal_inputs`.
+pub fn prepare(spec: &Spec, profiles: &ProfileSet, nominal_inputs: &Inputs) -> Result<Prepared> {
+    let (bands, nominal_kappa_per_mm) = measure(spec, profiles)?;
+    let (curv, full) = tables(&bands, spec.ribbon.mid_radius_mm);
+    Ok(Prepared {
+        curvature_only: inputs_with(nominal_inputs, curv),
+        full: inputs_with(nominal_inputs, full),
+        bands,
+        nominal_kappa_per_mm,
+    })
+}
+
 /// Solve the as-built fields of `spec` with `solve` (both solves in parallel) and compare
 /// them with the nominal prediction `nominal`.
 pub fn predict<F>(
@@ -134,34 +159,21 @@ pub fn predict<F>(
 where
     F: Fn(&Inputs) -> Result<Prediction> + Sync,
 {
-    let (bands, nominal_kappa) = measure(spec, profiles)?;
-    let (curv, full) = tables(&bands, spec.ribbon.mid_radius_mm);
-    let (ci, fi) = (
-        inputs_with(nominal_inputs, curv),
-        inputs_with(nominal_inputs, full),
-    );
-    let (c, f) = rayon::join(|| solve(&ci), || solve(&fi));
+    let p = prepare(spec, profiles, nominal_inputs)?;
+    let (c, f) = rayon::join(|| solve(&p.curvature_only), || solve(&p.full));
     let (c, f) = (c?.record, f?.record);
-    Ok(compare(
-        bands,
-        nominal_kappa,
-        nominal,
-        &c,
-        &f,
-        nominal_inputs,
-    ))
+    Ok(compare(p, nominal, &c, &f))
 }
 
-/// The record of the two as-built solves `c` (curvature only) and `f` (full) beside
-/// `nominal`.
-fn compare(
-    bands: Vec<Band>,
-    nominal_kappa: f64,
-    nominal: &Record,
-    c: &Record,
-    f: &Record,
-    inputs: &Inputs,
-) -> AsBuilt {
+/// The record of the two as-built solves `c` (curvature only) and `f` (curvature and
+/// shrink) beside `nominal`.
+pub fn compare(p: Prepared, nominal: &Record, c: &Record, f: &Record) -> AsBuilt {
+    let Prepared {
+        bands,
+        nominal_kappa_per_mm: nominal_kappa,
+        full: inputs,
+        ..
+    } = p;
     let area = |b: &Band| b.r_mm[1] * b.r_mm[1] - b.r_mm[0] * b.r_mm[0];
     let total: f64 = bands.iter().map(area).sum();
     let mean = |v: &dyn Fn(&Band) -> f64| bands.iter().map(|b| v(b) * area(b)).sum::<f64>() / total;
