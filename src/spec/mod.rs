@@ -147,6 +147,9 @@ pub struct SolverSettings {
     /// Columns graded at the corners of each faceted state (`solver.grading = "corners"`)
     /// instead of equal columns.
     pub graded: bool,
+    /// Also predict on the reference fields the written G-code gives (`as_built = true`,
+    /// [`crate::predict::asbuilt`]).
+    pub as_built: bool,
 }
 
 impl Default for SolverSettings {
@@ -165,6 +168,7 @@ impl Default for SolverSettings {
             route: None,
             young_mpa: None,
             graded: false,
+            as_built: false,
         }
     }
 }

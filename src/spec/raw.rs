@@ -82,6 +82,8 @@ pub struct SolverToml {
     pub young_mpa: Option<f64>,
     /// "uniform" (default) or "corners": columns graded at each faceted state's corners.
     pub grading: Option<String>,
+    /// Also predict on the reference fields the G-code really lays (print route).
+    pub as_built: Option<bool>,
 }
 
 /// `initial = "flat" | "toroidal" | "overcurved"`, `initial = { lobes = 5, amplitude_mm = 0.5 }`

@@ -430,6 +430,7 @@ fn validate_solver(s: &raw::SolverToml) -> Result<SolverSettings> {
             ))
         }
     };
+    out.as_built = s.as_built.unwrap_or(false);
     out.auto_initial = s.initial.is_none();
     out.initial = s
         .initial
