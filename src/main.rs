@@ -232,13 +232,18 @@ docs/making.md: \"Calibrating the strains\".")]
     },
     /// Fit the strains to MEASURED (the filled-in measuring.csv) and write a material profile.
     #[command(after_help = "Example:\n  \
-ribbonfab calibrate fit calib/measuring.csv --material pla -o profiles/materials/my-pla.toml")]
+ribbonfab calibrate fit calib/measuring.csv --material pla -o profiles/materials/my-pla.toml\n  \
+ribbonfab calibrate fit latex-coupons.csv --material latex -o profiles/materials/my-latex.toml")]
     Fit {
         /// The measuring table, filled in.
         measured: PathBuf,
-        /// The profile the coupons were printed with (the new one starts from it).
+        /// The profile the coupons were printed with (the new one starts from it); a sheet
+        /// (latex) for stretched-and-glued coupons, whose curvature gain is fitted.
         #[arg(long, default_value = "pla")]
         material: String,
+        /// Latex coupons: the glued (passive) sheet, if not the same as --material.
+        #[arg(long)]
+        passive: Option<String>,
         /// The new profile (its file name, less .toml, is its name).
         #[arg(short, long, value_name = "FILE")]
         output: PathBuf,
@@ -270,8 +275,9 @@ fn calibrate(c: &Calibrate, ctx: &Context) -> ribbonfab::Result<Outcome> {
         Calibrate::Fit {
             measured,
             material,
+            passive,
             output,
-        } => commands::calibrate::fit(measured, material, output, ctx),
+        } => commands::calibrate::fit_with(measured, material, passive.as_deref(), output, ctx),
     }
 }
 

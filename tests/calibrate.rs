@@ -470,3 +470,135 @@ fn the_measuring_table_reads_back_and_names_every_coupon() {
         );
     }
 }
+
+/// The latex coupons' true gain over Timoshenko's, and Timoshenko's for two bundled latex
+/// sheets of 0.25 mm (m = n = 1: `6 x 4 / (0.5 x 16)` = 3 /mm).
+const TRUE_FACTOR: f64 = 0.8;
+const LATEX_TIMOSHENKO: f64 = 3.0;
+const LATEX_H: f64 = 0.5;
+
+/// A latex measuring table: ten coupons stretched by 2..20%, their concave radius from
+/// `kappa = factor x 3 /mm x e` with 3% scatter; coupon 4 by chord and sagitta.
+fn latex_csv(seed: u64) -> String {
+    let mut noise = Noise(seed);
+    let mut out = format!("# synthetic latex coupons\n{}\n", calibrate::gain::HEADER);
+    for id in 1..=10u32 {
+        let e = 0.02 * id as f64;
+        let kappa = TRUE_FACTOR * LATEX_TIMOSHENKO * e;
+        let r = (1.0 / kappa - 0.5 * LATEX_H) * (1.0 + 0.03 * noise.normal());
+        if id == 4 {
+            // A chord over 120 degrees of the arc, and its sagitta.
+            let (c, s) = (
+                2.0 * r * (60f64).to_radians().sin(),
+                r * (1.0 - 60f64.to_radians().cos()),
+            );
+            out.push_str(&format!("{id},{e:.2},,{c:.3},{s:.3}\n"));
+        } else {
+            out.push_str(&format!("{id},{e:.2},{r:.3},,\n"));
+        }
+    }
+    out
+}
+
+#[test]
+fn latex_gain_fit_recovers_the_gain_within_its_standard_error() {
+    let trials = 100u64;
+    let (mut within1, mut within2, mut rejected) = (0usize, 0usize, 0usize);
+    for seed in 0..trials {
+        let rows = calibrate::gain::read_csv(&latex_csv(seed), "latex.csv", LATEX_H).unwrap();
+        assert_eq!(rows.len(), 10);
+        let f = calibrate::gain::fit(&rows, LATEX_TIMOSHENKO).unwrap();
+        rejected += f.rejected.len();
+        // 3% on each radius over ten coupons: about 1% on the gain.
+        assert!(f.factor_se() < 0.02, "seed {seed}: {f:?}");
+        let t = (f.factor() - TRUE_FACTOR) / f.factor_se();
+        within1 += (t.abs() <= 1.0) as usize;
+        within2 += (t.abs() <= 2.0) as usize;
+    }
+    let (s1, s2) = (
+        within1 as f64 / trials as f64,
+        within2 as f64 / trials as f64,
+    );
+    assert!((0.5..=0.85).contains(&s1), "{s1} within one standard error");
+    assert!(s2 >= 0.85, "{s2} within two standard errors");
+    // A good coupon lies beyond 4 standard deviations of the other nine (Student's t with 8
+    // degrees of freedom) with probability 0.004, so about 4 of these 100 tables of ten lose
+    // one; many more would mean the rule rejects good rows.
+    assert!(
+        rejected <= 10,
+        "{rejected} good coupons left out in {trials} tables"
+    );
+}
+
+#[test]
+fn a_bad_latex_coupon_is_named_and_left_out() {
+    let text = latex_csv(5);
+    let mut lines: Vec<String> = text.lines().map(String::from).collect();
+    // Line 9 holds coupon 7 (stretched by 14%): halve its radius.
+    let mut cells: Vec<String> = lines[8].split(',').map(String::from).collect();
+    let r: f64 = cells[2].parse().unwrap();
+    cells[2] = format!("{:.3}", 0.5 * r);
+    lines[8] = cells.join(",");
+    let rows = calibrate::gain::read_csv(&lines.join("\n"), "bad.csv", LATEX_H).unwrap();
+    let f = calibrate::gain::fit(&rows, LATEX_TIMOSHENKO).unwrap();
+    assert_eq!(f.rejected.len(), 1, "{:?}", f.rejected);
+    assert!(
+        f.rejected[0].starts_with("line 9 (coupon 7, pre-stretch 0.14"),
+        "{}",
+        f.rejected[0]
+    );
+    assert_eq!(f.rows.len(), 9);
+    assert!(
+        ((f.factor() - TRUE_FACTOR) / f.factor_se()).abs() < 4.0,
+        "{f:?}"
+    );
+    // A stretch written in percent is refused, naming its cell.
+    let e = calibrate::gain::read_csv(&text.replacen("\n3,0.06", "\n3,15", 1), "p.csv", LATEX_H)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("p.csv line 5, pre_stretch"), "{e}");
+}
+
+#[test]
+fn the_fitted_latex_profile_sets_the_cut_pre_stretch() {
+    let dir = common::tempdir("calibrate-latex");
+    let csv = dir.join("latex.csv");
+    std::fs::write(&csv, latex_csv(2)).unwrap();
+    let out = dir.join("profiles/materials/my-latex.toml");
+    let done = commands::calibrate::fit(&csv, "latex", &out, &Context::default()).unwrap();
+    assert!(
+        done.summary[0].starts_with("fitted 10 latex coupons"),
+        "{:?}",
+        done.summary
+    );
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert!(text.starts_with("# my-latex: calibrated from"), "{text}");
+    let profiles = ProfileSet::new(Some(&dir.join("profiles")), None);
+    let m = profiles.material("my-latex").unwrap();
+    let rows = calibrate::gain::read_csv(&latex_csv(2), "x", LATEX_H).unwrap();
+    let f = calibrate::gain::fit(&rows, LATEX_TIMOSHENKO).unwrap();
+    let factor = m.curvature_gain_factor.unwrap();
+    assert!((factor - f.factor()).abs() < 1e-5);
+    assert!((m.curvature_gain_factor_se.unwrap() - f.factor_se()).abs() < 1e-5);
+    assert_eq!(
+        m.max_strain,
+        Some(1.0),
+        "the rest comes from the base profile"
+    );
+    // A ribbon cut with it as the stretched sheet: the pre-stretch is the target kappa over
+    // the measured gain, and the curvature the solver is given is the target at R.
+    let spec_for = |active: &str| {
+        Spec::parse(&format!(
+            "[ribbon]\nmid_radius_mm = 60.0\nwidth_mm = 10.0\nopening_deg = 180.0\nkappa_per_mm = 0.157\n\
+             [cut]\nlaser = \"generic\"\nactive = \"{active}\"\npassive = \"latex\"\nr_min_mm = 50.0\nr_max_mm = 70.0\n"
+        ))
+        .unwrap()
+    };
+    let calibrated = ribbonfab::cut::plan(&spec_for("my-latex"), &profiles).unwrap();
+    let nominal = ribbonfab::cut::plan(&spec_for("latex"), &profiles).unwrap();
+    assert!((calibrated.eps0() * factor / nominal.eps0() - 1.0).abs() < 1e-12);
+    let k = ribbonfab::cut::latex_curvature(&spec_for("my-latex"), &profiles).unwrap();
+    assert!((k.kappa_per_mm(60.0) / 0.157 - 1.0).abs() < 1e-12);
+    assert!((k.gain_per_mm / (factor * LATEX_TIMOSHENKO) - 1.0).abs() < 1e-12);
+    let _ = std::fs::remove_dir_all(&dir);
+}

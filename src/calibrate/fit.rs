@@ -82,7 +82,14 @@ impl Row {
     }
 }
 
-fn cell(cells: &[&str], k: usize, name: &str, line: usize, origin: &str) -> Result<Option<f64>> {
+/// Cell `k` of a row: None when empty, else a positive number (named by its line and column).
+pub(super) fn cell(
+    cells: &[&str],
+    k: usize,
+    name: &str,
+    line: usize,
+    origin: &str,
+) -> Result<Option<f64>> {
     let s = cells.get(k).map_or("", |s| s.trim());
     if s.is_empty() {
         return Ok(None);
@@ -97,11 +104,32 @@ fn cell(cells: &[&str], k: usize, name: &str, line: usize, origin: &str) -> Resu
     }
 }
 
-fn need(v: Option<f64>, name: &str, line: usize, origin: &str) -> Result<f64> {
+/// A cell that must be given.
+pub(super) fn need(v: Option<f64>, name: &str, line: usize, origin: &str) -> Result<f64> {
     v.ok_or_else(|| Error::Missing {
         key: format!("{origin} line {line}, {name}"),
         hint: "copy it from the measuring table `ribbonfab calibrate print` wrote".into(),
     })
+}
+
+/// The concave face's radius from the measured radius, else from the chord and the sagitta
+/// (`R = c^2 / (8 s) + s / 2`); None when neither was measured.
+pub(super) fn concave_radius(
+    radius: Option<f64>,
+    chord: Option<f64>,
+    sagitta: Option<f64>,
+    line: usize,
+    origin: &str,
+) -> Result<Option<f64>> {
+    match (radius, chord, sagitta) {
+        (Some(r), _, _) => Ok(Some(r)),
+        (None, Some(c), Some(s)) => Ok(Some(0.5 * s + c * c / (8.0 * s))),
+        (None, None, None) => Ok(None),
+        _ => Err(Error::Missing {
+            key: format!("{origin} line {line}, chord_mm and sagitta_mm"),
+            hint: "give both (or radius_mm instead)".into(),
+        }),
+    }
 }
 
 /// One CSV line into a row; `Ok(None)` when the coupon was not measured.
@@ -132,17 +160,7 @@ fn read_row(cells: &[&str], line: usize, origin: &str) -> Result<Option<Row>> {
     let (chord, sagitta) = (get(6, "chord_mm")?, get(7, "sagitta_mm")?);
     let after = get(8, "length_after_mm")?;
     let h = tp + active_layers as f64 * ta;
-    let concave = match (radius, chord, sagitta) {
-        (Some(r), _, _) => Some(r),
-        (None, Some(c), Some(s)) => Some(0.5 * s + c * c / (8.0 * s)),
-        (None, None, None) => None,
-        _ => {
-            return Err(Error::Missing {
-                key: format!("{origin} line {line}, chord_mm and sagitta_mm"),
-                hint: "give both (or radius_mm instead)".into(),
-            })
-        }
-    };
+    let concave = concave_radius(radius, chord, sagitta, line, origin)?;
     let kappa = concave.map(|r| 1.0 / (r + 0.5 * h));
     let length_strain = match (after, kappa) {
         (Some(a), Some(k)) => Some(a / length - 1.0 - 0.5 * h * k),

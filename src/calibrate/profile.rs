@@ -1,8 +1,10 @@
 //! A fitted material profile: the base profile with the fitted strains and their standard
 //! errors, and the fit's provenance (date, coupons, residuals) as TOML comments, so that
-//! `print`, `cut` and `predict` read it like any other profile.
+//! `print`, `cut` and `predict` read it like any other profile; for latex coupons, the
+//! active sheet's profile with the fitted curvature gain.
 
 use super::fit::Fit;
+use super::gain::GainFit;
 use crate::error::{Error, Result};
 use crate::print::gcode::num;
 use crate::profile::Material;
@@ -93,4 +95,58 @@ pub fn profile_text(
 /// Five significant decimals: enough for a strain, short in the file.
 fn round(v: f64) -> f64 {
     (v * 1e5).round() / 1e5
+}
+
+/// The new sheet profile's text: `base` (the active sheet the coupons were stretched from)
+/// with the fitted gain over Timoshenko's, named `name`, fitted from `source` on `date`;
+/// `sheets` names the two sheets and their thicknesses for the comment.
+pub fn gain_profile_text(
+    base: &Material,
+    fit: &GainFit,
+    name: &str,
+    sheets: &str,
+    source: &str,
+    date: &str,
+) -> Result<String> {
+    let mut m = base.clone();
+    m.name = name.to_string();
+    m.curvature_gain_factor = Some(round(fit.factor()));
+    m.curvature_gain_factor_se = Some(round(fit.factor_se()));
+    let body = toml::to_string(&m).map_err(|e| Error::Profile {
+        kind: "material".into(),
+        name: name.into(),
+        message: format!("could not be written as TOML: {e}"),
+    })?;
+    let mut out = format!(
+        "# {name}: calibrated from {source} on {date} by `ribbonfab calibrate fit`, based on the `{}` profile.\n",
+        base.name
+    );
+    out.push_str(&format!(
+        "# Curvature per unit pre-stretch over {} coupons ({sheets}): {} +- {} /mm (one standard error), Timoshenko's {} /mm: factor {} +- {}.\n",
+        fit.rows.len(),
+        num(fit.gain_per_mm, 4),
+        num(fit.gain_se_per_mm, 4),
+        num(fit.timoshenko_per_mm, 4),
+        num(fit.factor(), 4),
+        num(fit.factor_se(), 4)
+    ));
+    out.push_str("# The factor applies where this profile is a [cut] table's `active` sheet.\n");
+    for r in &fit.rejected {
+        out.push_str(&format!("# {r}\n"));
+    }
+    out.push_str(
+        "# Residuals: line, coupon, pre-stretch, mid-thickness radius measured / fitted (mm)\n",
+    );
+    for r in &fit.rows {
+        out.push_str(&format!(
+            "#   {}, {}, {}, {} / {}\n",
+            r.line,
+            r.coupon,
+            num(r.pre_stretch, 4),
+            num(1.0 / r.kappa_per_mm, 2),
+            num(1.0 / (fit.gain_per_mm * r.pre_stretch), 2)
+        ));
+    }
+    out.push_str(&body);
+    Ok(out)
 }

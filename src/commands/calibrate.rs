@@ -1,11 +1,13 @@
 //! `ribbonfab calibrate print` (coupons, measuring sheet and table) and `ribbonfab calibrate
-//! fit` (the table back into a material profile).
+//! fit` (the table back into a material profile; latex coupons' table into a sheet profile
+//! with the fitted curvature gain).
 
 use super::{Context, Outcome};
-use crate::calibrate::{self, coupons, fit as fitting, profile, sheet};
+use crate::calibrate::{self, coupons, fit as fitting, gain, profile, sheet};
 use crate::error::{Error, Result};
 use crate::print::gcode::{duration, num};
-use crate::profile::ProfileSet;
+use crate::profile::{Material, ProfileSet};
+use crate::theory::{Bilayer, Ply};
 use std::path::Path;
 
 fn profiles(ctx: &Context) -> ProfileSet {
@@ -68,19 +70,43 @@ pub fn print(o: &calibrate::Options, dir: &Path, ctx: &Context) -> Result<Outcom
     })
 }
 
-/// Fit `measured` and write the new profile to `out` (its file stem names it).
+/// Fit `measured` and write the new profile to `out` (its file stem names it): the strains
+/// of printed coupons for a filament `material`, the curvature gain of latex coupons
+/// (passive sheet the same as the active) for a sheet.
 pub fn fit(measured: &Path, material: &str, out: &Path, ctx: &Context) -> Result<Outcome> {
+    fit_with(measured, material, None, out, ctx)
+}
+
+/// [`fit`], with the latex coupons' passive sheet `passive` (default: `material`).
+pub fn fit_with(
+    measured: &Path,
+    material: &str,
+    passive: Option<&str>,
+    out: &Path,
+    ctx: &Context,
+) -> Result<Outcome> {
     let text = std::fs::read_to_string(measured).map_err(|e| Error::io(measured, e))?;
     let origin = measured.display().to_string();
-    let rows = fitting::read_csv(&text, &origin)?;
     let base = profiles(ctx).material(material)?;
-    if base.kind != "filament" {
-        return Err(Error::invalid(
-            "--material",
-            material,
-            "a filament profile (the coupons are printed)",
-        ));
+    match (base.kind.as_str(), passive) {
+        ("sheet", _) => return fit_gain(&text, &origin, material, passive, out, ctx),
+        ("filament", None) => {}
+        ("filament", Some(p)) => {
+            return Err(Error::invalid(
+                "--passive",
+                p,
+                "only for latex coupons (a sheet --material); printed coupons are one filament",
+            ))
+        }
+        _ => {
+            return Err(Error::invalid(
+                "--material",
+                material,
+                "a filament profile (printed coupons) or a sheet profile (latex coupons)",
+            ))
+        }
     }
+    let rows = fitting::read_csv(&text, &origin)?;
     let f = fitting::fit(&rows, base.passive_strain.unwrap_or(0.0))?;
     let name = crate::io::name_from_stem(out, "calibrated");
     let body = profile::profile_text(&base, &f, &name, &origin, &profile::today_utc())?;
@@ -106,6 +132,72 @@ pub fn fit(measured: &Path, material: &str, out: &Path, ctx: &Context) -> Result
             ),
             format!(
                 "wrote {}: use it with material = \"{name}\" in [print] (from a profiles/ folder beside the spec, or --profiles)",
+                out.display()
+            ),
+        ],
+    })
+}
+
+/// A sheet as one ply of Timoshenko's bilayer.
+fn ply(key: &str, name: &str, m: &Material) -> Result<Ply> {
+    match m.thickness_mm {
+        Some(t) if m.kind == "sheet" && t > 0.0 && m.young_mpa > 0.0 => Ok(Ply {
+            thickness_mm: t,
+            young_mpa: m.young_mpa,
+        }),
+        _ => Err(Error::invalid(
+            key,
+            name,
+            "a sheet profile with thickness_mm and young_mpa > 0 (the coupons' sheets)",
+        )),
+    }
+}
+
+/// Latex coupons: fit the curvature per unit pre-stretch and write the active sheet's profile
+/// with it.
+fn fit_gain(
+    text: &str,
+    origin: &str,
+    material: &str,
+    passive: Option<&str>,
+    out: &Path,
+    ctx: &Context,
+) -> Result<Outcome> {
+    let set = profiles(ctx);
+    let active = set.material(material)?;
+    let passive_name = passive.unwrap_or(material);
+    let bilayer = Bilayer {
+        first: ply("--material", material, &active)?,
+        second: ply("--passive", passive_name, &set.material(passive_name)?)?,
+    };
+    let rows = gain::read_csv(text, origin, bilayer.thickness_mm())?;
+    let f = gain::fit(&rows, bilayer.gain_per_mm())?;
+    let name = crate::io::name_from_stem(out, "calibrated");
+    let sheets = format!(
+        "{material} {} mm stretched, {passive_name} {} mm glued",
+        num(bilayer.first.thickness_mm, 3),
+        num(bilayer.second.thickness_mm, 3)
+    );
+    let body =
+        profile::gain_profile_text(&active, &f, &name, &sheets, origin, &profile::today_utc())?;
+    if let Some(parent) = out.parent().filter(|p| !p.as_os_str().is_empty()) {
+        std::fs::create_dir_all(parent).map_err(|e| Error::io(parent, e))?;
+    }
+    crate::io::write_atomic(out, body.as_bytes())?;
+    Ok(Outcome {
+        warnings: f.rejected.clone(),
+        summary: vec![
+            format!(
+                "fitted {} latex coupons: curvature {:.4} +- {:.4} /mm per unit pre-stretch (one standard error), {:.3} +- {:.3} x Timoshenko's {:.4} /mm",
+                f.rows.len(),
+                f.gain_per_mm,
+                f.gain_se_per_mm,
+                f.factor(),
+                f.factor_se(),
+                f.timoshenko_per_mm
+            ),
+            format!(
+                "wrote {}: use it with active = \"{name}\" in [cut] (from a profiles/ folder beside the spec, or --profiles)",
                 out.display()
             ),
         ],

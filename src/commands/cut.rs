@@ -29,12 +29,19 @@ pub fn run(spec_path: &Path, out: Option<&Path>, ctx: &Context) -> Result<Outcom
     let r = &plan.ribbon;
     let mut summary = vec![
         format!(
-            "bilayer: {} {} mm / {} {} mm, Timoshenko gain {:.4} 1/mm per unit strain",
+            "bilayer: {} {} mm / {} {} mm, Timoshenko gain {:.4} 1/mm per unit strain{}",
             plan.active.name,
             plan.bilayer.first.thickness_mm,
             plan.passive.name,
             plan.bilayer.second.thickness_mm,
-            plan.bilayer.gain_per_mm()
+            plan.bilayer.gain_per_mm(),
+            match plan.active.curvature_gain_factor {
+                Some(f) => format!(
+                    " (calibrated: {f} x, {:.4} 1/mm)",
+                    plan.curvature.gain_per_mm
+                ),
+                None => String::new(),
+            }
         ),
         format!(
             "slit band r_min = {} mm, r_max = {} mm; {} slits every {:.4} deg{}",

@@ -1,7 +1,8 @@
 //! From a spec to a cutting plan: profiles, defaults, validation and the pre-stretch.
 //!
 //! The pre-stretch inverts Timoshenko's bilayer formula (linear in the mismatch strain) for
-//! the strain that gives the target kappa, and spreads it over the strips with the paper's
+//! the strain that gives the target kappa (its gain scaled by the active sheet's
+//! `curvature_gain_factor` when a calibration measured it), and spreads it over the strips with the paper's
 //! profile `eps(r) = eps0 (r_max - r_min) / (r ln(r_max / r_min))` (Materials and Methods,
 //! "Stretched Latex bilayers"); eps0 is chosen so that kappa(R) is the target, and the
 //! imposed displacement is `delta = eps0 (r_max - r_min)`.
@@ -179,6 +180,21 @@ fn sheet_ply(kind_key: &str, m: &Material, thickness_override: Option<f64>) -> R
     })
 }
 
+/// The active sheet's calibrated gain over Timoshenko's (1 for an uncalibrated profile).
+fn gain_factor(name: &str, m: &Material) -> Result<f64> {
+    match m.curvature_gain_factor {
+        None => Ok(1.0),
+        Some(f) if f.is_finite() && f > 0.0 => Ok(f),
+        Some(f) => Err(Error::Profile {
+            kind: "material".into(),
+            name: name.into(),
+            message: format!(
+                "curvature_gain_factor = {f} must be finite and > 0 (refit it with `ribbonfab calibrate fit`, or remove it for Timoshenko's gain)"
+            ),
+        }),
+    }
+}
+
 fn check_laser(name: &str, l: &Laser) -> Result<()> {
     let bad = |message: String| Error::Profile {
         kind: "laser".into(),
@@ -247,10 +263,10 @@ pub fn plan(spec: &Spec, profiles: &ProfileSet) -> Result<Plan> {
     }
     let (r_min, r_max) = slit_band(&ribbon, cut, laser.kerf_mm)?;
     let slits = Slits::of(&ribbon, cut, &laser, r_min)?;
-    let curvature = LatexCurvature::for_target(
+    let curvature = LatexCurvature::for_target_with_gain(
         bilayer,
-        r_min,
-        r_max,
+        bilayer.gain_per_mm() * gain_factor(&cut.active, &active)?,
+        [r_min, r_max],
         ribbon.mid_radius_mm,
         ribbon.kappa_per_mm,
     );

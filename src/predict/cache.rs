@@ -82,7 +82,7 @@ pub(crate) fn cache_key(i: &Inputs) -> String {
             .f64("rmin", l.profile.r_min_mm)
             .f64("rmax", l.profile.r_max_mm)
             .f64("eps0", l.profile.eps0)
-            .f64("gain", l.bilayer.gain_per_mm()),
+            .f64("gain", l.gain_per_mm),
     };
     let o = &i.options;
     h.field("tri", &o.target_triangles.to_string())

@@ -211,6 +211,13 @@ pub struct Material {
     /// span two standard errors of the mismatch either side of the nominal curvature.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub active_strain_se: Option<f64>,
+    /// A sheet stretched as the active layer: its measured curvature per unit pre-stretch
+    /// over Timoshenko's for the same sheets (a calibrated latex profile's fit; 1 when absent).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub curvature_gain_factor: Option<f64>,
+    /// One standard error of `curvature_gain_factor`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub curvature_gain_factor_se: Option<f64>,
     /// Sheet thickness.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub thickness_mm: Option<f64>,

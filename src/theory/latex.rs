@@ -7,7 +7,8 @@
 //! `eps(r) = eps0 (r_max - r_min) / (r ln(r_max / r_min))`
 //!
 //! and, since the bilayer curvature is linear in the mismatch strain (Timoshenko),
-//! `kappa(r) = gain * eps(r)`.
+//! `kappa(r) = gain * eps(r)`, with Timoshenko's gain for the two sheets or the one a
+//! calibration measured (`ribbonfab calibrate fit` on latex coupons).
 
 use super::timoshenko::Bilayer;
 
@@ -45,12 +46,16 @@ impl StrainProfile {
 pub struct LatexCurvature {
     /// eps(r) of the stretched strips.
     pub profile: StrainProfile,
-    /// The two sheets, whose Timoshenko gain turns eps into kappa.
+    /// The two sheets.
     pub bilayer: Bilayer,
+    /// kappa per unit strain: the sheets' Timoshenko gain, or a calibrated one (the fit of
+    /// measured curvature against imposed pre-stretch).
+    pub gain_per_mm: f64,
 }
 
 impl LatexCurvature {
-    /// Choose eps0 so that the curvature at the midline radius equals `kappa_per_mm`.
+    /// Choose eps0 so that the curvature at the midline radius equals `kappa_per_mm`, with
+    /// the sheets' Timoshenko gain.
     pub fn for_target(
         bilayer: Bilayer,
         r_min_mm: f64,
@@ -58,7 +63,27 @@ impl LatexCurvature {
         mid_radius_mm: f64,
         kappa_per_mm: f64,
     ) -> Self {
-        let eps_mid = bilayer.mismatch_for(kappa_per_mm);
+        let gain = bilayer.gain_per_mm();
+        Self::for_target_with_gain(
+            bilayer,
+            gain,
+            [r_min_mm, r_max_mm],
+            mid_radius_mm,
+            kappa_per_mm,
+        )
+    }
+
+    /// As [`Self::for_target`] with the gain `gain_per_mm` in place of Timoshenko's: kappa
+    /// stays linear in the strain, only its slope is the measured one.
+    pub fn for_target_with_gain(
+        bilayer: Bilayer,
+        gain_per_mm: f64,
+        band_mm: [f64; 2],
+        mid_radius_mm: f64,
+        kappa_per_mm: f64,
+    ) -> Self {
+        let [r_min_mm, r_max_mm] = band_mm;
+        let eps_mid = kappa_per_mm / gain_per_mm;
         let eps0 = StrainProfile::eps0_for(r_min_mm, r_max_mm, mid_radius_mm, eps_mid);
         LatexCurvature {
             profile: StrainProfile {
@@ -67,11 +92,12 @@ impl LatexCurvature {
                 eps0,
             },
             bilayer,
+            gain_per_mm,
         }
     }
 
     /// kappa at radius r.
     pub fn kappa_per_mm(&self, r_mm: f64) -> f64 {
-        self.bilayer.curvature_per_mm(self.profile.strain(r_mm))
+        self.gain_per_mm * self.profile.strain(r_mm)
     }
 }
