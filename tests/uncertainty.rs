@@ -114,3 +114,203 @@ fn a_target_route_has_no_range() {
         .unwrap()
         .is_none());
 }
+
+mod charts {
+    use ribbonfab::predict::uncertainty::Uncertainty;
+    use ribbonfab::report::charts::{
+        lambda_axes, lambda_chart_with_ranges, phase_axes, phase_chart_with_ranges, Point, Range,
+        RANGE_COLOUR,
+    };
+    use ribbonfab::theory::transitions::{Calibration, Regime};
+
+    /// The pla-half-ring's range: R = 60, w = 10, t = 0.45 mm, kappa 0.148 .. 0.148 .. 0.741.
+    fn range() -> (Point, Range, Uncertainty) {
+        let k = [0.1481, 0.1481, 0.7407];
+        let u = Uncertainty {
+            source: "test".into(),
+            active_strain: [-0.10, -0.10, -0.30],
+            kappa_per_mm: k,
+            overcurvature: [Some(1.056), Some(1.056), Some(1.273)],
+            facets: [None, None, None],
+            regimes: [Regime::Toroidal, Regime::Toroidal, Regime::Intermediate],
+        };
+        let nominal = Point {
+            kappa_w: k[1] * 10.0,
+            rtk2: 60.0 * 0.45 * k[1] * k[1],
+            lambda: Some(1.056),
+            regime: Some(Regime::Toroidal),
+            label: "pla-half-ring".into(),
+        };
+        let r = Range::of(&u, &nominal);
+        (nominal, r, u)
+    }
+
+    /// The plotting area `[left, top, width, height]` and the points of the polyline drawn in
+    /// the range's colour.
+    fn parse(svg: &str) -> ([f64; 4], Vec<(f64, f64)>) {
+        let doc = roxmltree::Document::parse(svg).unwrap();
+        let num =
+            |n: &roxmltree::Node, a: &str| -> f64 { n.attribute(a).unwrap().parse().unwrap() };
+        let clip = doc
+            .descendants()
+            .find(|n| n.tag_name().name() == "clipPath")
+            .unwrap()
+            .first_element_child()
+            .unwrap();
+        let area = ["x", "y", "width", "height"].map(|a| num(&clip, a));
+        let lines: Vec<_> = doc
+            .descendants()
+            .filter(|n| {
+                n.tag_name().name() == "polyline" && n.attribute("stroke") == Some(RANGE_COLOUR)
+            })
+            .collect();
+        assert_eq!(lines.len(), 1, "one range, one line");
+        let pts = lines[0]
+            .attribute("points")
+            .unwrap()
+            .split_whitespace()
+            .map(|p| {
+                let (a, b) = p.split_once(',').unwrap();
+                (a.parse().unwrap(), b.parse().unwrap())
+            })
+            .collect();
+        (area, pts)
+    }
+
+    /// Pixel back to data on an axis `[min, max]` spanning `[p0, p0 + len]` (`flip` for the
+    /// vertical axis, which grows upwards).
+    fn back(px: f64, p0: f64, len: f64, axis: [f64; 2], log: bool, flip: bool) -> f64 {
+        let mut u = (px - p0) / len;
+        if flip {
+            u = 1.0 - u;
+        }
+        if log {
+            10f64.powf(axis[0].log10() + u * (axis[1].log10() - axis[0].log10()))
+        } else {
+            axis[0] + u * (axis[1] - axis[0])
+        }
+    }
+
+    #[test]
+    fn the_ends_scale_with_kappa_at_the_same_thickness() {
+        let (nominal, r, _) = range();
+        let [lo, nom, hi] = r.ends;
+        assert_eq!(nom.kappa_w, nominal.kappa_w);
+        assert!((hi.kappa_w - 7.407).abs() < 1e-9);
+        assert!((hi.rtk2 - 60.0 * 0.45 * 0.7407f64.powi(2)).abs() < 1e-9);
+        assert!((lo.rtk2 - nominal.rtk2).abs() < 1e-12);
+        assert_eq!(hi.regime, Regime::Intermediate);
+    }
+
+    #[test]
+    fn the_lambda_chart_draws_the_range_through_its_ends() {
+        let (nominal, r, u) = range();
+        let points = [nominal];
+        let svg = lambda_chart_with_ranges(&points, &[r], &[]);
+        let (area, pts) = parse(&svg);
+        let [ax, ay] = lambda_axes(&points, &[r]);
+        // The high end's kappa w (7.4) lies inside the axis.
+        assert!(ax[1] > 7.407);
+        assert_eq!(pts.len(), 3);
+        for (i, &(px, py)) in pts.iter().enumerate() {
+            let kw = back(px, area[0], area[2], ax, false, false);
+            let lam = back(py, area[1], area[3], ay, false, true);
+            let want_kw = u.kappa_per_mm[i] * 10.0;
+            let want_lam = u.overcurvature[i].unwrap();
+            // Coordinates are written to 0.01 px.
+            assert!(
+                (kw - want_kw).abs() < 0.01 * (ax[1] - ax[0]) / area[2] + 1e-9,
+                "{i}: kappa w {kw} vs {want_kw}"
+            );
+            assert!(
+                (lam - want_lam).abs() < 0.01 * (ay[1] - ay[0]) / area[3] + 1e-9,
+                "{i}: lambda {lam} vs {want_lam}"
+            );
+        }
+        assert!(svg.contains("strain range"), "the range has a legend");
+    }
+
+    #[test]
+    fn the_phase_diagram_draws_the_ribbon_as_a_segment_from_low_to_high_kappa() {
+        let (nominal, r, u) = range();
+        let points = [nominal.clone()];
+        let cal = Calibration { k: 0.1, band: 2.0 };
+        let svg = phase_chart_with_ranges(&cal, &points, &[r]);
+        let (area, pts) = parse(&svg);
+        let [ax, ay] = phase_axes(&points, &[r]);
+        assert_eq!(pts.len(), 2, "a segment");
+        for (&(px, py), i) in pts.iter().zip([0, 2]) {
+            let x = back(px, area[0], area[2], ax, true, false);
+            let y = back(py, area[1], area[3], ay, true, true);
+            let k = u.kappa_per_mm[i];
+            let (want_x, want_y) = (60.0 * 0.45 * k * k, 10.0 * k);
+            // 0.01 px on a log axis is a relative error of ln(max/min) x 0.01 / length.
+            let tol = |a: [f64; 2], len: f64| (a[1] / a[0]).ln() * 0.01 / len + 1e-9;
+            assert!(
+                (x / want_x - 1.0).abs() < tol(ax, area[2]),
+                "end {i}: R t kappa^2 {x} vs {want_x}"
+            );
+            assert!(
+                (y / want_y - 1.0).abs() < tol(ay, area[3]),
+                "end {i}: kappa w {y} vs {want_y}"
+            );
+        }
+        // The ends are marked in their regimes' colours: orange (intermediate) at the high end.
+        let doc = roxmltree::Document::parse(&svg).unwrap();
+        let orange = doc
+            .descendants()
+            .filter(|n| n.tag_name().name() == "circle" && n.attribute("fill") == Some("#ff7f0e"))
+            .count();
+        assert_eq!(orange, 1);
+    }
+}
+
+/// How the range's end costs against a warm start from the nominal solution, on the bundled
+/// half-ring (slow: run with `cargo test --release warm_start_against_cold -- --ignored
+/// --nocapture`; it prints iterations, wall times, lambda and U of both).
+#[test]
+#[ignore]
+fn warm_start_against_cold() {
+    use ribbonfab::shell;
+    let (spec, _) = Spec::load(&common::root().join("examples/pla-half-ring.toml")).unwrap();
+    let profiles = ProfileSet::bundled();
+    let (nominal, _) = inputs(&spec, &profiles).unwrap();
+    let range = uncertainty::strain_range(&spec, &profiles)
+        .unwrap()
+        .unwrap();
+    let [_, high] = uncertainty::end_inputs(&spec, &profiles, &range, &nominal).unwrap();
+    let high = high.unwrap();
+    let mut o = nominal.options.clone();
+    o.initial = nominal.candidates[0];
+    let t = std::time::Instant::now();
+    let nom = shell::solve(&nominal.problem, &o).unwrap();
+    println!(
+        "nominal: {} it, {:.2} s, lambda {:?}",
+        nom.iterations,
+        t.elapsed().as_secs_f64(),
+        nom.overcurvature
+    );
+    let mut oh = high.options.clone();
+    oh.initial = high.candidates[0];
+    let t = std::time::Instant::now();
+    let cold = shell::solve(&high.problem, &oh).unwrap();
+    println!(
+        "cold end: {} it, {:.2} s, lambda {:?}, U {}",
+        cold.iterations,
+        t.elapsed().as_secs_f64(),
+        cold.overcurvature,
+        cold.energy.total
+    );
+    let model = shell::build_model(&high.problem, &oh).unwrap();
+    let t = std::time::Instant::now();
+    let warm = shell::solve_model(&model, nom.state.clone(), &oh, None).unwrap();
+    let mid = shell::measure::midline(&model, &warm.state);
+    let lam = shell::measure::overcurvature(&mid, std::f64::consts::PI);
+    println!(
+        "warm end: {} it, {:.2} s, lambda {:?}, U {}",
+        warm.iterations,
+        t.elapsed().as_secs_f64(),
+        lam,
+        warm.energy.total
+    );
+}

@@ -14,7 +14,9 @@ use crate::error::{Error, Result};
 use crate::predict::{self, cache, record, Inputs, Prediction};
 use crate::print::{self, bed, PlacedPart};
 use crate::profile::ProfileSet;
-use crate::report::charts::{lambda_chart, phase_chart, revolution_curve, Point};
+use crate::report::charts::{
+    lambda_chart_with_ranges, phase_chart_with_ranges, revolution_curve, Point, Range,
+};
 use crate::report::html::{page_with_views, Section};
 use crate::report::shape::{shape_svg_with, Reference, ShapeView};
 use crate::report::table;
@@ -424,9 +426,12 @@ fn figures(s: &Spec, p: &Prediction) -> Vec<(&'static str, String)> {
         }),
         &format!("{}: actuated shape ({})", s.name, r.regime),
     );
-    let phase = phase_chart(
+    // The material's strain range, where the record has one, on both charts.
+    let ranges: Vec<Range> = r.uncertainty.iter().map(|u| Range::of(u, &point)).collect();
+    let phase = phase_chart_with_ranges(
         &crate::predict::analytic::CALIBRATION,
         std::slice::from_ref(&point),
+        &ranges,
     );
     if s.ribbon.span.is_closed() {
         return vec![("shape.svg", shape), ("phase.svg", phase)];
@@ -439,7 +444,7 @@ fn figures(s: &Spec, p: &Prediction) -> Vec<(&'static str, String)> {
         poisson: r.poisson,
     };
     let curve = revolution_curve(&ribbon, 2.0 * std::f64::consts::PI, 48);
-    let lam = lambda_chart(std::slice::from_ref(&point), &curve);
+    let lam = lambda_chart_with_ranges(std::slice::from_ref(&point), &ranges, &curve);
     vec![
         ("shape.svg", shape),
         ("lambda.svg", lam),
