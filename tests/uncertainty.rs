@@ -265,12 +265,16 @@ mod charts {
     }
 }
 
-/// How the range's end costs against a warm start from the nominal solution, on the bundled
-/// half-ring (slow: run with `cargo test --release warm_start_against_cold -- --ignored
-/// --nocapture`; it prints iterations, wall times, lambda and U of both).
+/// The range's high end of the bundled half-ring (kappa w = 7.4, intermediate) solved from
+/// its own seed (the nominal's start, a torus rolled to the end's kappa) against a warm start
+/// from the nominal solution (kappa w = 1.48): the nominal shape is nearly flat beside the
+/// end's, so continuing from it reaches the end by the flat start's path, to a state of
+/// higher energy. Slow; it prints the iterations and wall times of both:
+/// `cargo test --release warm_start_against_cold -- --ignored --nocapture`.
 #[test]
 #[ignore]
 fn warm_start_against_cold() {
+    use ribbonfab::predict::states::SAME_STATE_RELATIVE;
     use ribbonfab::shell;
     let (spec, _) = Spec::load(&common::root().join("examples/pla-half-ring.toml")).unwrap();
     let profiles = ProfileSet::bundled();
@@ -311,6 +315,13 @@ fn warm_start_against_cold() {
         warm.iterations,
         t.elapsed().as_secs_f64(),
         lam,
+        warm.energy.total
+    );
+    assert!(cold.converged && warm.converged);
+    assert!(
+        cold.energy.total <= warm.energy.total * (1.0 + SAME_STATE_RELATIVE),
+        "the end's own seed reaches U = {}, the warm start {}",
+        cold.energy.total,
         warm.energy.total
     );
 }
