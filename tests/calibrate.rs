@@ -557,6 +557,14 @@ fn a_bad_latex_coupon_is_named_and_left_out() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("p.csv line 5, pre_stretch"), "{e}");
+    // So is a stretch that is not a positive strain.
+    let e = calibrate::gain::read_csv(&text.replacen("\n3,0.06", "\n3,-0.06", 1), "n.csv", LATEX_H)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("n.csv line 5, pre_stretch") && e.contains("-0.06") && e.contains("strain"),
+        "{e}"
+    );
 }
 
 #[test]

@@ -48,10 +48,21 @@ fn read_row(
             "a whole number",
         ));
     }
-    let stretch = need(get(1, "pre_stretch")?, "pre_stretch", line, origin)?;
+    let key = || format!("{origin} line {line}, pre_stretch");
+    let raw = cells.get(1).map_or("", |c| c.trim());
+    let stretch = match cell(cells, 1, "pre_stretch", line, origin) {
+        Ok(v) => need(v, "pre_stretch", line, origin)?,
+        Err(_) => {
+            return Err(Error::invalid(
+                &key(),
+                format!("{raw:?}"),
+                "a positive strain, (L - L0) / L0",
+            ))
+        }
+    };
     if stretch > 10.0 {
         return Err(Error::invalid(
-            &format!("{origin} line {line}, pre_stretch"),
+            &key(),
             stretch,
             "a strain, (L - L0) / L0: 0.3 for a strip stretched by 30%, not 30",
         ));
