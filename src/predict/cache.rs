@@ -82,7 +82,7 @@ pub(crate) fn cache_key(i: &Inputs) -> String {
             .f64("rmin", l.profile.r_min_mm)
             .f64("rmax", l.profile.r_max_mm)
             .f64("eps0", l.profile.eps0)
-            .f64("gain", l.bilayer.gain_per_mm()),
+            .f64("gain", l.gain_per_mm),
         Kappa::Table(t) => {
             h.f64("u_lo", t.u_lo_mm).f64("u_hi", t.u_hi_mm);
             for k in 0..t.len {
