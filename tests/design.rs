@@ -119,6 +119,20 @@ fn predict_json(spec: &Path) -> serde_json::Value {
     serde_json::from_slice(&out.stdout).unwrap()
 }
 
+fn predict_text(spec: &Path) -> String {
+    let out = std::process::Command::new(common::bin())
+        .args(["predict", spec.to_str().unwrap()])
+        .current_dir(common::root())
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).unwrap()
+}
+
 #[test]
 fn torus_design_meets_its_target_in_a_separate_predict() {
     let dir = common::tempdir("design-torus");
@@ -171,6 +185,21 @@ fn torus_design_meets_its_target_in_a_separate_predict() {
         p["tube_radius_mm"]
     );
     assert_eq!(p["regime"], "toroidal");
+    // The text table carries the same shape measures, one row each where they apply.
+    let text = predict_text(&out_dir.join("spec.toml"));
+    for (label, key) in [
+        ("midline radius (mm)", "midline_radius_mm"),
+        ("arc (deg)", "arc_deg"),
+        ("tube radius (mm)", "tube_radius_mm"),
+    ] {
+        let line = text
+            .lines()
+            .find(|l| l.starts_with(&format!("{label}: ")))
+            .unwrap_or_else(|| panic!("no {label} row in\n{text}"));
+        let v: f64 = line[label.len() + 2..].trim().parse().unwrap();
+        assert!((v - get(key)).abs() <= 5e-4, "{line} against {}", p[key]);
+    }
+    assert!(!text.contains("circumradius (mm)"), "{text}");
     // The G-code's layers are the spec's: its thickness is within the limits.
     let t = get("thickness_mm");
     assert!((0.2..=0.6).contains(&t), "{t}");
@@ -279,9 +308,9 @@ fn square_design_has_four_sides_and_its_circumradius() {
 #[test]
 #[ignore = "faceted forward solves take minutes; docs/design.md has the command"]
 fn pentagon_to_octagon_designs_have_their_sides() {
-    // Eight facets need R/w near 9: at 60 mm the ring is too narrow to facet at the print's
-    // thinnest stack, so the octagon is larger.
+    // More facets need a larger R/w, a narrower ring that facets only when thinner: at 60 mm
+    // eight sides ask for a thinner bilayer than the print lays, so the octagon is larger.
     for (n, rc) in [(5, 60.0), (6, 60.0), (7, 60.0), (8, 80.0)] {
-        polygon_case(n, rc, 1500);
+        polygon_case(n, rc, 1000);
     }
 }

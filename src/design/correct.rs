@@ -1,12 +1,14 @@
 //! The corrections: forward solves of the written spec, and a secant step per target
 //! quantity on the solver's own measurements. Each quantity is dominated by one variable
 //! (the midline radius by R, the arc by theta0, the tube radius by kappa, the circumradius by
-//! R at fixed R/w, the side count by R/w through eq. theta), so the Jacobian is taken as
-//! diagonal and each variable is scaled by target / achieved: Newton's step when the
-//! quantity is proportional to its variable, as eq. lambda makes them at fixed kappa w.
+//! R at fixed R/w), so the Jacobian is taken as diagonal and each variable is scaled by
+//! target / achieved: Newton's step when the quantity is proportional to its variable, as
+//! eq. lambda makes them at fixed kappa w. The side count, a step function of R/w, is
+//! [`super::polygon`]'s; the ring for a count and what it is scored on live here.
 
 use super::feasible::{self, Prefer, Stack};
 use super::guess::{self, Params, FACETED_MARGIN, POLYGON_KAPPA_W, TORUS_KAPPA_W};
+use super::polygon::CIRCUM_TOLERANCE;
 use super::target::Shape;
 use super::{Design, Designer, Fab};
 use crate::error::{Error, Result};
@@ -20,23 +22,19 @@ const TORUS_SOLVES: usize = 4;
 const TORUS_TOLERANCE: f64 = 0.005;
 const TUBE_TOLERANCE: f64 = 0.025;
 
-/// Forward solves a polygon may take, and the circumradius tolerance (half of 3%).
-const POLYGON_SOLVES: usize = 3;
-const CIRCUM_TOLERANCE: f64 = 0.015;
-
 /// kappa w values tried for a polygon, from `POLYGON_KAPPA_W[0]` up.
 const KAPPA_W_STEPS: usize = 16;
 
 /// One ribbon solved forward: how far it is from the target (the worst quantity over its
 /// tolerance), and everything the design reports about it.
-struct Evaluated {
-    score: f64,
-    text: String,
-    spec: Spec,
-    prediction: Prediction,
-    error: Map<String, Value>,
-    params: Params,
-    stack: Option<Stack>,
+pub(crate) struct Evaluated {
+    pub(crate) score: f64,
+    pub(crate) text: String,
+    pub(crate) spec: Spec,
+    pub(crate) prediction: Prediction,
+    pub(crate) error: Map<String, Value>,
+    pub(crate) params: Params,
+    pub(crate) stack: Option<Stack>,
 }
 
 fn rel(achieved: f64, target: f64) -> f64 {
@@ -80,7 +78,7 @@ impl Designer<'_> {
         }
     }
 
-    fn finish(&self, e: Evaluated, iterations: usize) -> Design {
+    pub(crate) fn finish(&self, e: Evaluated, iterations: usize) -> Design {
         Design {
             target: self.target.clone(),
             params: e.params,
@@ -215,86 +213,39 @@ fn fits_or_nearest(d: &Designer, p: &Params, stack: Option<&Stack>, rm: f64) -> 
     })
 }
 
-/// Design a closed ring that folds into a regular polygon.
-pub fn polygon(d: &mut Designer) -> Result<Design> {
-    let Shape::Polygon {
-        sides: n,
-        circumradius_mm: rc,
-    } = d.target.shape
-    else {
-        return Err(Error::Solver("polygon design of a torus target".into()));
+/// How far a prediction is from a polygon target: the circumradius error over
+/// [`CIRCUM_TOLERANCE`] when the lowest state has n sides (infinite otherwise), and the error
+/// per target quantity.
+pub(crate) fn measured_polygon(p: &Prediction, n: u32, rc: f64) -> (f64, Map<String, Value>) {
+    let facets = p.record.facets;
+    let c = p.record.shape.circumradius_mm;
+    let mut err = Map::new();
+    err.insert(
+        "sides".into(),
+        facets.map_or(Value::Null, |m| (m as i64 - n as i64).into()),
+    );
+    err.insert(
+        "circumradius_mm".into(),
+        c.map_or(Value::Null, |c| rel(c, rc).into()),
+    );
+    let score = match (facets == Some(n as usize), c) {
+        (true, Some(c)) => (rel(c, rc) / CIRCUM_TOLERANCE).abs(),
+        _ => f64::INFINITY,
     };
-    // eq. theta (with the solver's bias) fixes R/w; the corners sit near the reference
-    // midline circle, so R starts at the circumradius.
-    let mut sides = n as f64 / guess::SIDES_BIAS;
-    let mut r = rc;
-    let mut best: Option<Evaluated> = None;
-    let mut rounds = 0;
-    let mut last_facets = None;
-    for _ in 0..POLYGON_SOLVES {
-        rounds += 1;
-        let (p, stack) = ring(d, n, rc, sides, r)?;
-        let text = d.spec_text(&p, stack.as_ref());
-        let (spec, pred) = d.forward(&text)?;
-        let facets = pred.record.facets;
-        let regime = pred.record.regime;
-        last_facets = facets;
-        let c = pred.record.shape.circumradius_mm;
-        let mut err = Map::new();
-        err.insert(
-            "sides".into(),
-            facets.map_or(Value::Null, |m| (m as i64 - n as i64).into()),
-        );
-        err.insert(
-            "circumradius_mm".into(),
-            c.map_or(Value::Null, |c| rel(c, rc).into()),
-        );
-        let right = facets == Some(n as usize);
-        let worst = match (right, c) {
-            (true, Some(c)) => (rel(c, rc) / CIRCUM_TOLERANCE).abs(),
-            _ => f64::INFINITY,
-        };
-        if right && best.as_ref().is_none_or(|b| worst < b.score) {
-            best = Some(Evaluated {
-                score: worst,
-                text,
-                spec,
-                prediction: pred,
-                error: err,
-                params: p,
-                stack,
-            });
-        }
-        if worst <= 1.0 {
-            break;
-        }
-        match (facets, c) {
-            (Some(m), Some(c)) if m == n as usize => r *= rc / c,
-            // More sides than wanted: theta_c too small, so R/w too large; move the sides eq.
-            // theta is asked for by half the miss.
-            (Some(m), _) => sides = (sides + 0.5 * (n as f64 - m as f64)).max(2.5),
-            (None, _) => {
-                return Err(Error::Solver(format!(
-                    "the forward prediction of R = {:.1} mm, w = {:.2} mm is not faceted (regime {}); the transition model's margin was not enough here: report it with the target",
-                    p.mid_radius_mm, p.width_mm, regime
-                )))
-            }
-        }
-    }
-    match best {
-        Some(b) => Ok(d.finish(b, rounds)),
-        None => Err(Error::Solver(format!(
-            "after {rounds} forward solves the lowest-energy state found has {:?} sides, not {n}",
-            last_facets
-        ))),
-    }
+    (score, err)
 }
 
 /// The ring for `sides` (eq. theta, possibly fractional) at mid-radius `r`: width from R/w,
 /// kappa w the smallest in `POLYGON_KAPPA_W` that puts it `FACETED_MARGIN` below the faceted
 /// boundary at the route's thinnest stack. Refused, naming the binding limit, when the width,
 /// the bed or the thickness cannot allow it.
-fn ring(d: &Designer, n: u32, rc: f64, sides: f64, r: f64) -> Result<(Params, Option<Stack>)> {
+pub(crate) fn ring(
+    d: &Designer,
+    n: u32,
+    rc: f64,
+    sides: f64,
+    r: f64,
+) -> Result<(Params, Option<Stack>)> {
     let rw = guess::r_over_w(sides);
     let w = r / rw;
     let to_rc = rc / r;

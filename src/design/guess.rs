@@ -24,12 +24,6 @@ pub const TORUS_KAPPA_W: f64 = 1.5;
 /// (pi) to a cross-section rolled once around its tube (2 pi).
 pub const POLYGON_KAPPA_W: [f64; 2] = [PI, TAU];
 
-/// How many more sides the solver's lowest faceted state has than eq. theta gives: the
-/// corners' bending lets more, shorter facets through (docs/design.md has the solves this
-/// factor comes from). The first guess asks eq. theta for `sides / SIDES_BIAS`; the
-/// correction takes it from there.
-pub const SIDES_BIAS: f64 = 1.17;
-
 /// The ribbon's design variables.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Params {

@@ -1,8 +1,9 @@
 //! Inverse design: from the shape a user wants (a torus segment, a faceted polygon) to a spec
 //! whose forward prediction has it. [`target`] reads the wish, [`guess`] inverts the paper's
 //! closed forms for a first ribbon, [`feasible`] holds the route's and the user's limits, and
-//! [`correct`] runs forward solves (the same `predict` a user runs on the written spec) and
-//! corrects the ribbon on the solver's own measurements until they meet the target.
+//! [`correct`] (tori) and [`polygon`] run forward solves (the same `predict` a user runs on
+//! the written spec) and correct the ribbon on the solver's own measurements until they
+//! meet the target.
 //!
 //! Design sits beside scenes and sweeps: it uses spec, print, cut and predict; nothing below
 //! it imports it.
@@ -11,6 +12,7 @@
 pub mod correct;
 pub mod feasible;
 pub mod guess;
+pub mod polygon;
 pub mod target;
 
 use crate::error::{Error, Result};
@@ -25,7 +27,7 @@ use target::{Make, Shape, Target};
 /// The default mesh of the forward solves (written into the spec's `[solver]`): tori are
 /// smooth, faceted rings need enough triangles along the ring to resolve the corners.
 const TORUS_TRIANGLES: usize = 2000;
-const POLYGON_TRIANGLES: usize = 1500;
+const POLYGON_TRIANGLES: usize = 1000;
 
 /// The route with what its limits need.
 #[derive(Debug, Clone)]
@@ -220,7 +222,7 @@ pub fn design(target: &Target, profiles: &ProfileSet) -> Result<Design> {
     let mut d = Designer::new(target, profiles)?;
     let mut out = match target.shape {
         Shape::Torus { .. } => correct::torus(&mut d)?,
-        Shape::Polygon { .. } => correct::polygon(&mut d)?,
+        Shape::Polygon { .. } => polygon::polygon(&mut d)?,
     };
     if target.make == Make::Cut {
         out.pre_stretch = Some(crate::cut::plan(&out.spec, profiles)?.eps0());

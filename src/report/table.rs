@@ -77,6 +77,10 @@ pub(crate) fn prediction_rows(ribbon: &Ribbon, r: &Record) -> Vec<(String, Strin
             "cross-section curvature (1/mm)",
             num(r.cross_section_curvature_per_mm, 4),
         ),
+    ]
+    .into_iter()
+    .chain(shape_rows(r))
+    .chain([
         row(
             "energy U: stretching / bending / total",
             format!(
@@ -99,9 +103,25 @@ pub(crate) fn prediction_rows(ribbon: &Ribbon, r: &Record) -> Vec<(String, Strin
         ),
         row("initial states tried", attempts(r)),
         row("converged states: lowest / paper's rule", state_choice(r)),
+    ])
+    .chain(state_rows(r))
+    .collect()
+}
+
+/// The actuated shape in the units a design target is stated in, one row per measure the
+/// kept state has (midline radius and arc of an open arc, tube radius, a faceted ring's
+/// circumradius), as `predict --json` has them (`midline_radius_mm`, `arc_deg`,
+/// `tube_radius_mm`, `circumradius_mm`).
+fn shape_rows(r: &Record) -> Vec<(String, String)> {
+    let s = &r.shape;
+    [
+        ("midline radius (mm)", s.midline_radius_mm),
+        ("arc (deg)", s.arc_deg),
+        ("tube radius (mm)", s.tube_radius_mm),
+        ("circumradius (mm)", s.circumradius_mm),
     ]
     .into_iter()
-    .chain(state_rows(r))
+    .filter_map(|(label, v)| v.map(|v| (label.to_string(), format!("{v:.3}"))))
     .collect()
 }
 
