@@ -120,7 +120,7 @@ pub fn polygon(d: &mut Designer) -> Result<Design> {
     match best {
         Some(b) if b.score <= PROMISE / CIRCUM_TOLERANCE => Ok(d.finish(b, rounds)),
         Some(b) => Err(Error::Solver(format!(
-            "after {rounds} forward solves the best ring (R = {:.1} mm, w = {:.2} mm) has {n} sides but its circumradius is {:+.1}% off",
+            "after {rounds} forward solves the best ring (R = {:.1} mm, w = {:.2} mm) has {n} sides but its circumradius is {:.1}% off the target",
             b.params.mid_radius_mm,
             b.params.width_mm,
             100.0 * b.score * CIRCUM_TOLERANCE
