@@ -2,11 +2,13 @@
 //! 1e-3 to 0.2, kappa w from 1e-3 to 4 pi, R/w from 0.6 to 1000, nu from 0 to 0.5, open arcs
 //! from 5 to 359 deg and closed rings. Every solve must: not panic, return finite positions,
 //! energies and lambda, never raise the energy between accepted Newton steps, either converge
-//! or name why it stopped, and give bit-identical results when run twice.
+//! or name why it stopped, and give bit-identical results when run twice. A grid too coarse
+//! for the corner is refused up front, naming the setting and a value that works.
 //!
-//! The fast part (CI) solves each corner on a small mesh; the long sweep
-//! (`cargo test --release --test tests -- --ignored stress`) crosses the corners and adds large meshes,
-//! printing a summary.
+//! The fast part (CI) solves each corner on a small mesh and a representative subset of the
+//! crossed corners; the long sweep (`cargo test --release --test tests -- --ignored
+//! stress_sweep`) crosses them all and adds large meshes, printing a summary: every corner
+//! converges or is refused.
 
 use ribbonfab::shell::{self, Kappa, Problem, Solution, SolveOptions, StopReason};
 use ribbonfab::spec::{Initial, Span};
@@ -139,7 +141,10 @@ fn same_bits(a: &Solution, b: &Solution) -> bool {
 #[derive(Debug)]
 enum Outcome {
     Ok(Box<Solution>),
-    /// The solver returned an error (what it said).
+    /// The grid was refused up front as too coarse (the message, naming the setting and a
+    /// value that works).
+    Refused(String),
+    /// The solver returned any other error (what it said).
     Error(String),
     /// The solver panicked.
     Panic(String),
@@ -150,7 +155,9 @@ fn run(c: &Corner) -> Outcome {
     let o = options(c);
     match std::panic::catch_unwind(|| shell::solve(&p, &o)) {
         Ok(Ok(s)) => Outcome::Ok(Box::new(s)),
-        Ok(Err(e)) => Outcome::Error(e.to_string()),
+        Ok(Err(e)) => refused(&e.to_string()).map_or(Outcome::Error(e.to_string()), |m| {
+            Outcome::Refused(m.to_string())
+        }),
         Err(e) => Outcome::Panic(
             e.downcast_ref::<String>()
                 .cloned()
@@ -158,6 +165,29 @@ fn run(c: &Corner) -> Outcome {
                 .unwrap_or_default(),
         ),
     }
+}
+
+/// A too-coarse refusal: it names the setting given (`solver.target_triangles` or
+/// `solver.mesh_size_mm`) and a value of both that works.
+fn refused(message: &str) -> Option<&str> {
+    let names_key = message.starts_with("`solver.target_triangles`")
+        || message.starts_with("`solver.mesh_size_mm`");
+    let suggests = message.contains("set solver.target_triangles = ")
+        && message.contains(" or solver.mesh_size_mm = ");
+    (names_key && suggests).then_some(message)
+}
+
+/// The triangles a refusal suggests.
+fn suggested_triangles(message: &str) -> usize {
+    let rest = message
+        .rsplit_once("set solver.target_triangles = ")
+        .expect("a suggestion")
+        .1;
+    rest.split(|c: char| !c.is_ascii_digit())
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap()
 }
 
 /// Solve a corner twice and assert every property.
@@ -339,12 +369,9 @@ fn stress_thick_tight_short_arc() {
     }));
 }
 
-/// The long sweep: the corners crossed, plus the largest meshes. Prints a summary; fails on
-/// any violation (panic, NaN, energy rise, non-determinism); non-convergence with a named
-/// reason is reported, not failed.
-#[test]
-#[ignore]
-fn stress_sweep() {
+/// The 72 crossed corners on 200 triangles (t/w, kappa w, R/w, nu, arc or ring), in a fixed
+/// order.
+fn crossed_corners() -> Vec<Corner> {
     let mut corners = Vec::new();
     for &t_over_w in &[1e-3, 0.2] {
         for &kappa_w in &[1e-3, PI, 4.0 * PI] {
@@ -364,12 +391,26 @@ fn stress_sweep() {
             }
         }
     }
-    for triangles in [20_000, 100_000] {
-        corners.push(Corner { triangles, ..BASE });
-    }
-    let mut converged = 0;
-    let mut stopped: Vec<String> = Vec::new();
-    let mut failed: Vec<String> = Vec::new();
+    corners
+}
+
+/// What a sweep of corners did, one line each.
+#[derive(Default)]
+struct SweepSummary {
+    converged: usize,
+    /// Refused up front, with the refusal.
+    refused: Vec<String>,
+    /// Ran and stopped short with a named reason.
+    stopped: Vec<String>,
+    /// A violation, an error that is not a refusal, or a panic.
+    failed: Vec<String>,
+}
+
+/// Solve each corner (the small ones twice, for determinism), print a line per corner and
+/// a summary. A refusal must name a triangle count whose grid the solver accepts; with
+/// `probe_refused`, the refused grid is solved anyway and its stop printed.
+fn sweep(corners: &[Corner], probe_refused: bool) -> SweepSummary {
+    let mut sum = SweepSummary::default();
     for (k, c) in corners.iter().enumerate() {
         let start = std::time::Instant::now();
         let line = match run(c) {
@@ -392,20 +433,41 @@ fn stress_sweep() {
                     s.overcurvature.map_or("-".into(), |l| format!("{l:.4}"))
                 );
                 if !v.is_empty() {
-                    failed.push(format!("{c:?}: {desc}: {v:?}"));
+                    sum.failed.push(format!("{c:?}: {desc}: {v:?}"));
                 } else if s.converged {
-                    converged += 1;
+                    sum.converged += 1;
                 } else {
-                    stopped.push(format!("{c:?}: {desc}"));
+                    sum.stopped.push(format!("{c:?}: {desc}"));
                 }
                 desc
             }
+            Outcome::Refused(m) => {
+                let n = suggested_triangles(&m);
+                let fixed = Corner { triangles: n, ..*c };
+                match shell::build_model(&problem(&fixed), &options(&fixed)) {
+                    Ok(_) => sum.refused.push(format!("{c:?}: {m}")),
+                    Err(e) => sum.failed.push(format!(
+                        "{c:?}: the suggested {n} triangles are refused: {e}"
+                    )),
+                }
+                let unrefused = if probe_refused {
+                    let s = solve_refused_grid(c);
+                    format!(
+                        " [on the refused grid: {}, {} it]",
+                        s.stop.as_str(),
+                        s.iterations
+                    )
+                } else {
+                    String::new()
+                };
+                format!("refused: {m}{unrefused}")
+            }
             Outcome::Error(e) => {
-                failed.push(format!("{c:?}: error: {e}"));
+                sum.failed.push(format!("{c:?}: error: {e}"));
                 format!("error: {e}")
             }
             Outcome::Panic(e) => {
-                failed.push(format!("{c:?}: panic: {e}"));
+                sum.failed.push(format!("{c:?}: panic: {e}"));
                 format!("panic: {e}")
             }
         };
@@ -417,19 +479,224 @@ fn stress_sweep() {
         );
     }
     eprintln!(
-        "stress sweep: {} corners, {} converged, {} stopped with a reason, {} failed",
+        "stress sweep: {} corners, {} converged, {} refused up front, {} stopped with a reason, \
+         {} failed",
         corners.len(),
-        converged,
-        stopped.len(),
-        failed.len()
+        sum.converged,
+        sum.refused.len(),
+        sum.stopped.len(),
+        sum.failed.len()
     );
-    for s in &stopped {
+    for s in &sum.refused {
+        eprintln!("  refused: {s}");
+    }
+    for s in &sum.stopped {
         eprintln!("  stopped: {s}");
     }
-    for f in &failed {
+    for f in &sum.failed {
         eprintln!("  FAILED: {f}");
     }
-    assert!(failed.is_empty(), "{} corners failed", failed.len());
+    sum
+}
+
+/// The crossed corners Newton itself still stops on (on the solver's grid, whatever the
+/// rows across): thin (t/w = 1e-3) tight (R/w = 0.6) ribbons, the nu = 0.5 ring at
+/// kappa w = pi (it converges in about 1250 iterations, past the default budget) and the
+/// 5-degree arcs at kappa w = 4 pi. The long sweep keeps them; CI leaves them out.
+fn newton_stops(c: &Corner) -> bool {
+    c.t_over_w == 1e-3
+        && c.r_over_w == 0.6
+        && ((c.kappa_w == PI && c.nu == 0.5 && c.opening_deg.is_none())
+            || (c.kappa_w == 4.0 * PI && c.opening_deg == Some(5.0)))
+}
+
+/// The crossed corners but those, in CI: each converges or is refused up front, with a
+/// triangle count the solver accepts.
+#[test]
+fn stress_crossed_corners_converge_or_are_refused() {
+    let corners: Vec<Corner> = crossed_corners()
+        .into_iter()
+        .filter(|c| !newton_stops(c))
+        .collect();
+    assert!(corners.len() >= 20);
+    let sum = sweep(&corners, false);
+    assert!(sum.failed.is_empty(), "{:?}", sum.failed);
+    assert!(sum.stopped.is_empty(), "{:?}", sum.stopped);
+    // Both outcomes are exercised: the subset is not all refusals.
+    assert!(sum.converged >= 20 && !sum.refused.is_empty());
+}
+
+/// The long sweep: the corners crossed, plus the largest meshes. Prints a summary; fails on
+/// any violation (panic, NaN, energy rise, non-determinism) and on any corner that neither
+/// converges nor is refused up front.
+#[test]
+#[ignore]
+fn stress_sweep() {
+    let mut corners = crossed_corners();
+    for triangles in [20_000, 100_000] {
+        corners.push(Corner { triangles, ..BASE });
+    }
+    let sum = sweep(&corners, true);
+    assert!(sum.failed.is_empty(), "{} corners failed", sum.failed.len());
+    assert!(
+        sum.stopped.is_empty(),
+        "{} corners stopped short",
+        sum.stopped.len()
+    );
+}
+
+/// A corner solved on a uniform grid of `across` x `along` cells chosen directly (the
+/// solver's own grid rule couples them), bypassing the too-coarse refusal: the measurement
+/// the refusal's thresholds come from.
+fn solve_on_grid(c: &Corner, across: usize, along: usize) -> Solution {
+    use ribbonfab::shell::mesh::Mesh;
+    use ribbonfab::shell::model::{Geometry, Model};
+    let p = problem(c);
+    let span = p.span.angle_rad();
+    let closed = p.span.is_closed();
+    let (s_range, nt) = if closed {
+        ([0.0, span], along)
+    } else {
+        ([-0.5 * span, 0.5 * span], along + 1)
+    };
+    let half_w = 0.5 * p.width_mm;
+    let mesh = Mesh::grid(across + 1, nt, [-half_w, half_w], s_range, closed);
+    let r = p.mid_radius_mm;
+    let kappa = p.kappa;
+    let model = Model::new(
+        mesh,
+        Geometry::Arc { mid_radius_mm: r },
+        &move |u| kappa.at(r, u),
+        p.poisson,
+        p.thickness_mm,
+    );
+    let o = options(c);
+    let q0 =
+        ribbonfab::shell::initial::state(&model, o.initial, kappa.at(r, 0.0), span, p.width_mm);
+    shell::solve_model(&model, q0, &o, None).unwrap()
+}
+
+/// A corner solved on the grid the solver would build for it, past the refusal.
+fn solve_refused_grid(c: &Corner) -> Solution {
+    let p = problem(c);
+    let (across, along) = shell::mesh::resolution(
+        p.width_mm,
+        p.mid_radius_mm * p.span.angle_rad(),
+        c.triangles,
+        None,
+        p.span.is_closed(),
+    );
+    solve_on_grid(c, across, along)
+}
+
+/// The measurement behind the refusal's two thresholds: corners solved from flat on grids
+/// of chosen rows across and cell aspect, printing the stop, the iterations, the cross-section
+/// turn per row (kappa w / rows) and the cell aspect (length along / width across).
+#[test]
+#[ignore]
+fn stress_rows_and_aspect_measurement() {
+    let mut runs: Vec<(Corner, usize, usize)> = Vec::new();
+    // Rows across a rolled cross-section: thick, strongly curved corners on square-ish cells.
+    for &(t_over_w, r_over_w, opening_deg) in &[
+        (0.2, 0.6, None),
+        (0.2, 10.0, Some(180.0)),
+        (0.05, 10.0, Some(180.0)),
+        (1e-3, 10.0, Some(180.0)),
+    ] {
+        for &kappa_w in &[PI, 2.0 * PI, 4.0 * PI] {
+            for across in [2usize, 4, 6, 8, 12] {
+                let c = Corner {
+                    t_over_w,
+                    kappa_w,
+                    r_over_w,
+                    opening_deg,
+                    ..BASE
+                };
+                let length = r_over_w * opening_deg.map_or(2.0 * PI, f64::to_radians);
+                // Square cells, capped at 60 along to keep the measurement small.
+                let mut along = ((length * across as f64).round() as usize).clamp(4, 60);
+                if opening_deg.is_none() && along % 2 == 1 {
+                    along += 1;
+                }
+                runs.push((c, across, along));
+            }
+        }
+    }
+    // Cell aspect: a thin and a thick corner at R/w = 1000, 2 rows, ever longer cells.
+    for &t_over_w in &[1e-3, 0.05, 0.2] {
+        for &kappa_w in &[1.0, PI] {
+            for along in [50usize, 125, 250, 500, 1250] {
+                let c = Corner {
+                    t_over_w,
+                    kappa_w,
+                    r_over_w: 1000.0,
+                    opening_deg: Some(359.0),
+                    ..BASE
+                };
+                runs.push((c, 2, along));
+            }
+        }
+    }
+    for (c, across, along) in runs {
+        let start = std::time::Instant::now();
+        let s = solve_on_grid(&c, across, along);
+        let length = c.r_over_w * c.opening_deg.map_or(2.0 * PI, f64::to_radians);
+        eprintln!(
+            "t/w {:.0e} kw {:.3} R/w {} {:?}: {across} x {along} cells, turn {:.0} deg/row, \
+             aspect {:.1}: {} in {} it, U {:.4e} ({:.1} s)",
+            c.t_over_w,
+            c.kappa_w,
+            c.r_over_w,
+            c.opening_deg,
+            (c.kappa_w / across as f64).to_degrees(),
+            (length / along as f64) / (1.0 / across as f64),
+            s.stop.as_str(),
+            s.iterations,
+            s.energy.total,
+            start.elapsed().as_secs_f64()
+        );
+    }
+}
+
+/// The corners Newton still stops on ([`newton_stops`]), on finer grids than the solver's:
+/// whether rows or columns would make them converge (they do not: see docs/solver.md).
+#[test]
+#[ignore]
+fn stress_remaining_stops_measurement() {
+    let ring = Corner {
+        t_over_w: 1e-3,
+        kappa_w: PI,
+        r_over_w: 0.6,
+        nu: 0.5,
+        opening_deg: None,
+        triangles: 200,
+    };
+    let arc = Corner {
+        kappa_w: 4.0 * PI,
+        opening_deg: Some(5.0),
+        nu: 0.0,
+        ..ring
+    };
+    for (c, across, along) in [
+        (ring, 6, 18),
+        (ring, 12, 36),
+        (arc, 44, 2),
+        (arc, 44, 4),
+        (arc, 44, 8),
+        (arc, 22, 2),
+        (arc, 88, 2),
+    ] {
+        let start = std::time::Instant::now();
+        let s = solve_on_grid(&c, across, along);
+        eprintln!(
+            "{c:?}: {across} x {along} cells: {} in {} it, |g|/|g0| = {:.1e}, U {:.4e} ({:.1} s)",
+            s.stop.as_str(),
+            s.iterations,
+            s.gradient_norm,
+            s.energy.total,
+            start.elapsed().as_secs_f64()
+        );
+    }
 }
 
 /// Bad input everywhere: random valid specs give G-code, laser files and a

@@ -3,11 +3,12 @@
 //! triangulated (u, theta) domain, with abar = diag(1, (R+u)^2) and bbar = diag(kappa(u), 0)
 //! (eq. abbb).
 //!
-//! Pipeline: [`mesh`] (structured triangulation) -> [`model`] (reference tensors from edge
-//! lengths, DOF layout) -> [`element`] (constant-strain membrane + mid-edge bending with one
-//! director angle per edge, [`hinge`] angles, [`crate::numeric`] derivatives) -> [`newton`]
-//! (Newton with a sparse Cholesky) -> [`measure`] (lambda, cross-section curvature, facets)
-//! -> [`export`] (PLY, OBJ). [`budget`] estimates a solve's peak memory and time before it
+//! Pipeline: [`mesh`] (structured triangulation; a grid too coarse for the ribbon is refused
+//! first, `check`) -> [`model`] (reference tensors from edge lengths, DOF layout) ->
+//! [`element`] (constant-strain membrane + mid-edge bending with one director angle per edge,
+//! [`hinge`] angles, [`crate::numeric`] derivatives) -> [`newton`] (Newton with a sparse
+//! Cholesky) -> [`measure`] (lambda, cross-section curvature, facets) -> [`export`] (PLY,
+//! OBJ). [`budget`] estimates a solve's peak memory and time before it
 //! runs.
 //!
 //! The shell has its own types for what it is given ([`Problem`], [`SolveOptions`],
@@ -16,6 +17,7 @@
 #![warn(missing_docs)]
 
 pub mod budget;
+pub(crate) mod check;
 pub mod descent;
 pub mod element;
 pub mod export;
@@ -45,6 +47,7 @@ use model::{Geometry, Model};
 /// The mesh and model of a problem (the solve's first step; exposed for tests and tools).
 pub fn build_model(problem: &Problem, options: &SolveOptions) -> Result<Model> {
     problem.check()?;
+    check::check(problem, options)?;
     let closed = problem.span.is_closed();
     let span = problem.span.angle_rad();
     let length = problem.mid_radius_mm * span;
