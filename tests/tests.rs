@@ -25,3 +25,4 @@ mod stress;
 mod sweep;
 mod theory;
 mod uncertainty;
+mod warm;

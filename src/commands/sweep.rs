@@ -4,7 +4,9 @@ use super::{Context, Outcome};
 use crate::error::{Error, Result};
 use crate::report::number::num;
 use crate::report::phase::phase_svg;
-use crate::sweep::{fit, row, runner, solve_point, Row, Shard, Sweep, SweepPoint};
+use crate::sweep::{
+    fit, row, runner, solve_point, solve_point_from, Row, Shard, Sweep, SweepPoint, Warm,
+};
 use crate::theory::transitions::{boundary_x, Calibration};
 use std::path::{Path, PathBuf};
 
@@ -93,14 +95,26 @@ pub fn run(path: &Path, out: &Path, shard: Option<&str>, ctx: &Context) -> Resul
         .filter(|p| shard.is_none_or(|s| s.contains(p.index)))
         .count();
     let bar = crate::commands::progress::bar(total as u64, "sweep", ctx);
-    let solve = |p: &SweepPoint| {
-        let r = solve_point(p, &sweep.solver);
+    let tick = || {
         if let Some(b) = &bar {
             b.inc(1);
         }
-        r
     };
-    let sum = runner::run(&sweep, out, shard, &solve)?;
+    let sum = if sweep.warm_start {
+        let solve = |p: &SweepPoint, from: Option<&Warm>| {
+            let r = solve_point_from(p, &sweep.solver, from);
+            tick();
+            r
+        };
+        runner::run_warm(&sweep, out, shard, &solve)?
+    } else {
+        let solve = |p: &SweepPoint| {
+            let r = solve_point(p, &sweep.solver);
+            tick();
+            r
+        };
+        runner::run(&sweep, out, shard, &solve)?
+    };
     if let Some(b) = bar {
         b.finish_and_clear();
     }

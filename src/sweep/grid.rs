@@ -13,6 +13,8 @@
 //! kappa_w = { from = 0.3, to = 6.0, count = 6, log = true }   # or a list [0.5, 1.0]
 //! rtk2 = { from = 1e-3, to = 1.0, count = 7, log = true }
 //! ```
+//! A top-level `warm_start = true` starts each point beyond the intermediate band from its
+//! solved neighbour along the X axis.
 //! Each point sets kappa = kappa_w / w and t = rtk2 / (R kappa^2).
 
 use crate::error::{Error, Result};
@@ -24,6 +26,7 @@ use serde::Deserialize;
 #[serde(deny_unknown_fields)]
 struct SweepToml {
     name: Option<String>,
+    warm_start: Option<bool>,
     base: BaseToml,
     solver: Option<SolverToml>,
     grid: GridToml,
@@ -166,6 +169,9 @@ pub struct Sweep {
     pub skipped: Vec<SkippedPoint>,
     /// The `[solver]` table, checked as a spec's.
     pub solver: SolverSettings,
+    /// `warm_start = true`: a point beyond the intermediate band starts from the toroidal
+    /// shape of the point before it along its kappa w row ([`super::solve_point_from`]).
+    pub warm_start: bool,
 }
 
 impl Sweep {
@@ -192,6 +198,7 @@ impl Sweep {
             points,
             skipped,
             solver,
+            warm_start: raw.warm_start.unwrap_or(false),
         })
     }
 }

@@ -11,5 +11,5 @@ pub mod row;
 pub mod runner;
 
 pub use grid::{Shard, Sweep, SweepPoint};
-pub use point::solve_point;
+pub use point::{solve_point, solve_point_from, Warm};
 pub use row::Row;

@@ -1,6 +1,7 @@
 //! Run the points of a sweep (or of one shard) in parallel, appending each finished row.
 
 use super::grid::{Shard, Sweep, SweepPoint};
+use super::point::Warm;
 use super::row::{self, Row};
 use crate::error::{Error, Result};
 use rayon::prelude::*;
@@ -42,6 +43,53 @@ pub fn run(
     shard: Option<Shard>,
     solve: &(dyn Fn(&SweepPoint) -> Result<Row> + Sync),
 ) -> Result<RunSummary> {
+    run_groups(sweep, dir, shard, false, &|p, _| {
+        solve(p).map(|r| (r, None))
+    })
+}
+
+/// A point's solve that may start from the shape of the point solved before it.
+pub type WarmSolve<'a> = &'a (dyn Fn(&SweepPoint, Option<&Warm>) -> Result<(Row, Warm)> + Sync);
+
+/// Run like [`run`], but each kappa w row of the grid in order of its X values, every point
+/// handed the shape of the one solved before it (`solve` decides whether to start from it,
+/// as [`super::solve_point_from`] does); the kappa w rows run in parallel. A point whose
+/// neighbour this run did not solve (it was in the CSV already, or failed) starts cold.
+pub fn run_warm(
+    sweep: &Sweep,
+    dir: &Path,
+    shard: Option<Shard>,
+    solve: WarmSolve,
+) -> Result<RunSummary> {
+    run_groups(sweep, dir, shard, true, &|p, w| {
+        solve(p, w).map(|(r, w)| (r, Some(w)))
+    })
+}
+
+/// One point's solve as the runner calls it: the row, and the shape for the next point.
+type GroupSolve<'a> =
+    &'a (dyn Fn(&SweepPoint, Option<&Warm>) -> Result<(Row, Option<Warm>)> + Sync);
+
+/// The todo points in groups solved one after another: a kappa w row each when `chained`,
+/// else one point each. Groups keep index order, so rows keep the grid's X order.
+fn groups<'a>(todo: &[&'a SweepPoint], chained: bool) -> Vec<Vec<&'a SweepPoint>> {
+    let mut out: Vec<Vec<&SweepPoint>> = Vec::new();
+    for &p in todo {
+        match out.last_mut() {
+            Some(g) if chained && g[0].kappa_w.to_bits() == p.kappa_w.to_bits() => g.push(p),
+            _ => out.push(vec![p]),
+        }
+    }
+    out
+}
+
+fn run_groups(
+    sweep: &Sweep,
+    dir: &Path,
+    shard: Option<Shard>,
+    chained: bool,
+    solve: GroupSolve,
+) -> Result<RunSummary> {
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
     crate::io::remove_stale_temps(dir);
     let csv = csv_path(dir, sweep, shard);
@@ -62,22 +110,41 @@ pub fn run(
         .map_err(|e| Error::io(&csv, e))?;
     let file = Mutex::new(file);
     let failed = Mutex::new(Vec::new());
-    todo.par_iter().for_each(|p| match solve(p) {
-        Ok(r) => {
-            let mut f = file.lock().unwrap_or_else(|e| e.into_inner());
-            let _ = writeln!(f, "{}", r.to_csv());
-            let _ = f.flush();
+    groups(&todo, chained).par_iter().for_each(|g| {
+        let mut warm: Option<Warm> = None;
+        for p in g {
+            warm = match solve(p, warm.as_ref()) {
+                Ok((r, w)) => {
+                    let mut f = file.lock().unwrap_or_else(|e| e.into_inner());
+                    let _ = writeln!(f, "{}", r.to_csv());
+                    let _ = f.flush();
+                    w
+                }
+                // A point cut short by a stop request is not a failure: the rerun solves it.
+                Err(_) if crate::interrupt::requested() => None,
+                Err(e) => {
+                    failed
+                        .lock()
+                        .unwrap_or_else(|e| e.into_inner())
+                        .push((p.index, e.to_string()));
+                    None
+                }
+            };
         }
-        // A point cut short by a stop request is not a failure: the rerun solves it.
-        Err(_) if crate::interrupt::requested() => {}
-        Err(e) => failed
-            .lock()
-            .unwrap_or_else(|e| e.into_inner())
-            .push((p.index, e.to_string())),
     });
     let mut failed = failed.into_inner().unwrap_or_default();
     failed.sort();
-    // Leave the file sorted by index so that reruns and merges are byte-stable.
+    summarise(csv, &todo, done.len(), failed)
+}
+
+/// Leave the CSV sorted by index (so that reruns and merges are byte-stable) and count what
+/// this run did.
+fn summarise(
+    csv: PathBuf,
+    todo: &[&SweepPoint],
+    skipped: usize,
+    failed: Vec<(usize, String)>,
+) -> Result<RunSummary> {
     let rows = row::read_rows(&std::fs::read_to_string(&csv).map_err(|e| Error::io(&csv, e))?);
     crate::io::write_atomic(&csv, row::write_rows(&rows).as_bytes())?;
     crate::interrupt::check()?;
@@ -95,7 +162,7 @@ pub fn run(
         ran: this_run.len(),
         converged: this_run.iter().filter(|r| r.converged).count(),
         stopped,
-        skipped: done.len(),
+        skipped,
         failed,
     })
 }
