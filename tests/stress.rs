@@ -801,8 +801,19 @@ mod props {
                  thickness_mm = {:?}\npoisson = {nu:?}\n[solver]\ntarget_triangles = 200\ninitial = \"flat\"\nmax_iterations = 60\n",
                 t_frac * w
             );
-            let spec = Spec::parse(&text).unwrap();
-            let (i, _) = inputs(&spec, &ProfileSet::bundled()).unwrap();
+            let mut spec = Spec::parse(&text).unwrap();
+            // A grid too coarse for the ribbon is refused, naming a triangle count that
+            // passes: the prediction is made there.
+            let (i, _) = match inputs(&spec, &ProfileSet::bundled()) {
+                Ok(v) => v,
+                Err(e) => {
+                    let m = e.to_string();
+                    prop_assert!(super::refused(&m).is_some(), "{}", m);
+                    let n = super::suggested_triangles(&m);
+                    spec = Spec::parse(&text.replace("target_triangles = 200", &format!("target_triangles = {n}"))).unwrap();
+                    inputs(&spec, &ProfileSet::bundled()).unwrap()
+                }
+            };
             let p = predict(&i, None).map_err(|e| TestCaseError::fail(format!("{e}")))?;
             let rec = &p.record;
             prop_assert!(rec.energy.total.is_finite() && rec.energy.total >= 0.0);
