@@ -21,9 +21,9 @@ use crate::error::{Error, Result};
 /// Cell length along the midline over its width across, at most (frustrated ribbons).
 pub(crate) const ASPECT_MAX: f64 = 100.0;
 
-/// The cross-section's turn (rad) across one row of cells, at most (80 deg): the bundled
-/// phase sweeps run kappa w = 10 at 1.25 rad per row; at a quarter turn per row U comes out
-/// 74% below its converged value.
+/// The cross-section's turn (rad) across one row of cells, at most (80 deg): below the turn
+/// at which U falls far short of its resolved value, above what the bundled phase sweeps
+/// run at.
 pub(crate) const TURN_PER_ROW_MAX: f64 = 1.4;
 
 /// kappa w from which the aspect rule applies.
