@@ -499,10 +499,10 @@ fn sweep(corners: &[Corner], probe_refused: bool) -> SweepSummary {
     sum
 }
 
-/// The crossed corners Newton itself still stops on (on the solver's grid, whatever the
-/// rows across): thin (t/w = 1e-3) tight (R/w = 0.6) ribbons, the nu = 0.5 ring at
-/// kappa w = pi (it converges in about 1250 iterations, past the default budget) and the
-/// 5-degree arcs at kappa w = 4 pi. The long sweep keeps them; CI leaves them out.
+/// The crossed corners Newton itself still stops on, on grids the refusal accepts: thin
+/// (t/w = 1e-3) tight (R/w = 0.6) ribbons, the nu = 0.5 ring at kappa w = pi (it converges
+/// past the default iteration budget, or on a finer grid) and the 5-degree arcs at
+/// kappa w = 4 pi. The long sweep keeps them; CI leaves them out.
 fn newton_stops(c: &Corner) -> bool {
     c.t_over_w == 1e-3
         && c.r_over_w == 0.6
