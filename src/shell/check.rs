@@ -21,10 +21,11 @@ use crate::error::{Error, Result};
 /// Cell length along the midline over its width across, at most (frustrated ribbons).
 pub(crate) const ASPECT_MAX: f64 = 100.0;
 
-/// The cross-section's turn (rad) across one row of cells, at most (80 deg): below the turn
-/// at which U falls far short of its resolved value, above what the bundled phase sweeps
-/// run at.
-pub(crate) const TURN_PER_ROW_MAX: f64 = 1.4;
+/// The cross-section's turn (rad) across one row of cells, at most (115 deg): the stress
+/// corners that turn by more stop unconverged; a printed ribbon's strain-range ends run
+/// just below it on their nominal mesh (docs/solver.md has the measurement, and what a
+/// stricter rule would cost in accuracy).
+pub(crate) const TURN_PER_ROW_MAX: f64 = 2.0;
 
 /// kappa w from which the aspect rule applies.
 pub(crate) const FRUSTRATED_KAPPA_W: f64 = 1.0;
