@@ -26,3 +26,4 @@ mod stress;
 mod sweep;
 mod theory;
 mod uncertainty;
+mod warm;
