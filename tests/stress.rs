@@ -245,7 +245,19 @@ fn stress_nearly_flat_reference_gives_lambda_one() {
 // 2.3662570599995245e-3 -> 2.3662570599995263e-3); that branch now requires no rise.
 #[test]
 fn stress_strongly_curved() {
-    check(with(|c| c.kappa_w = 4.0 * PI));
+    check_refused_then_suggested(with(|c| c.kappa_w = 4.0 * PI));
+}
+
+/// A corner whose grid is too coarse for its rolled cross-section is refused up front, and
+/// the grid the refusal suggests is accepted and solves with every property.
+fn check_refused_then_suggested(c: Corner) -> Solution {
+    let m = match run(&c) {
+        Outcome::Refused(m) => m,
+        other => panic!("{c:?}: expected a refusal, got {other:?}"),
+    };
+    let n = suggested_triangles(&m);
+    assert!(n > c.triangles, "{c:?}: suggests {n} triangles: {m}");
+    check(Corner { triangles: n, ..c })
 }
 
 // kappa w = 1e-3 on a 359-degree arc of R = 10 m: U falls to 6e-20, where the gradient is
@@ -352,7 +364,7 @@ fn stress_coarsest_mesh() {
 
 #[test]
 fn stress_thin_strongly_curved_ring() {
-    check(with(|c| {
+    check_refused_then_suggested(with(|c| {
         c.t_over_w = 1e-3;
         c.kappa_w = 4.0 * PI;
         c.opening_deg = None;

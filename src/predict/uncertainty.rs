@@ -13,7 +13,7 @@
 use super::resolve::{default_route, inputs, Inputs};
 use super::solve::predict;
 use super::{Prediction, Record};
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::profile::ProfileSet;
 use crate::spec::{Route, Spec};
 use crate::theory::transitions::Regime;
@@ -105,6 +105,7 @@ pub fn strain_range(spec: &Spec, profiles: &ProfileSet) -> Result<Option<Range>>
 /// strain differs) and the active strain `ea`, solved on `nominal`'s mesh from its starts:
 /// the ends then cost about what the nominal solve does (a larger kappa would otherwise
 /// choose a finer mesh and more seeds), at the price of a state that only another seed finds.
+/// A nominal mesh too coarse for an end's curl is refined for that end only.
 fn inputs_at(
     spec: &Spec,
     profiles: &ProfileSet,
@@ -117,8 +118,26 @@ fn inputs_at(
         p.active_layers = Some(range.active_layers);
         p.active_strain = Some(ea);
     }
-    let mut i = inputs(&s, profiles)?.0;
-    i.options = nominal.options.clone();
+    // An end curls more than the nominal does: where the nominal mesh is too coarse for
+    // its rolled cross-section, the end takes the fewest triangles (in steps of a quarter)
+    // that hold it, rather than failing the whole prediction.
+    let mut triangles = nominal.options.target_triangles;
+    let mut i = loop {
+        s.solver.target_triangles = triangles;
+        match inputs(&s, profiles) {
+            Ok((i, _)) => break i,
+            Err(Error::Invalid { key, .. })
+                if key == "solver.target_triangles" && triangles < 2_000_000 =>
+            {
+                triangles += triangles.div_ceil(4);
+            }
+            Err(e) => return Err(e),
+        }
+    };
+    i.options = crate::shell::SolveOptions {
+        target_triangles: triangles,
+        ..nominal.options.clone()
+    };
     i.candidates = nominal.candidates.clone();
     i.fallback = nominal.fallback;
     i.accuracy = nominal.accuracy;
