@@ -64,9 +64,14 @@ fn a_warm_sweep_gives_the_cold_rows() {
             b.energy_total
         );
         assert_eq!(a.regime, Regime::Toroidal, "point {}", a.index);
-        warmed += usize::from(a.iterations != b.iterations);
     }
-    // The warm start did run (a different Newton path to the same state).
+    // The warm start did run: the points after the first start from their neighbour.
+    let mut from = None;
+    for p in &s.points {
+        let (_, w) = solve_point_from(p, &s.solver, from.as_ref()).unwrap();
+        warmed += usize::from(w.started_warm);
+        from = Some(w);
+    }
     assert!(warmed >= 1, "no point started warm");
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -103,6 +103,8 @@ pub struct Warm {
     state: Vec<f64>,
     /// Whether the shape was toroidal, the only regime a neighbour starts from.
     toroidal: bool,
+    /// Whether this solve itself started from its neighbour (else it was solved cold).
+    pub started_warm: bool,
 }
 
 /// Whether a point may start from a neighbour: the calibrated model puts it beyond the
@@ -133,6 +135,7 @@ pub fn solve_point_from(
     let warm = Warm {
         state,
         toroidal: pred.record.regime == Regime::Toroidal && pred.record.converged,
+        started_warm: false,
     };
     Ok((row(p, &pred.record), warm))
 }
@@ -176,6 +179,7 @@ fn solve_warm(p: &SweepPoint, i: &Inputs, from: &Warm) -> Result<Option<(Row, Wa
     let warm = Warm {
         state: sol.state,
         toroidal: true,
+        started_warm: true,
     };
     Ok(Some((r, warm)))
 }
