@@ -51,15 +51,7 @@ pub fn profile_text(
     m.active_strain = Some(round(fit.active_strain));
     m.passive_strain_se = fit.passive_strain_se.map(round);
     m.active_strain_se = Some(round(fit.active_strain_se));
-    let body = toml::to_string(&m).map_err(|e| Error::Profile {
-        kind: "material".into(),
-        name: name.into(),
-        message: format!("could not be written as TOML: {e}"),
-    })?;
-    let mut out = format!(
-        "# {name}: calibrated from {source} on {date} by `ribbonfab calibrate fit`, based on the `{}` profile.\n",
-        base.name
-    );
+    let (body, mut out) = body_and_provenance(&m, &base.name, source, date)?;
     let passive = match fit.passive_strain_se {
         Some(se) => format!("{} +- {}", num(fit.passive_strain, 4), num(se, 4)),
         None => format!(
@@ -92,6 +84,26 @@ pub fn profile_text(
     Ok(out)
 }
 
+/// The fitted profile `m` as TOML, and the first comment line: where it was fitted from,
+/// when, and the profile it started from.
+fn body_and_provenance(
+    m: &Material,
+    base_name: &str,
+    source: &str,
+    date: &str,
+) -> Result<(String, String)> {
+    let name = &m.name;
+    let body = toml::to_string(m).map_err(|e| Error::Profile {
+        kind: "material".into(),
+        name: name.clone(),
+        message: format!("could not be written as TOML: {e}"),
+    })?;
+    let head = format!(
+        "# {name}: calibrated from {source} on {date} by `ribbonfab calibrate fit`, based on the `{base_name}` profile.\n"
+    );
+    Ok((body, head))
+}
+
 /// Five significant decimals: enough for a strain, short in the file.
 fn round(v: f64) -> f64 {
     (v * 1e5).round() / 1e5
@@ -112,15 +124,7 @@ pub fn gain_profile_text(
     m.name = name.to_string();
     m.curvature_gain_factor = Some(round(fit.factor()));
     m.curvature_gain_factor_se = Some(round(fit.factor_se()));
-    let body = toml::to_string(&m).map_err(|e| Error::Profile {
-        kind: "material".into(),
-        name: name.into(),
-        message: format!("could not be written as TOML: {e}"),
-    })?;
-    let mut out = format!(
-        "# {name}: calibrated from {source} on {date} by `ribbonfab calibrate fit`, based on the `{}` profile.\n",
-        base.name
-    );
+    let (body, mut out) = body_and_provenance(&m, &base.name, source, date)?;
     out.push_str(&format!(
         "# Curvature per unit pre-stretch over {} coupons ({sheets}): {} +- {} /mm (one standard error), Timoshenko's {} /mm: factor {} +- {}.\n",
         fit.rows.len(),
