@@ -105,9 +105,12 @@ fn design_cmd(target: &str, dir: &Path) -> std::process::Output {
         .unwrap()
 }
 
-fn predict_json(spec: &Path) -> serde_json::Value {
+/// `ribbonfab predict SPEC [extra]`'s stdout; the command must succeed.
+fn predict_stdout(spec: &Path, extra: &[&str]) -> Vec<u8> {
     let out = std::process::Command::new(common::bin())
-        .args(["predict", spec.to_str().unwrap(), "--json"])
+        .arg("predict")
+        .arg(spec)
+        .args(extra)
         .current_dir(common::root())
         .output()
         .unwrap();
@@ -116,21 +119,15 @@ fn predict_json(spec: &Path) -> serde_json::Value {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    serde_json::from_slice(&out.stdout).unwrap()
+    out.stdout
+}
+
+fn predict_json(spec: &Path) -> serde_json::Value {
+    serde_json::from_slice(&predict_stdout(spec, &["--json"])).unwrap()
 }
 
 fn predict_text(spec: &Path) -> String {
-    let out = std::process::Command::new(common::bin())
-        .args(["predict", spec.to_str().unwrap()])
-        .current_dir(common::root())
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).unwrap()
+    String::from_utf8(predict_stdout(spec, &[])).unwrap()
 }
 
 #[test]
