@@ -797,6 +797,23 @@ mod props {
         }
     }
 
+    /// How many files `cut` writes for the intact spec the broken files are made from.
+    fn intact_cut_files() -> usize {
+        let dir = crate::common::tempdir("intact-spec");
+        let spec_path = dir.join("spec.toml");
+        std::fs::write(&spec_path, cut_spec(60.0, 10.0, Some(180.0), 1.57)).unwrap();
+        let out = dir.join("out");
+        std::fs::create_dir_all(&out).unwrap();
+        let ctx = Context {
+            profiles_dir: None,
+            quiet: true,
+        };
+        commands::cut::run(&spec_path, Some(&out), &ctx).expect("the intact spec cuts");
+        let n = std::fs::read_dir(&out).unwrap().count();
+        let _ = std::fs::remove_dir_all(&dir);
+        n
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig { cases: 6, ..ProptestConfig::default() })]
 
@@ -861,7 +878,8 @@ mod props {
             prop_assert!(res.is_ok(), "cut panicked");
             let written = std::fs::read_dir(&out).unwrap().count();
             match res.unwrap() {
-                Ok(_) => prop_assert_eq!(written, 4),
+                // A cut that succeeds writes what the intact spec's cut writes.
+                Ok(_) => prop_assert_eq!(written, intact_cut_files()),
                 Err(e) => {
                     prop_assert!(!e.to_string().is_empty());
                     prop_assert_eq!(written, 0, "a failed cut left files");
