@@ -286,15 +286,6 @@ fn calibrate(c: &Calibrate, ctx: &Context) -> ribbonfab::Result<Outcome> {
     }
 }
 
-fn show(outcome: Outcome) {
-    for w in outcome.warnings {
-        eprintln!("warning: {w}");
-    }
-    for line in outcome.summary {
-        println!("{line}");
-    }
-}
-
 fn main() -> ExitCode {
     let cli = Cli::parse();
     ribbonfab::interrupt::install();
@@ -343,10 +334,13 @@ fn main() -> ExitCode {
         }
     };
     match result {
-        Ok(outcome) => {
-            show(outcome);
-            ExitCode::SUCCESS
-        }
+        Ok(outcome) => match outcome.show(&mut std::io::stdout().lock(), &mut std::io::stderr()) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("error: writing the summary: {e}");
+                ExitCode::FAILURE
+            }
+        },
         Err(e) => {
             eprintln!("error: {e}");
             ExitCode::FAILURE

@@ -183,3 +183,60 @@ fn the_name_rule_accepts_the_bundled_names_and_refuses_paths() {
     assert!(ribbonfab::io::inside(&root, Path::new("../y.json")).is_err());
     assert!(ribbonfab::io::inside(&root, Path::new("/etc/y.json")).is_err());
 }
+
+/// A writer whose reader has gone (`ribbonfab ... | head` after head exits).
+struct ClosedPipe;
+
+impl std::io::Write for ClosedPipe {
+    fn write(&mut self, _: &[u8]) -> std::io::Result<usize> {
+        Err(std::io::ErrorKind::BrokenPipe.into())
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        Err(std::io::ErrorKind::BrokenPipe.into())
+    }
+}
+
+#[test]
+fn a_closed_stdout_ends_the_summary_quietly_and_other_write_errors_do_not() {
+    let outcome = ribbonfab::commands::Outcome {
+        warnings: vec!["a warning".into()],
+        summary: vec!["line 1".into(), "line 2".into()],
+    };
+    let mut err = Vec::new();
+    assert!(outcome.show(&mut ClosedPipe, &mut err).is_ok());
+    assert_eq!(String::from_utf8(err).unwrap(), "warning: a warning\n");
+    let mut out = Vec::new();
+    outcome.show(&mut out, &mut Vec::new()).unwrap();
+    assert_eq!(String::from_utf8(out).unwrap(), "line 1\nline 2\n");
+    // A full disk is an error the user must see.
+    struct Full;
+    impl std::io::Write for Full {
+        fn write(&mut self, _: &[u8]) -> std::io::Result<usize> {
+            Err(std::io::Error::other("no space left on device"))
+        }
+        fn flush(&mut self) -> std::io::Result<()> {
+            Ok(())
+        }
+    }
+    assert!(outcome.show(&mut Full, &mut Vec::new()).is_err());
+}
+
+#[test]
+fn a_reader_that_closes_early_does_not_make_the_command_panic() {
+    let dir = tempdir("closed-pipe");
+    let out = dir.join("cut");
+    let mut child = Command::new(bin())
+        .args(["cut", "examples/latex-half-ring.toml", "-o"])
+        .arg(&out)
+        .arg("--quiet")
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Close the read end before the command writes its summary.
+    drop(child.stdout.take());
+    let done = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&done.stderr);
+    assert!(done.status.success(), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+}

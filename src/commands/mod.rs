@@ -56,6 +56,30 @@ pub struct Outcome {
     pub summary: Vec<String>,
 }
 
+impl Outcome {
+    /// Warnings to `err`, the summary to `out`. A reader that closed its end early (`| head`)
+    /// is not an error of the command: a broken pipe ends the summary quietly.
+    pub fn show(
+        &self,
+        out: &mut impl std::io::Write,
+        err: &mut impl std::io::Write,
+    ) -> std::io::Result<()> {
+        for w in &self.warnings {
+            writeln!(err, "warning: {w}")?;
+        }
+        for line in &self.summary {
+            match writeln!(out, "{line}") {
+                Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => return Ok(()),
+                r => r?,
+            }
+        }
+        match out.flush() {
+            Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+            r => r,
+        }
+    }
+}
+
 /// Spec warnings as the plain lines every other warning is.
 pub(crate) fn lines(warnings: Vec<crate::spec::Warning>) -> Vec<String> {
     warnings.into_iter().map(|w| w.0).collect()
