@@ -18,7 +18,7 @@ use std::path::{Path, PathBuf};
 /// 6: the mesh is stored as the solver's own type, stop reasons and starts typed.
 /// 7: every distinct converged state (`states`).
 /// 8: the estimated and measured memory (`memory`).
-pub(crate) const CACHE_VERSION: u32 = 10;
+pub(crate) const CACHE_VERSION: u32 = 11;
 
 /// A 128-bit FNV-1a hash (two 64-bit lanes with different offsets), hex encoded. Not
 /// cryptographic: it only has to tell inputs apart.

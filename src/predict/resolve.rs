@@ -163,6 +163,23 @@ pub fn inputs(spec: &Spec, profiles: &ProfileSet) -> Result<(Inputs, Vec<String>
     Ok((inputs, warnings))
 }
 
+/// Whether the start `initial` of `i` bends its Gauss-Newton steps along their geodesic
+/// acceleration: a closed ring's flat start beside polygon seeds. Rolling up from flat, a thin
+/// ring's straight Gauss-Newton steps are cut to a small fraction (U grows along them like
+/// the fourth power of the step, the rolling's second-order stretch, which the linearised
+/// model misses); the acceleration follows the rolling and takes several times fewer
+/// iterations. It may end in another local minimum than the straight path, higher or lower,
+/// which does not matter here: the polygon seeds, solved straight (the acceleration lengthens
+/// their creep along the corners' soft modes), are what find the low faceted states, and every
+/// state found is reported.
+pub(crate) fn rolls_along_geodesic(i: &Inputs, initial: Initial) -> bool {
+    initial == Initial::Flat
+        && i.problem.span == Span::Closed
+        && i.candidates
+            .iter()
+            .any(|c| matches!(c, Initial::Polygon { .. }))
+}
+
 /// The starts to try, and the one to fall back to.
 ///
 /// Facets are a nucleation problem (the paper seeded n0 = 3..7 lobes and kept the lowest
