@@ -1206,3 +1206,95 @@ fn polygon_seeds_get_columns_graded_at_their_corners() {
 fn common_sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
     [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
 }
+
+/// The state `q` of a closed ring with its material moved along the ring by `s` columns of
+/// `model`'s uniform mesh: positions `q(j + s)`, edge angles of the edge `s` columns on
+/// (`s` even: the alternating diagonals repeat every two columns, so only an even shift
+/// maps edges onto edges).
+fn shifted_columns(model: &Model, q: &[f64], s: usize) -> Vec<f64> {
+    let m = &model.mesh;
+    let nv = m.vertex_count();
+    let along = |v: usize| m.vertex(v % m.nu, v / m.nu + s);
+    let index: std::collections::HashMap<[usize; 2], usize> =
+        m.edges.iter().enumerate().map(|(e, &ab)| (ab, e)).collect();
+    let mut out = q.to_vec();
+    for v in 0..nv {
+        out[3 * v..3 * v + 3].copy_from_slice(&q[3 * along(v)..3 * along(v) + 3]);
+    }
+    for (e, &[a, b]) in m.edges.iter().enumerate() {
+        // An edge runs in its first face's order, and the seam can make the image's first
+        // face the other one: the angle, signed by that face, changes sign.
+        let (image, sign) = match index.get(&[along(a), along(b)]) {
+            Some(&i) => (i, 1.0),
+            None => (index[&[along(b), along(a)]], -1.0),
+        };
+        out[3 * nv + e] = sign * q[3 * nv + image];
+    }
+    out
+}
+
+/// v^T H v / |v|^2 of U at `q`, from the central second difference of U along `v` (the
+/// gradient term cancels), with the largest DOF moved by `reach_mm`.
+fn curvature_along(model: &Model, q: &[f64], v: &[f64], reach_mm: f64) -> f64 {
+    let total = |p: &[f64]| {
+        let (s, b) = model.energy(p);
+        s + b
+    };
+    let eps = reach_mm / v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let at = |sign: f64| -> Vec<f64> { q.iter().zip(v).map(|(a, b)| a + sign * eps * b).collect() };
+    let norm2: f64 = v.iter().map(|x| x * x).sum();
+    (total(&at(1.0)) + total(&at(-1.0)) - 2.0 * total(q)) / (eps * eps * norm2)
+}
+
+#[test]
+fn the_material_translation_of_a_faceted_ring_is_a_near_null_mode() {
+    // Moving the corner pattern along a uniform closed ring, x(theta) -> x(theta + s), is a
+    // symmetry of the continuum energy that the mesh keeps exactly for s = two columns and
+    // breaks only weakly in between: a converged faceted ring has a near-zero stiffness
+    // along the material tangent dq/dtheta (the soft valley in which Newton creeps; a
+    // faceted state is not rotationally symmetric, so this is no rigid motion).
+    let problem = Problem {
+        mid_radius_mm: 50.0,
+        width_mm: 10.0,
+        span: Span::Closed,
+        thickness_mm: 0.05,
+        poisson: 0.5,
+        kappa: Kappa::Constant(PI / 10.0),
+    };
+    let options = SolveOptions {
+        target_triangles: 900,
+        initial: shell::Initial::Polygon { sides: 6 },
+        ..SolveOptions::default()
+    };
+    let model = shell::build_model(&problem, &options).unwrap();
+    let sol = shell::solve(&problem, &options).unwrap();
+    assert!(
+        sol.converged && sol.facets == Some(6),
+        "{:?} {:?}",
+        sol.stop,
+        sol.facets
+    );
+    let q = &sol.state;
+    let u = sol.energy.total;
+    // The discrete symmetry: two columns on, U is unchanged to round-off.
+    let (s2, b2) = model.energy(&shifted_columns(&model, q, 2));
+    assert!((s2 + b2 - u).abs() < 1e-10 * u, "{} against {u}", s2 + b2);
+    // The material tangent, by central differences over two columns (per column).
+    let nt = model.mesh.nt;
+    let (on, back) = (
+        shifted_columns(&model, q, 2),
+        shifted_columns(&model, q, nt - 2),
+    );
+    let tangent: Vec<f64> = on.iter().zip(&back).map(|(a, b)| 0.25 * (a - b)).collect();
+    // A generic direction: every DOF, deterministic pseudo-random signs and sizes.
+    let generic: Vec<f64> = (0..q.len())
+        .map(|i| (i as f64 * 0.754_877_666_2).fract() - 0.5)
+        .collect();
+    let reach_mm = 1e-3;
+    let soft = curvature_along(&model, q, &tangent, reach_mm);
+    let stiff = curvature_along(&model, q, &generic, reach_mm);
+    assert!(
+        soft.abs() < 3e-3 * stiff,
+        "curvature of U along the material tangent {soft:.3e}, along a generic direction {stiff:.3e}"
+    );
+}
