@@ -81,7 +81,8 @@ the paper's analytic values. The solve uses the curvature the fabrication route 
         after_help = "Examples:\n  \
 ribbonfab predict examples/pla-half-ring.toml\n  \
 ribbonfab predict examples/pla-half-ring.toml --json -o shape\n  \
-ribbonfab predict examples/pla-half-ring.toml --as-built\n\n\
+ribbonfab predict examples/pla-half-ring.toml --as-built\n  \
+ribbonfab predict examples/pla-half-ring.toml --no-range\n\n\
 README.md: \"A five-minute tour\" (predict) and \"The spec\" ([solver]); docs/solver.md: the \
 JSON fields and the solver; docs/making.md: comparing a real ribbon with the prediction."
     )]
@@ -98,6 +99,10 @@ JSON fields and the solver; docs/making.md: comparing a real ribbon with the pre
         /// band by band: kappa(u) and the in-plane shrink), beside the nominal prediction.
         #[arg(long)]
         as_built: bool,
+        /// Solve the nominal strain only: no low and high ends of the material's strain
+        /// range (the single prediction's cost, and its time).
+        #[arg(long)]
+        no_range: bool,
     },
     /// Design a ribbon from the shape wanted: a torus segment or a faceted polygon.
     #[command(
@@ -314,7 +319,14 @@ fn main() -> ExitCode {
             json,
             output,
             as_built,
-        } => commands::predict::run_with_flags(spec, output.as_deref(), *json, *as_built, &ctx),
+            no_range,
+        } => commands::predict::run_with_flags(
+            spec,
+            output.as_deref(),
+            *json,
+            (*as_built, !*no_range),
+            &ctx,
+        ),
         Command::Design {
             target,
             output,

@@ -133,6 +133,9 @@ mod charts {
             overcurvature: [Some(1.056), Some(1.056), Some(1.273)],
             facets: [None, None, None],
             regimes: [Regime::Toroidal, Regime::Toroidal, Regime::Intermediate],
+            triangles: [3500; 3],
+            iterations: [4, 4, 84],
+            estimated_error_overcurvature: [None; 3],
         };
         let nominal = Point {
             kappa_w: k[1] * 10.0,
@@ -324,4 +327,116 @@ fn warm_start_against_cold() {
         cold.energy.total,
         warm.energy.total
     );
+}
+
+/// A toroidal end is solved on the error model's mesh for `END_TOLERANCE_OVERCURVATURE`,
+/// coarser than the nominal's: its lambda is within that of the same end on a mesh twice
+/// as fine as the nominal's, and the end that can facet keeps the nominal mesh.
+#[test]
+fn a_toroidal_end_on_its_coarser_mesh_is_within_the_stated_accuracy() {
+    use ribbonfab::predict::uncertainty::END_TOLERANCE_OVERCURVATURE;
+    let dir = setup("uncertainty-coarse-end");
+    let profiles = ProfileSet::new(Some(&dir.join("profiles")), None);
+    // 8 cells across the width: finer than the 6 the error model needs for 0.5%.
+    let text = spec_text("pla-se").replace("target_triangles = 400", "target_triangles = 1500");
+    let spec = Spec::parse(&text).unwrap();
+    let (nominal, _) = inputs(&spec, &profiles).unwrap();
+    let range = uncertainty::strain_range(&spec, &profiles)
+        .unwrap()
+        .unwrap();
+    let ends = uncertainty::end_inputs(&spec, &profiles, &range, &nominal).unwrap();
+    for (k, end) in ends.iter().enumerate() {
+        let end = end.as_ref().expect("a calibrated range has two ends");
+        let c = end
+            .accuracy
+            .expect("a toroidal end is on the error model's mesh");
+        assert_eq!(end.options.mesh_size_mm, Some(c.mesh_size_mm));
+        let cheap = predict(end, None).unwrap().record;
+        assert!(cheap.converged, "end {k}");
+        assert!(cheap.triangles < 1500, "end {k}: {} triangles", cheap.triangles);
+        let mut fine = end.clone();
+        fine.options.mesh_size_mm = Some(10.0 / 16.0);
+        fine.options.tolerance = nominal.options.tolerance;
+        let full = predict(&fine, None).unwrap().record;
+        let (a, b) = (cheap.overcurvature.unwrap(), full.overcurvature.unwrap());
+        assert!(
+            (a / b - 1.0).abs() <= END_TOLERANCE_OVERCURVATURE,
+            "end {k}: lambda {a} on {} triangles against {b} on {}",
+            cheap.triangles,
+            full.triangles
+        );
+        assert_eq!(cheap.regime, full.regime, "end {k}");
+    }
+    // The bundled PLA's high end (kappa w = 7.4) can facet: the nominal's mesh.
+    let (spec, _) = Spec::load(&common::root().join("examples/pla-half-ring.toml")).unwrap();
+    let bundled = ProfileSet::bundled();
+    let (nominal, _) = inputs(&spec, &bundled).unwrap();
+    let range = uncertainty::strain_range(&spec, &bundled).unwrap().unwrap();
+    let [low, high] = uncertainty::end_inputs(&spec, &bundled, &range, &nominal).unwrap();
+    assert!(low.is_none(), "the bundled range starts at its nominal strain");
+    let high = high.unwrap();
+    assert_eq!(high.options, nominal.options);
+    assert!(uncertainty::end_mesh(&high).is_none());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The bundled half-ring's high end (kappa w = 7.4, intermediate) on meshes of 300 to 3500
+/// triangles from its torus seed, and each solve carried onto the next finer mesh
+/// ([`ribbonfab::shell::prolong`]): lambda and U differ from mesh to mesh by far more than
+/// the 0.5% a coarser end would promise (different states, not one state's discretisation
+/// error), which is why an end that can facet keeps the nominal mesh. Slow; it prints the
+/// triangles, iterations, factorisations, lambda, U and wall time of each:
+/// `cargo test --release --test tests intermediate_end_by_mesh -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn intermediate_end_by_mesh() {
+    use ribbonfab::shell;
+    let (spec, _) = Spec::load(&common::root().join("examples/pla-half-ring.toml")).unwrap();
+    let profiles = ProfileSet::bundled();
+    let (nominal, _) = inputs(&spec, &profiles).unwrap();
+    let range = uncertainty::strain_range(&spec, &profiles)
+        .unwrap()
+        .unwrap();
+    let [_, high] = uncertainty::end_inputs(&spec, &profiles, &range, &nominal).unwrap();
+    let high = high.unwrap();
+    let mut previous: Option<(shell::model::Model, Vec<f64>)> = None;
+    let mut lambdas = Vec::new();
+    for n in [300, 500, 800, 1200, 2000, 3500] {
+        let mut o = high.options.clone();
+        o.initial = high.candidates[0];
+        o.target_triangles = n;
+        let t = std::time::Instant::now();
+        let s = shell::solve(&high.problem, &o).unwrap();
+        println!(
+            "seed: {} triangles, {} it, {} factorisations, converged {}, lambda {:?}, U {:.4e}, {:.2} s",
+            s.triangles,
+            s.iterations,
+            s.timings.factorisations,
+            s.converged,
+            s.overcurvature,
+            s.energy.total,
+            t.elapsed().as_secs_f64()
+        );
+        lambdas.push(s.overcurvature.unwrap());
+        let model = shell::build_model(&high.problem, &o).unwrap();
+        if let Some((coarse, q)) = &previous {
+            let q0 = shell::prolong::prolong(coarse, q, &model);
+            let t = std::time::Instant::now();
+            let w = shell::solve_model(&model, q0, &o, None).unwrap();
+            let mid = shell::measure::midline(&model, &w.state);
+            println!(
+                "  from the coarser solve: {} it, {} factorisations, converged {}, lambda {:?}, U {:.4e}, {:.2} s",
+                w.iterations,
+                w.timings.factorisations,
+                w.converged,
+                shell::measure::overcurvature(&mid, std::f64::consts::PI),
+                w.energy.total,
+                t.elapsed().as_secs_f64()
+            );
+        }
+        previous = Some((model, s.state));
+    }
+    let hi = lambdas.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let lo = lambdas.iter().copied().fold(f64::INFINITY, f64::min);
+    assert!(hi / lo - 1.0 > 0.005, "lambda {lo} .. {hi} across the meshes");
 }

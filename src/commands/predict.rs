@@ -23,16 +23,17 @@ pub fn run_with(
     json: bool,
     ctx: &Context,
 ) -> Result<Outcome> {
-    run_with_flags(spec_path, out, json, false, ctx)
+    run_with_flags(spec_path, out, json, (false, true), ctx)
 }
 
-/// [`run_with`]; with `as_built` also the prediction on the reference fields of the
-/// G-code the spec writes ([`predict::asbuilt`], JSON key `as_built`).
+/// [`run_with`] with `(as_built, range)`: `as_built` adds the prediction on the reference
+/// fields of the G-code the spec writes ([`predict::asbuilt`], JSON key `as_built`);
+/// without `range` the material's strain range is not solved (no `uncertainty`).
 pub fn run_with_flags(
     spec_path: &Path,
     out: Option<&Path>,
     json: bool,
-    as_built: bool,
+    (as_built, range): (bool, bool),
     ctx: &Context,
 ) -> Result<Outcome> {
     let (spec, warnings) = Spec::load(spec_path)?;
@@ -53,7 +54,12 @@ pub fn run_with_flags(
     let (inputs, w) = predict::inputs(&spec, &profiles)?;
     outcome.warnings.extend(w);
     let solve = || super::progress::solve_with_bar(&inputs, ctx);
-    let (p, range) = match predict::uncertainty::strain_range(&spec, &profiles)? {
+    let wanted = if range {
+        predict::uncertainty::strain_range(&spec, &profiles)?
+    } else {
+        None
+    };
+    let (p, range) = match wanted {
         Some(range) => {
             let (mut p, u) =
                 predict::uncertainty::with_range(&spec, &profiles, &range, &inputs, solve)?;

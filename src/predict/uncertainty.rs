@@ -9,7 +9,16 @@
 //! range spans two of them either side; otherwise the profile's `active_strain_min` to
 //! `active_strain_max` (the bundled PLA: the paper's -0.30 to -0.10, with the nominal -0.10
 //! at its low-curvature end). The other routes state no strain uncertainty.
+//!
+//! The ends need far less accuracy than the nominal: the range spans tens of percent in
+//! lambda, so an end whose ribbon is toroidal (beyond the intermediate band of the analytic
+//! model) is solved on the coarsest mesh the lambda error model ([`super::accuracy`]) gives
+//! for [`END_TOLERANCE_OVERCURVATURE`], when that is coarser than the nominal's. An end that
+//! can facet keeps the nominal mesh: its states are not mesh-converged at the nominal
+//! resolution, so no coarser mesh can promise an accuracy there.
 
+use super::accuracy::{self, Choice};
+use super::analytic::{boundary_distance, CALIBRATION};
 use super::resolve::{default_route, inputs, Inputs};
 use super::solve::predict;
 use super::{Prediction, Record};
@@ -21,6 +30,10 @@ use serde::{Deserialize, Serialize};
 
 /// Standard errors either side of the nominal mismatch that a calibrated range spans.
 pub const SPAN_STANDARD_ERRORS: f64 = 2.0;
+
+/// The relative accuracy of lambda a toroidal end is solved to (the range itself spans
+/// tens of percent).
+pub const END_TOLERANCE_OVERCURVATURE: f64 = 0.005;
 
 /// The prediction at the low, nominal and high ends of the curvature range.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -37,6 +50,17 @@ pub struct Uncertainty {
     pub facets: [Option<usize>; 3],
     /// The classified regimes.
     pub regimes: [Regime; 3],
+    /// Triangles of each solve (an end on a coarser mesh than the nominal has fewer).
+    #[serde(default)]
+    pub triangles: [usize; 3],
+    /// Newton iterations of each solve.
+    #[serde(default)]
+    pub iterations: [usize; 3],
+    /// The lambda error model's relative error for each entry whose mesh it chose (a
+    /// toroidal end's, [`END_TOLERANCE_OVERCURVATURE`]; the nominal's when the spec asks
+    /// for an accuracy); null on a mesh the spec or the nominal named.
+    #[serde(default)]
+    pub estimated_error_overcurvature: [Option<f64>; 3],
 }
 
 impl Uncertainty {
@@ -102,10 +126,12 @@ pub fn strain_range(spec: &Spec, profiles: &ProfileSet) -> Result<Option<Range>>
 }
 
 /// The inputs of `spec` printed with `nominal`'s layers (the G-code is the same, only its
-/// strain differs) and the active strain `ea`, solved on `nominal`'s mesh from its starts:
-/// the ends then cost about what the nominal solve does (a larger kappa would otherwise
-/// choose a finer mesh and more seeds), at the price of a state that only another seed finds.
-/// A nominal mesh too coarse for an end's curl is refined for that end only.
+/// strain differs) and the active strain `ea`, solved from `nominal`'s starts on `nominal`'s
+/// mesh, or on the coarser one of [`END_TOLERANCE_OVERCURVATURE`] for a toroidal end
+/// ([`end_mesh`]): the ends then cost at most what the nominal solve does (a larger kappa
+/// would otherwise choose a finer mesh and more seeds), at the price of a state that only
+/// another seed finds. A nominal mesh too coarse for an end's curl is refined for that end
+/// only.
 fn inputs_at(
     spec: &Spec,
     profiles: &ProfileSet,
@@ -141,7 +167,40 @@ fn inputs_at(
     i.candidates = nominal.candidates.clone();
     i.fallback = nominal.fallback;
     i.accuracy = nominal.accuracy;
+    if let Some(c) = end_mesh(&i) {
+        c.apply(&mut i.options);
+        // Never a looser Newton tolerance than the error model's, never a tighter one than
+        // the nominal's.
+        i.options.tolerance = nominal.options.tolerance.max(c.tolerance);
+        i.accuracy = Some(c);
+    }
     Ok(i)
+}
+
+/// The mesh of [`END_TOLERANCE_OVERCURVATURE`] for an end whose ribbon is toroidal beyond
+/// the intermediate band, when it has fewer cells across than the end's mesh (and the mesh
+/// checks pass on it); None otherwise.
+pub fn end_mesh(end: &Inputs) -> Option<Choice> {
+    let p = &end.problem;
+    if boundary_distance(&end.analytic) < CALIBRATION.band.ln() {
+        return None;
+    }
+    let c = accuracy::choose(END_TOLERANCE_OVERCURVATURE, p.width_mm);
+    let o = &end.options;
+    let length = p.mid_radius_mm * p.span.angle_rad();
+    let (across, _) = crate::shell::mesh::resolution(
+        p.width_mm,
+        length,
+        o.target_triangles,
+        o.mesh_size_mm,
+        p.span.is_closed(),
+    );
+    let mut coarse = o.clone();
+    c.apply(&mut coarse);
+    (c.meets_target
+        && c.across < across
+        && super::coarse::check(p, &coarse, &end.analytic).is_ok())
+    .then_some(c)
 }
 
 /// The inputs of the range's low and high ends; None for an end that coincides with the
@@ -161,8 +220,9 @@ pub fn end_inputs(
     Ok([end(range.active_strain[0])?, end(range.active_strain[2])?])
 }
 
-/// The range's summary from the [low, nominal, high] records.
-pub fn summarize(range: &Range, records: [&Record; 3]) -> Uncertainty {
+/// The range's summary from the [low, nominal, high] records and the inputs they were
+/// solved from.
+pub fn summarize(range: &Range, records: [&Record; 3], inputs: [&Inputs; 3]) -> Uncertainty {
     Uncertainty {
         source: range.source.clone(),
         active_strain: range.active_strain,
@@ -170,6 +230,9 @@ pub fn summarize(range: &Range, records: [&Record; 3]) -> Uncertainty {
         overcurvature: records.map(|r| r.overcurvature),
         facets: records.map(|r| r.facets),
         regimes: records.map(|r| r.regime),
+        triangles: records.map(|r| r.triangles),
+        iterations: records.map(|r| r.iterations),
+        estimated_error_overcurvature: inputs.map(|i| i.accuracy.map(|c| c.estimated_error)),
     }
 }
 
@@ -196,6 +259,11 @@ where
             pick(&low, &nom.record),
             &nom.record,
             pick(&high, &nom.record),
+        ],
+        [
+            low_in.as_ref().unwrap_or(nominal_inputs),
+            nominal_inputs,
+            high_in.as_ref().unwrap_or(nominal_inputs),
         ],
     );
     Ok((nom, u))

@@ -204,6 +204,11 @@ fn predict_cached(
                 &p.record,
                 high.unwrap_or(&p.record),
             ],
+            [
+                ends[0].as_ref().unwrap_or(&inputs),
+                &inputs,
+                ends[1].as_ref().unwrap_or(&inputs),
+            ],
         );
         p.record.uncertainty = Some(u);
     }
