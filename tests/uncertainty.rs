@@ -353,7 +353,11 @@ fn a_toroidal_end_on_its_coarser_mesh_is_within_the_stated_accuracy() {
         assert_eq!(end.options.mesh_size_mm, Some(c.mesh_size_mm));
         let cheap = predict(end, None).unwrap().record;
         assert!(cheap.converged, "end {k}");
-        assert!(cheap.triangles < 1500, "end {k}: {} triangles", cheap.triangles);
+        assert!(
+            cheap.triangles < 1500,
+            "end {k}: {} triangles",
+            cheap.triangles
+        );
         let mut fine = end.clone();
         fine.options.mesh_size_mm = Some(10.0 / 16.0);
         fine.options.tolerance = nominal.options.tolerance;
@@ -373,7 +377,10 @@ fn a_toroidal_end_on_its_coarser_mesh_is_within_the_stated_accuracy() {
     let (nominal, _) = inputs(&spec, &bundled).unwrap();
     let range = uncertainty::strain_range(&spec, &bundled).unwrap().unwrap();
     let [low, high] = uncertainty::end_inputs(&spec, &bundled, &range, &nominal).unwrap();
-    assert!(low.is_none(), "the bundled range starts at its nominal strain");
+    assert!(
+        low.is_none(),
+        "the bundled range starts at its nominal strain"
+    );
     let high = high.unwrap();
     assert_eq!(high.options, nominal.options);
     assert!(uncertainty::end_mesh(&high).is_none());
@@ -438,5 +445,8 @@ fn intermediate_end_by_mesh() {
     }
     let hi = lambdas.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let lo = lambdas.iter().copied().fold(f64::INFINITY, f64::min);
-    assert!(hi / lo - 1.0 > 0.005, "lambda {lo} .. {hi} across the meshes");
+    assert!(
+        hi / lo - 1.0 > 0.005,
+        "lambda {lo} .. {hi} across the meshes"
+    );
 }

@@ -197,10 +197,8 @@ pub fn end_mesh(end: &Inputs) -> Option<Choice> {
     );
     let mut coarse = o.clone();
     c.apply(&mut coarse);
-    (c.meets_target
-        && c.across < across
-        && super::coarse::check(p, &coarse, &end.analytic).is_ok())
-    .then_some(c)
+    (c.meets_target && c.across < across && super::coarse::check(p, &coarse, &end.analytic).is_ok())
+        .then_some(c)
 }
 
 /// The inputs of the range's low and high ends; None for an end that coincides with the
