@@ -115,6 +115,61 @@ fn a_target_route_has_no_range() {
         .is_none());
 }
 
+/// The cut route: a calibrated latex profile's `curvature_gain_factor_se` spans two
+/// standard errors of the gain either side on the same strips (one pre-stretch), so kappa
+/// scales with the gain and lambda grows with it (eq. lambda); the bundled latex profile
+/// states no uncertainty, so its cut has no range.
+#[test]
+fn a_calibrated_latex_gain_gives_the_cut_route_a_kappa_range() {
+    let dir = common::tempdir("uncertainty-latex");
+    std::fs::create_dir_all(dir.join("profiles/materials")).unwrap();
+    let base =
+        std::fs::read_to_string(common::root().join("profiles/materials/latex.toml")).unwrap();
+    std::fs::write(
+        dir.join("profiles/materials/latex-cal.toml"),
+        format!("{base}\ncurvature_gain_factor = 0.9\ncurvature_gain_factor_se = 0.05\n"),
+    )
+    .unwrap();
+    let text = "name = \"unc\"\n[ribbon]\nmid_radius_mm = 60.0\nwidth_mm = 10.0\nopening_deg = 180.0\nkappa_per_mm = 0.157\n\
+                [cut]\nlaser = \"generic\"\nactive = \"latex-cal\"\npassive = \"latex\"\nr_min_mm = 50.0\nr_max_mm = 70.0\n\
+                [solver]\ntarget_triangles = 400\n";
+    std::fs::write(dir.join("unc.toml"), text).unwrap();
+    let r = json_record(&dir);
+    let u = r
+        .uncertainty
+        .clone()
+        .expect("a latex profile with curvature_gain_factor_se has a range");
+    let g = u
+        .curvature_gain_factor
+        .expect("the cut route's range is the gain's");
+    let d = SPAN_STANDARD_ERRORS * 0.05;
+    for (k, want) in [0.9 - d, 0.9, 0.9 + d].iter().enumerate() {
+        assert!((g[k] - want).abs() < 1e-12, "{k}: gain {}", g[k]);
+        let ratio = u.kappa_per_mm[k] / u.kappa_per_mm[1];
+        assert!(
+            (ratio - g[k] / g[1]).abs() < 1e-12,
+            "{k}: kappa ratio {ratio}"
+        );
+    }
+    // One pre-stretch for the three: the cut files are the same.
+    let spec = Spec::parse(text).unwrap();
+    let profiles = ProfileSet::new(Some(&dir.join("profiles")), None);
+    let eps0 = ribbonfab::cut::latex_curvature(&spec, &profiles)
+        .unwrap()
+        .profile
+        .eps0;
+    assert_eq!(u.active_strain, [eps0; 3]);
+    assert_eq!(u.kappa_per_mm[1], r.kappa.used_per_mm[1]);
+    assert_eq!(u.overcurvature[1], r.overcurvature);
+    let lam = u.overcurvature.map(|l| l.expect("an arc has a lambda"));
+    assert!(lam[0] < lam[1] && lam[1] < lam[2], "lambda {lam:?}");
+    let (bundled, _) = Spec::load(&common::root().join("examples/latex-half-ring.toml")).unwrap();
+    assert!(uncertainty::strain_range(&bundled, &ProfileSet::bundled())
+        .unwrap()
+        .is_none());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 mod charts {
     use ribbonfab::predict::uncertainty::Uncertainty;
     use ribbonfab::report::charts::{
@@ -129,6 +184,7 @@ mod charts {
         let u = Uncertainty {
             source: "test".into(),
             active_strain: [-0.10, -0.10, -0.30],
+            curvature_gain_factor: None,
             kappa_per_mm: k,
             overcurvature: [Some(1.056), Some(1.056), Some(1.273)],
             facets: [None, None, None],

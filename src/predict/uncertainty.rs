@@ -8,7 +8,13 @@
 //! `passive_strain_se`) give the mismatch's standard error `sqrt(se_a^2 + se_p^2)`, and the
 //! range spans two of them either side; otherwise the profile's `active_strain_min` to
 //! `active_strain_max` (the bundled PLA: the paper's -0.30 to -0.10, with the nominal -0.10
-//! at its low-curvature end). The other routes state no strain uncertainty.
+//! at its low-curvature end). For the cut route the pre-stretch is imposed, and what is
+//! uncertain is the curvature it gives: a calibrated latex profile's
+//! `curvature_gain_factor_se` (the fit of measured curvature against imposed pre-stretch,
+//! [`crate::calibrate::gain`]) spans two standard errors of the gain either side, kappa
+//! being linear in it (Timoshenko's, as in the paper's Materials and Methods, "Stretched
+//! Latex bilayers"), on the same strips. The target route, and
+//! a profile with neither, state no uncertainty.
 //!
 //! The ends need far less accuracy than the nominal: the range spans tens of percent in
 //! lambda, so an end whose ribbon is toroidal (beyond the intermediate band of the analytic
@@ -18,12 +24,13 @@
 //! resolution, so no coarser mesh can promise an accuracy there.
 
 use super::accuracy::{self, Choice};
-use super::analytic::{boundary_distance, CALIBRATION};
+use super::analytic::{analytic, boundary_distance, CALIBRATION};
 use super::resolve::{default_route, inputs, Inputs};
 use super::solve::predict;
 use super::{Prediction, Record};
 use crate::error::{Error, Result};
 use crate::profile::ProfileSet;
+use crate::shell::Kappa;
 use crate::spec::{Route, Spec};
 use crate::theory::transitions::Regime;
 use serde::{Deserialize, Serialize};
@@ -40,8 +47,13 @@ pub const END_TOLERANCE_OVERCURVATURE: f64 = 0.005;
 pub struct Uncertainty {
     /// Where the range comes from, e.g. "material active_strain_min..active_strain_max".
     pub source: String,
-    /// The active strain at [low, nominal, high] curvature.
+    /// The active strain at [low, nominal, high] curvature (the cut route: the strips'
+    /// pre-stretch eps0, the same at every end).
     pub active_strain: [f64; 3],
+    /// The cut route's curvature gain factor at [low, nominal, high]; absent for the print
+    /// route.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub curvature_gain_factor: Option<[f64; 3]>,
     /// The curvature at the midline.
     pub kappa_per_mm: [f64; 3],
     /// lambda (eq. lambda); null for rings.
@@ -74,21 +86,30 @@ impl Uncertainty {
     }
 }
 
-/// The strain range of a print-route spec.
+/// The strain range of a print- or cut-route spec.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Range {
-    /// The active strain at [low, nominal, high] curvature.
+    /// The active strain at [low, nominal, high] curvature (the cut route: the strips'
+    /// pre-stretch, the same at every end).
     pub active_strain: [f64; 3],
-    /// The nominal plan's active layers (the range varies the strain of the same G-code).
+    /// The nominal plan's active layers (the range varies the strain of the same G-code;
+    /// print route).
     pub active_layers: u32,
+    /// The cut route: the active sheet's curvature gain factor at [low, nominal, high] (the
+    /// same pre-stretch, the same cut files); None for the print route.
+    pub gain_factor: Option<[f64; 3]>,
     /// Where the range comes from.
     pub source: String,
 }
 
-/// The active strains at the low and high curvature ends for a print-route spec, with the
-/// range's source; None when the route or the profile gives no range.
+/// The active strains (print route) or curvature gains (cut route) at the low and high
+/// curvature ends, with the range's source; None when the route or the profile gives no
+/// range.
 pub fn strain_range(spec: &Spec, profiles: &ProfileSet) -> Result<Option<Range>> {
     let route = spec.solver.route.unwrap_or_else(|| default_route(spec));
+    if route == Route::Cut {
+        return gain_range(spec, profiles);
+    }
     let Some(print) = spec.print.as_ref().filter(|_| route == Route::Print) else {
         return Ok(None);
     };
@@ -105,6 +126,7 @@ pub fn strain_range(spec: &Spec, profiles: &ProfileSet) -> Result<Option<Range>>
         Some(Range {
             active_strain: [low, ea, ea - d],
             active_layers: n,
+            gain_factor: None,
             source: format!(
                 "material `{}`: active_strain {ea} +- {SPAN_STANDARD_ERRORS} x {se:.4} (standard error of the mismatch)",
                 print.material
@@ -114,6 +136,7 @@ pub fn strain_range(spec: &Spec, profiles: &ProfileSet) -> Result<Option<Range>>
         Some(Range {
             active_strain: [hi.min(ep - 0.05 * (ep - ea)), ea, lo],
             active_layers: n,
+            gain_factor: None,
             source: format!(
                 "material `{}`: active_strain_min..active_strain_max = {lo}..{hi}",
                 print.material
@@ -123,6 +146,46 @@ pub fn strain_range(spec: &Spec, profiles: &ProfileSet) -> Result<Option<Range>>
         None
     };
     Ok(range)
+}
+
+/// The cut route's range: the active sheet's calibrated curvature gain factor, two standard
+/// errors either side (the low end keeps a positive gain); None without
+/// `curvature_gain_factor_se`.
+fn gain_range(spec: &Spec, profiles: &ProfileSet) -> Result<Option<Range>> {
+    let Some(cut) = spec.cut.as_ref() else {
+        return Ok(None);
+    };
+    let m = profiles.material(&cut.active)?;
+    let Some(se) = m.curvature_gain_factor_se else {
+        return Ok(None);
+    };
+    let f = m.curvature_gain_factor.unwrap_or(1.0);
+    if !(se.is_finite() && se >= 0.0) {
+        return Err(Error::Profile {
+            kind: "material".into(),
+            name: cut.active.clone(),
+            message: format!(
+                "curvature_gain_factor_se = {se} must be finite and >= 0 (refit it with `ribbonfab calibrate fit --material latex`, or remove it for no range)"
+            ),
+        });
+    }
+    let d = SPAN_STANDARD_ERRORS * se;
+    let eps0 = crate::cut::latex_curvature(spec, profiles)?.profile.eps0;
+    Ok(Some(Range {
+        active_strain: [eps0; 3],
+        active_layers: 0,
+        gain_factor: Some([(f - d).max(0.05 * f), f, f + d]),
+        source: format!(
+            "material `{}`: curvature_gain_factor {f} +- {SPAN_STANDARD_ERRORS} x {se:.4} (standard error of the fit)",
+            cut.active
+        ),
+    }))
+}
+
+/// Whether end `k` of the range (0 low, 2 high) is the nominal.
+fn coincides(range: &Range, k: usize) -> bool {
+    let same = |a: &[f64; 3]| (a[k] - a[1]).abs() <= 1e-12;
+    same(&range.active_strain) && range.gain_factor.as_ref().is_none_or(same)
 }
 
 /// The inputs of `spec` printed with `nominal`'s layers (the G-code is the same, only its
@@ -137,12 +200,12 @@ fn inputs_at(
     profiles: &ProfileSet,
     range: &Range,
     nominal: &Inputs,
-    ea: f64,
+    k: usize,
 ) -> Result<Inputs> {
     let mut s = spec.clone();
-    if let Some(p) = s.print.as_mut() {
+    if let (Some(p), None) = (s.print.as_mut(), range.gain_factor) {
         p.active_layers = Some(range.active_layers);
-        p.active_strain = Some(ea);
+        p.active_strain = Some(range.active_strain[k]);
     }
     // An end curls more than the nominal does: where the nominal mesh is too coarse for
     // its rolled cross-section, the end takes the fewest triangles (in steps of a quarter)
@@ -150,8 +213,8 @@ fn inputs_at(
     let mut triangles = nominal.options.target_triangles;
     let mut i = loop {
         s.solver.target_triangles = triangles;
-        match inputs(&s, profiles) {
-            Ok((i, _)) => break i,
+        match end_resolved(&s, profiles, range, k) {
+            Ok(i) => break i,
             Err(Error::Invalid { key, .. })
                 if key == "solver.target_triangles" && triangles < 2_000_000 =>
             {
@@ -173,6 +236,19 @@ fn inputs_at(
         // the nominal's.
         i.options.tolerance = nominal.options.tolerance.max(c.tolerance);
         i.accuracy = Some(c);
+    }
+    Ok(i)
+}
+
+/// `spec`'s inputs at end `k`: the cut route's curvature scaled by the end's gain factor over
+/// the nominal's (the same strips, the same pre-stretch), its analytic model and mesh check
+/// redone for it.
+fn end_resolved(spec: &Spec, profiles: &ProfileSet, range: &Range, k: usize) -> Result<Inputs> {
+    let (mut i, _) = inputs(spec, profiles)?;
+    if let (Some(f), Kappa::Latex(lc)) = (range.gain_factor, &mut i.problem.kappa) {
+        lc.gain_per_mm *= f[k] / f[1];
+        i.analytic = analytic(&i.problem);
+        super::coarse::check(&i.problem, &i.options, &i.analytic)?;
     }
     Ok(i)
 }
@@ -209,13 +285,13 @@ pub fn end_inputs(
     range: &Range,
     nominal: &Inputs,
 ) -> Result<[Option<Inputs>; 2]> {
-    let end = |x: f64| -> Result<Option<Inputs>> {
-        if (x - range.active_strain[1]).abs() <= 1e-12 {
+    let end = |k: usize| -> Result<Option<Inputs>> {
+        if coincides(range, k) {
             return Ok(None);
         }
-        inputs_at(spec, profiles, range, nominal, x).map(Some)
+        inputs_at(spec, profiles, range, nominal, k).map(Some)
     };
-    Ok([end(range.active_strain[0])?, end(range.active_strain[2])?])
+    Ok([end(0)?, end(2)?])
 }
 
 /// The range's summary from the [low, nominal, high] records and the inputs they were
@@ -224,6 +300,7 @@ pub fn summarize(range: &Range, records: [&Record; 3], inputs: [&Inputs; 3]) -> 
     Uncertainty {
         source: range.source.clone(),
         active_strain: range.active_strain,
+        curvature_gain_factor: range.gain_factor,
         kappa_per_mm: records.map(|r| r.kappa.used_per_mm[1]),
         overcurvature: records.map(|r| r.overcurvature),
         facets: records.map(|r| r.facets),
