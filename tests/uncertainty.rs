@@ -427,6 +427,24 @@ fn a_toroidal_end_on_its_coarser_mesh_is_within_the_stated_accuracy() {
         );
         assert_eq!(cheap.regime, full.regime, "end {k}");
     }
+    // A narrow range (a tenth of the standard error): the ends lie closer to the nominal in
+    // eq. lambda than the coarser mesh's error, so they keep the nominal's mesh.
+    let base = std::fs::read_to_string(common::root().join("profiles/materials/pla.toml")).unwrap();
+    std::fs::write(
+        dir.join("profiles/materials/pla-narrow.toml"),
+        format!("{base}\nactive_strain_se = {}\n", 0.1 * SE),
+    )
+    .unwrap();
+    let spec = Spec::parse(&text.replace("pla-se", "pla-narrow")).unwrap();
+    let (nominal, _) = inputs(&spec, &profiles).unwrap();
+    let range = uncertainty::strain_range(&spec, &profiles)
+        .unwrap()
+        .unwrap();
+    for end in uncertainty::end_inputs(&spec, &profiles, &range, &nominal).unwrap() {
+        let end = end.unwrap();
+        assert!(uncertainty::end_tolerance(&end, &nominal) < END_TOLERANCE_OVERCURVATURE);
+        assert_eq!(end.options, nominal.options);
+    }
     // The bundled PLA's high end (kappa w = 7.4) can facet: the nominal's mesh.
     let (spec, _) = Spec::load(&common::root().join("examples/pla-half-ring.toml")).unwrap();
     let bundled = ProfileSet::bundled();
@@ -439,7 +457,7 @@ fn a_toroidal_end_on_its_coarser_mesh_is_within_the_stated_accuracy() {
     );
     let high = high.unwrap();
     assert_eq!(high.options, nominal.options);
-    assert!(uncertainty::end_mesh(&high).is_none());
+    assert!(uncertainty::end_mesh(&high, &nominal).is_none());
     let _ = std::fs::remove_dir_all(&dir);
 }
 

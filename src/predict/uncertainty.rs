@@ -19,7 +19,9 @@
 //! The ends need far less accuracy than the nominal: the range spans tens of percent in
 //! lambda, so an end whose ribbon is toroidal (beyond the intermediate band of the analytic
 //! model) is solved on the coarsest mesh the lambda error model ([`super::accuracy`]) gives
-//! for [`END_TOLERANCE_OVERCURVATURE`], when that is coarser than the nominal's. An end that
+//! for [`END_TOLERANCE_OVERCURVATURE`] (or a quarter of the end's distance from the nominal
+//! in eq. lambda, [`end_tolerance`], so a narrow range keeps its order), when that is
+//! coarser than the nominal's. An end that
 //! can facet keeps the nominal mesh: its states are not mesh-converged at the nominal
 //! resolution, so no coarser mesh can promise an accuracy there.
 
@@ -38,9 +40,14 @@ use serde::{Deserialize, Serialize};
 /// Standard errors either side of the nominal mismatch that a calibrated range spans.
 pub const SPAN_STANDARD_ERRORS: f64 = 2.0;
 
-/// The relative accuracy of lambda a toroidal end is solved to (the range itself spans
-/// tens of percent).
+/// The relative accuracy of lambda a toroidal end is solved to, at most (a range spans
+/// tens of percent) ...
 pub const END_TOLERANCE_OVERCURVATURE: f64 = 0.005;
+
+/// ... and at most this fraction of the end's distance from the nominal in eq. lambda, so
+/// that a narrow range (a well-calibrated profile) keeps its order: an end whose mesh cannot
+/// be coarser for that keeps the nominal's.
+pub const END_TOLERANCE_OF_SPAN: f64 = 0.25;
 
 /// The prediction at the low, nominal and high ends of the curvature range.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -190,7 +197,7 @@ fn coincides(range: &Range, k: usize) -> bool {
 
 /// The inputs of `spec` printed with `nominal`'s layers (the G-code is the same, only its
 /// strain differs) and the active strain `ea`, solved from `nominal`'s starts on `nominal`'s
-/// mesh, or on the coarser one of [`END_TOLERANCE_OVERCURVATURE`] for a toroidal end
+/// mesh, or on the coarser one of [`end_tolerance`] for a toroidal end
 /// ([`end_mesh`]): the ends then cost at most what the nominal solve does (a larger kappa
 /// would otherwise choose a finer mesh and more seeds), at the price of a state that only
 /// another seed finds. A nominal mesh too coarse for an end's curl is refined for that end
@@ -230,7 +237,7 @@ fn inputs_at(
     i.candidates = nominal.candidates.clone();
     i.fallback = nominal.fallback;
     i.accuracy = nominal.accuracy;
-    if let Some(c) = end_mesh(&i) {
+    if let Some(c) = end_mesh(&i, nominal) {
         c.apply(&mut i.options);
         // Never a looser Newton tolerance than the error model's, never a tighter one than
         // the nominal's.
@@ -238,6 +245,19 @@ fn inputs_at(
         i.accuracy = Some(c);
     }
     Ok(i)
+}
+
+/// The relative accuracy of lambda an end is solved to: [`END_TOLERANCE_OVERCURVATURE`], or
+/// [`END_TOLERANCE_OF_SPAN`] of its distance from the nominal in eq. lambda when that is
+/// tighter (an arc's; a ring reports no lambda).
+pub fn end_tolerance(end: &Inputs, nominal: &Inputs) -> f64 {
+    let span = (end.analytic.lambda / nominal.analytic.lambda - 1.0).abs();
+    match end.problem.span {
+        crate::spec::Span::Arc { .. } => {
+            END_TOLERANCE_OVERCURVATURE.min(END_TOLERANCE_OF_SPAN * span)
+        }
+        crate::spec::Span::Closed => END_TOLERANCE_OVERCURVATURE,
+    }
 }
 
 /// `spec`'s inputs at end `k`: the cut route's curvature scaled by the end's gain factor over
@@ -253,15 +273,15 @@ fn end_resolved(spec: &Spec, profiles: &ProfileSet, range: &Range, k: usize) -> 
     Ok(i)
 }
 
-/// The mesh of [`END_TOLERANCE_OVERCURVATURE`] for an end whose ribbon is toroidal beyond
-/// the intermediate band, when it has fewer cells across than the end's mesh (and the mesh
+/// The mesh of [`end_tolerance`] for an end whose ribbon is toroidal beyond the
+/// intermediate band, when it has fewer cells across than the end's mesh (and the mesh
 /// checks pass on it); None otherwise.
-pub fn end_mesh(end: &Inputs) -> Option<Choice> {
+pub fn end_mesh(end: &Inputs, nominal: &Inputs) -> Option<Choice> {
     let p = &end.problem;
     if boundary_distance(&end.analytic) < CALIBRATION.band.ln() {
         return None;
     }
-    let c = accuracy::choose(END_TOLERANCE_OVERCURVATURE, p.width_mm);
+    let c = accuracy::choose(end_tolerance(end, nominal), p.width_mm);
     let o = &end.options;
     let length = p.mid_radius_mm * p.span.angle_rad();
     let (across, _) = crate::shell::mesh::resolution(
