@@ -115,6 +115,61 @@ fn a_target_route_has_no_range() {
         .is_none());
 }
 
+/// The cut route: a calibrated latex profile's `curvature_gain_factor_se` spans two
+/// standard errors of the gain either side on the same strips (one pre-stretch), so kappa
+/// scales with the gain and lambda grows with it (eq. lambda); the bundled latex profile
+/// states no uncertainty, so its cut has no range.
+#[test]
+fn a_calibrated_latex_gain_gives_the_cut_route_a_kappa_range() {
+    let dir = common::tempdir("uncertainty-latex");
+    std::fs::create_dir_all(dir.join("profiles/materials")).unwrap();
+    let base =
+        std::fs::read_to_string(common::root().join("profiles/materials/latex.toml")).unwrap();
+    std::fs::write(
+        dir.join("profiles/materials/latex-cal.toml"),
+        format!("{base}\ncurvature_gain_factor = 0.9\ncurvature_gain_factor_se = 0.05\n"),
+    )
+    .unwrap();
+    let text = "name = \"unc\"\n[ribbon]\nmid_radius_mm = 60.0\nwidth_mm = 10.0\nopening_deg = 180.0\nkappa_per_mm = 0.157\n\
+                [cut]\nlaser = \"generic\"\nactive = \"latex-cal\"\npassive = \"latex\"\nr_min_mm = 50.0\nr_max_mm = 70.0\n\
+                [solver]\ntarget_triangles = 400\n";
+    std::fs::write(dir.join("unc.toml"), text).unwrap();
+    let r = json_record(&dir);
+    let u = r
+        .uncertainty
+        .clone()
+        .expect("a latex profile with curvature_gain_factor_se has a range");
+    let g = u
+        .curvature_gain_factor
+        .expect("the cut route's range is the gain's");
+    let d = SPAN_STANDARD_ERRORS * 0.05;
+    for (k, want) in [0.9 - d, 0.9, 0.9 + d].iter().enumerate() {
+        assert!((g[k] - want).abs() < 1e-12, "{k}: gain {}", g[k]);
+        let ratio = u.kappa_per_mm[k] / u.kappa_per_mm[1];
+        assert!(
+            (ratio - g[k] / g[1]).abs() < 1e-12,
+            "{k}: kappa ratio {ratio}"
+        );
+    }
+    // One pre-stretch for the three: the cut files are the same.
+    let spec = Spec::parse(text).unwrap();
+    let profiles = ProfileSet::new(Some(&dir.join("profiles")), None);
+    let eps0 = ribbonfab::cut::latex_curvature(&spec, &profiles)
+        .unwrap()
+        .profile
+        .eps0;
+    assert_eq!(u.active_strain, [eps0; 3]);
+    assert_eq!(u.kappa_per_mm[1], r.kappa.used_per_mm[1]);
+    assert_eq!(u.overcurvature[1], r.overcurvature);
+    let lam = u.overcurvature.map(|l| l.expect("an arc has a lambda"));
+    assert!(lam[0] < lam[1] && lam[1] < lam[2], "lambda {lam:?}");
+    let (bundled, _) = Spec::load(&common::root().join("examples/latex-half-ring.toml")).unwrap();
+    assert!(uncertainty::strain_range(&bundled, &ProfileSet::bundled())
+        .unwrap()
+        .is_none());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 mod charts {
     use ribbonfab::predict::uncertainty::Uncertainty;
     use ribbonfab::report::charts::{
@@ -129,10 +184,14 @@ mod charts {
         let u = Uncertainty {
             source: "test".into(),
             active_strain: [-0.10, -0.10, -0.30],
+            curvature_gain_factor: None,
             kappa_per_mm: k,
             overcurvature: [Some(1.056), Some(1.056), Some(1.273)],
             facets: [None, None, None],
             regimes: [Regime::Toroidal, Regime::Toroidal, Regime::Intermediate],
+            triangles: [3500; 3],
+            iterations: [4, 4, 84],
+            estimated_error_overcurvature: [None; 3],
         };
         let nominal = Point {
             kappa_w: k[1] * 10.0,
@@ -323,5 +382,145 @@ fn warm_start_against_cold() {
         "the end's own seed reaches U = {}, the warm start {}",
         cold.energy.total,
         warm.energy.total
+    );
+}
+
+/// A toroidal end is solved on the error model's mesh for `END_TOLERANCE_OVERCURVATURE`,
+/// coarser than the nominal's: its lambda is within that of the same end on a mesh twice
+/// as fine as the nominal's, and the end that can facet keeps the nominal mesh.
+#[test]
+fn a_toroidal_end_on_its_coarser_mesh_is_within_the_stated_accuracy() {
+    use ribbonfab::predict::uncertainty::END_TOLERANCE_OVERCURVATURE;
+    let dir = setup("uncertainty-coarse-end");
+    let profiles = ProfileSet::new(Some(&dir.join("profiles")), None);
+    // 8 cells across the width: finer than the 6 the error model needs for 0.5%.
+    let text = spec_text("pla-se").replace("target_triangles = 400", "target_triangles = 1500");
+    let spec = Spec::parse(&text).unwrap();
+    let (nominal, _) = inputs(&spec, &profiles).unwrap();
+    let range = uncertainty::strain_range(&spec, &profiles)
+        .unwrap()
+        .unwrap();
+    let ends = uncertainty::end_inputs(&spec, &profiles, &range, &nominal).unwrap();
+    for (k, end) in ends.iter().enumerate() {
+        let end = end.as_ref().expect("a calibrated range has two ends");
+        let c = end
+            .accuracy
+            .expect("a toroidal end is on the error model's mesh");
+        assert_eq!(end.options.mesh_size_mm, Some(c.mesh_size_mm));
+        let cheap = predict(end, None).unwrap().record;
+        assert!(cheap.converged, "end {k}");
+        assert!(
+            cheap.triangles < 1500,
+            "end {k}: {} triangles",
+            cheap.triangles
+        );
+        let mut fine = end.clone();
+        fine.options.mesh_size_mm = Some(10.0 / 16.0);
+        fine.options.tolerance = nominal.options.tolerance;
+        let full = predict(&fine, None).unwrap().record;
+        let (a, b) = (cheap.overcurvature.unwrap(), full.overcurvature.unwrap());
+        assert!(
+            (a / b - 1.0).abs() <= END_TOLERANCE_OVERCURVATURE,
+            "end {k}: lambda {a} on {} triangles against {b} on {}",
+            cheap.triangles,
+            full.triangles
+        );
+        assert_eq!(cheap.regime, full.regime, "end {k}");
+    }
+    // A narrow range (a tenth of the standard error): the ends lie closer to the nominal in
+    // eq. lambda than the coarser mesh's error, so they keep the nominal's mesh.
+    let base = std::fs::read_to_string(common::root().join("profiles/materials/pla.toml")).unwrap();
+    std::fs::write(
+        dir.join("profiles/materials/pla-narrow.toml"),
+        format!("{base}\nactive_strain_se = {}\n", 0.1 * SE),
+    )
+    .unwrap();
+    let spec = Spec::parse(&text.replace("pla-se", "pla-narrow")).unwrap();
+    let (nominal, _) = inputs(&spec, &profiles).unwrap();
+    let range = uncertainty::strain_range(&spec, &profiles)
+        .unwrap()
+        .unwrap();
+    for end in uncertainty::end_inputs(&spec, &profiles, &range, &nominal).unwrap() {
+        let end = end.unwrap();
+        assert!(uncertainty::end_tolerance(&end, &nominal) < END_TOLERANCE_OVERCURVATURE);
+        assert_eq!(end.options, nominal.options);
+    }
+    // The bundled PLA's high end (kappa w = 7.4) can facet: the nominal's mesh.
+    let (spec, _) = Spec::load(&common::root().join("examples/pla-half-ring.toml")).unwrap();
+    let bundled = ProfileSet::bundled();
+    let (nominal, _) = inputs(&spec, &bundled).unwrap();
+    let range = uncertainty::strain_range(&spec, &bundled).unwrap().unwrap();
+    let [low, high] = uncertainty::end_inputs(&spec, &bundled, &range, &nominal).unwrap();
+    assert!(
+        low.is_none(),
+        "the bundled range starts at its nominal strain"
+    );
+    let high = high.unwrap();
+    assert_eq!(high.options, nominal.options);
+    assert!(uncertainty::end_mesh(&high, &nominal).is_none());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The bundled half-ring's high end (kappa w = 7.4, intermediate) on meshes of 300 to 3500
+/// triangles from its torus seed, and each solve carried onto the next finer mesh
+/// ([`ribbonfab::shell::prolong`]): lambda and U differ from mesh to mesh by far more than
+/// the 0.5% a coarser end would promise (different states, not one state's discretisation
+/// error), which is why an end that can facet keeps the nominal mesh. Slow; it prints the
+/// triangles, iterations, factorisations, lambda, U and wall time of each:
+/// `cargo test --release --test tests intermediate_end_by_mesh -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn intermediate_end_by_mesh() {
+    use ribbonfab::shell;
+    let (spec, _) = Spec::load(&common::root().join("examples/pla-half-ring.toml")).unwrap();
+    let profiles = ProfileSet::bundled();
+    let (nominal, _) = inputs(&spec, &profiles).unwrap();
+    let range = uncertainty::strain_range(&spec, &profiles)
+        .unwrap()
+        .unwrap();
+    let [_, high] = uncertainty::end_inputs(&spec, &profiles, &range, &nominal).unwrap();
+    let high = high.unwrap();
+    let mut previous: Option<(shell::model::Model, Vec<f64>)> = None;
+    let mut lambdas = Vec::new();
+    for n in [300, 500, 800, 1200, 2000, 3500] {
+        let mut o = high.options.clone();
+        o.initial = high.candidates[0];
+        o.target_triangles = n;
+        let t = std::time::Instant::now();
+        let s = shell::solve(&high.problem, &o).unwrap();
+        println!(
+            "seed: {} triangles, {} it, {} factorisations, converged {}, lambda {:?}, U {:.4e}, {:.2} s",
+            s.triangles,
+            s.iterations,
+            s.timings.factorisations,
+            s.converged,
+            s.overcurvature,
+            s.energy.total,
+            t.elapsed().as_secs_f64()
+        );
+        lambdas.push(s.overcurvature.unwrap());
+        let model = shell::build_model(&high.problem, &o).unwrap();
+        if let Some((coarse, q)) = &previous {
+            let q0 = shell::prolong::prolong(coarse, q, &model);
+            let t = std::time::Instant::now();
+            let w = shell::solve_model(&model, q0, &o, None).unwrap();
+            let mid = shell::measure::midline(&model, &w.state);
+            println!(
+                "  from the coarser solve: {} it, {} factorisations, converged {}, lambda {:?}, U {:.4e}, {:.2} s",
+                w.iterations,
+                w.timings.factorisations,
+                w.converged,
+                shell::measure::overcurvature(&mid, std::f64::consts::PI),
+                w.energy.total,
+                t.elapsed().as_secs_f64()
+            );
+        }
+        previous = Some((model, s.state));
+    }
+    let hi = lambdas.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let lo = lambdas.iter().copied().fold(f64::INFINITY, f64::min);
+    assert!(
+        hi / lo - 1.0 > 0.005,
+        "lambda {lo} .. {hi} across the meshes"
     );
 }

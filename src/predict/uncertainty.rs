@@ -8,13 +8,31 @@
 //! `passive_strain_se`) give the mismatch's standard error `sqrt(se_a^2 + se_p^2)`, and the
 //! range spans two of them either side; otherwise the profile's `active_strain_min` to
 //! `active_strain_max` (the bundled PLA: the paper's -0.30 to -0.10, with the nominal -0.10
-//! at its low-curvature end). The other routes state no strain uncertainty.
+//! at its low-curvature end). For the cut route the pre-stretch is imposed, and what is
+//! uncertain is the curvature it gives: a calibrated latex profile's
+//! `curvature_gain_factor_se` (the fit of measured curvature against imposed pre-stretch,
+//! [`crate::calibrate::gain`]) spans two standard errors of the gain either side, kappa
+//! being linear in it (Timoshenko's, as in the paper's Materials and Methods, "Stretched
+//! Latex bilayers"), on the same strips. The target route, and
+//! a profile with neither, state no uncertainty.
+//!
+//! The ends need far less accuracy than the nominal: the range spans tens of percent in
+//! lambda, so an end whose ribbon is toroidal (beyond the intermediate band of the analytic
+//! model) is solved on the coarsest mesh the lambda error model ([`super::accuracy`]) gives
+//! for [`END_TOLERANCE_OVERCURVATURE`] (or a quarter of the end's distance from the nominal
+//! in eq. lambda, [`end_tolerance`], so a narrow range keeps its order), when that is
+//! coarser than the nominal's. An end that
+//! can facet keeps the nominal mesh: its states are not mesh-converged at the nominal
+//! resolution, so no coarser mesh can promise an accuracy there.
 
+use super::accuracy::{self, Choice};
+use super::analytic::{analytic, boundary_distance, CALIBRATION};
 use super::resolve::{default_route, inputs, Inputs};
 use super::solve::predict;
 use super::{Prediction, Record};
 use crate::error::{Error, Result};
 use crate::profile::ProfileSet;
+use crate::shell::Kappa;
 use crate::spec::{Route, Spec};
 use crate::theory::transitions::Regime;
 use serde::{Deserialize, Serialize};
@@ -22,13 +40,27 @@ use serde::{Deserialize, Serialize};
 /// Standard errors either side of the nominal mismatch that a calibrated range spans.
 pub const SPAN_STANDARD_ERRORS: f64 = 2.0;
 
+/// The relative accuracy of lambda a toroidal end is solved to, at most (a range spans
+/// tens of percent) ...
+pub const END_TOLERANCE_OVERCURVATURE: f64 = 0.005;
+
+/// ... and at most this fraction of the end's distance from the nominal in eq. lambda, so
+/// that a narrow range (a well-calibrated profile) keeps its order: an end whose mesh cannot
+/// be coarser for that keeps the nominal's.
+pub const END_TOLERANCE_OF_SPAN: f64 = 0.25;
+
 /// The prediction at the low, nominal and high ends of the curvature range.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Uncertainty {
     /// Where the range comes from, e.g. "material active_strain_min..active_strain_max".
     pub source: String,
-    /// The active strain at [low, nominal, high] curvature.
+    /// The active strain at [low, nominal, high] curvature (the cut route: the strips'
+    /// pre-stretch eps0, the same at every end).
     pub active_strain: [f64; 3],
+    /// The cut route's curvature gain factor at [low, nominal, high]; absent for the print
+    /// route.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub curvature_gain_factor: Option<[f64; 3]>,
     /// The curvature at the midline.
     pub kappa_per_mm: [f64; 3],
     /// lambda (eq. lambda); null for rings.
@@ -37,6 +69,17 @@ pub struct Uncertainty {
     pub facets: [Option<usize>; 3],
     /// The classified regimes.
     pub regimes: [Regime; 3],
+    /// Triangles of each solve (an end on a coarser mesh than the nominal has fewer).
+    #[serde(default)]
+    pub triangles: [usize; 3],
+    /// Newton iterations of each solve.
+    #[serde(default)]
+    pub iterations: [usize; 3],
+    /// The lambda error model's relative error for each entry whose mesh it chose (a
+    /// toroidal end's, [`END_TOLERANCE_OVERCURVATURE`]; the nominal's when the spec asks
+    /// for an accuracy); null on a mesh the spec or the nominal named.
+    #[serde(default)]
+    pub estimated_error_overcurvature: [Option<f64>; 3],
 }
 
 impl Uncertainty {
@@ -50,21 +93,30 @@ impl Uncertainty {
     }
 }
 
-/// The strain range of a print-route spec.
+/// The strain range of a print- or cut-route spec.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Range {
-    /// The active strain at [low, nominal, high] curvature.
+    /// The active strain at [low, nominal, high] curvature (the cut route: the strips'
+    /// pre-stretch, the same at every end).
     pub active_strain: [f64; 3],
-    /// The nominal plan's active layers (the range varies the strain of the same G-code).
+    /// The nominal plan's active layers (the range varies the strain of the same G-code;
+    /// print route).
     pub active_layers: u32,
+    /// The cut route: the active sheet's curvature gain factor at [low, nominal, high] (the
+    /// same pre-stretch, the same cut files); None for the print route.
+    pub gain_factor: Option<[f64; 3]>,
     /// Where the range comes from.
     pub source: String,
 }
 
-/// The active strains at the low and high curvature ends for a print-route spec, with the
-/// range's source; None when the route or the profile gives no range.
+/// The active strains (print route) or curvature gains (cut route) at the low and high
+/// curvature ends, with the range's source; None when the route or the profile gives no
+/// range.
 pub fn strain_range(spec: &Spec, profiles: &ProfileSet) -> Result<Option<Range>> {
     let route = spec.solver.route.unwrap_or_else(|| default_route(spec));
+    if route == Route::Cut {
+        return gain_range(spec, profiles);
+    }
     let Some(print) = spec.print.as_ref().filter(|_| route == Route::Print) else {
         return Ok(None);
     };
@@ -81,6 +133,7 @@ pub fn strain_range(spec: &Spec, profiles: &ProfileSet) -> Result<Option<Range>>
         Some(Range {
             active_strain: [low, ea, ea - d],
             active_layers: n,
+            gain_factor: None,
             source: format!(
                 "material `{}`: active_strain {ea} +- {SPAN_STANDARD_ERRORS} x {se:.4} (standard error of the mismatch)",
                 print.material
@@ -90,6 +143,7 @@ pub fn strain_range(spec: &Spec, profiles: &ProfileSet) -> Result<Option<Range>>
         Some(Range {
             active_strain: [hi.min(ep - 0.05 * (ep - ea)), ea, lo],
             active_layers: n,
+            gain_factor: None,
             source: format!(
                 "material `{}`: active_strain_min..active_strain_max = {lo}..{hi}",
                 print.material
@@ -101,22 +155,64 @@ pub fn strain_range(spec: &Spec, profiles: &ProfileSet) -> Result<Option<Range>>
     Ok(range)
 }
 
+/// The cut route's range: the active sheet's calibrated curvature gain factor, two standard
+/// errors either side (the low end keeps a positive gain); None without
+/// `curvature_gain_factor_se`.
+fn gain_range(spec: &Spec, profiles: &ProfileSet) -> Result<Option<Range>> {
+    let Some(cut) = spec.cut.as_ref() else {
+        return Ok(None);
+    };
+    let m = profiles.material(&cut.active)?;
+    let Some(se) = m.curvature_gain_factor_se else {
+        return Ok(None);
+    };
+    let f = m.curvature_gain_factor.unwrap_or(1.0);
+    if !(se.is_finite() && se >= 0.0) {
+        return Err(Error::Profile {
+            kind: "material".into(),
+            name: cut.active.clone(),
+            message: format!(
+                "curvature_gain_factor_se = {se} must be finite and >= 0 (refit it with `ribbonfab calibrate fit --material latex`, or remove it for no range)"
+            ),
+        });
+    }
+    let d = SPAN_STANDARD_ERRORS * se;
+    let eps0 = crate::cut::latex_curvature(spec, profiles)?.profile.eps0;
+    Ok(Some(Range {
+        active_strain: [eps0; 3],
+        active_layers: 0,
+        gain_factor: Some([(f - d).max(0.05 * f), f, f + d]),
+        source: format!(
+            "material `{}`: curvature_gain_factor {f} +- {SPAN_STANDARD_ERRORS} x {se:.4} (standard error of the fit)",
+            cut.active
+        ),
+    }))
+}
+
+/// Whether end `k` of the range (0 low, 2 high) is the nominal.
+fn coincides(range: &Range, k: usize) -> bool {
+    let same = |a: &[f64; 3]| (a[k] - a[1]).abs() <= 1e-12;
+    same(&range.active_strain) && range.gain_factor.as_ref().is_none_or(same)
+}
+
 /// The inputs of `spec` printed with `nominal`'s layers (the G-code is the same, only its
-/// strain differs) and the active strain `ea`, solved on `nominal`'s mesh from its starts:
-/// the ends then cost about what the nominal solve does (a larger kappa would otherwise
-/// choose a finer mesh and more seeds), at the price of a state that only another seed finds.
-/// A nominal mesh too coarse for an end's curl is refined for that end only.
+/// strain differs) and the active strain `ea`, solved from `nominal`'s starts on `nominal`'s
+/// mesh, or on the coarser one of [`end_tolerance`] for a toroidal end
+/// ([`end_mesh`]): the ends then cost at most what the nominal solve does (a larger kappa
+/// would otherwise choose a finer mesh and more seeds), at the price of a state that only
+/// another seed finds. A nominal mesh too coarse for an end's curl is refined for that end
+/// only.
 fn inputs_at(
     spec: &Spec,
     profiles: &ProfileSet,
     range: &Range,
     nominal: &Inputs,
-    ea: f64,
+    k: usize,
 ) -> Result<Inputs> {
     let mut s = spec.clone();
-    if let Some(p) = s.print.as_mut() {
+    if let (Some(p), None) = (s.print.as_mut(), range.gain_factor) {
         p.active_layers = Some(range.active_layers);
-        p.active_strain = Some(ea);
+        p.active_strain = Some(range.active_strain[k]);
     }
     // An end curls more than the nominal does: where the nominal mesh is too coarse for
     // its rolled cross-section, the end takes the fewest triangles (in steps of a quarter)
@@ -124,8 +220,8 @@ fn inputs_at(
     let mut triangles = nominal.options.target_triangles;
     let mut i = loop {
         s.solver.target_triangles = triangles;
-        match inputs(&s, profiles) {
-            Ok((i, _)) => break i,
+        match end_resolved(&s, profiles, range, k) {
+            Ok(i) => break i,
             Err(Error::Invalid { key, .. })
                 if key == "solver.target_triangles" && triangles < 2_000_000 =>
             {
@@ -141,7 +237,64 @@ fn inputs_at(
     i.candidates = nominal.candidates.clone();
     i.fallback = nominal.fallback;
     i.accuracy = nominal.accuracy;
+    if let Some(c) = end_mesh(&i, nominal) {
+        c.apply(&mut i.options);
+        // Never a looser Newton tolerance than the error model's, never a tighter one than
+        // the nominal's.
+        i.options.tolerance = nominal.options.tolerance.max(c.tolerance);
+        i.accuracy = Some(c);
+    }
     Ok(i)
+}
+
+/// The relative accuracy of lambda an end is solved to: [`END_TOLERANCE_OVERCURVATURE`], or
+/// [`END_TOLERANCE_OF_SPAN`] of its distance from the nominal in eq. lambda when that is
+/// tighter (an arc's; a ring reports no lambda).
+pub fn end_tolerance(end: &Inputs, nominal: &Inputs) -> f64 {
+    let span = (end.analytic.lambda / nominal.analytic.lambda - 1.0).abs();
+    match end.problem.span {
+        crate::spec::Span::Arc { .. } => {
+            END_TOLERANCE_OVERCURVATURE.min(END_TOLERANCE_OF_SPAN * span)
+        }
+        crate::spec::Span::Closed => END_TOLERANCE_OVERCURVATURE,
+    }
+}
+
+/// `spec`'s inputs at end `k`: the cut route's curvature scaled by the end's gain factor over
+/// the nominal's (the same strips, the same pre-stretch), its analytic model and mesh check
+/// redone for it.
+fn end_resolved(spec: &Spec, profiles: &ProfileSet, range: &Range, k: usize) -> Result<Inputs> {
+    let (mut i, _) = inputs(spec, profiles)?;
+    if let (Some(f), Kappa::Latex(lc)) = (range.gain_factor, &mut i.problem.kappa) {
+        lc.gain_per_mm *= f[k] / f[1];
+        i.analytic = analytic(&i.problem);
+        super::coarse::check(&i.problem, &i.options, &i.analytic)?;
+    }
+    Ok(i)
+}
+
+/// The mesh of [`end_tolerance`] for an end whose ribbon is toroidal beyond the
+/// intermediate band, when it has fewer cells across than the end's mesh (and the mesh
+/// checks pass on it); None otherwise.
+pub fn end_mesh(end: &Inputs, nominal: &Inputs) -> Option<Choice> {
+    let p = &end.problem;
+    if boundary_distance(&end.analytic) < CALIBRATION.band.ln() {
+        return None;
+    }
+    let c = accuracy::choose(end_tolerance(end, nominal), p.width_mm);
+    let o = &end.options;
+    let length = p.mid_radius_mm * p.span.angle_rad();
+    let (across, _) = crate::shell::mesh::resolution(
+        p.width_mm,
+        length,
+        o.target_triangles,
+        o.mesh_size_mm,
+        p.span.is_closed(),
+    );
+    let mut coarse = o.clone();
+    c.apply(&mut coarse);
+    (c.meets_target && c.across < across && super::coarse::check(p, &coarse, &end.analytic).is_ok())
+        .then_some(c)
 }
 
 /// The inputs of the range's low and high ends; None for an end that coincides with the
@@ -152,24 +305,29 @@ pub fn end_inputs(
     range: &Range,
     nominal: &Inputs,
 ) -> Result<[Option<Inputs>; 2]> {
-    let end = |x: f64| -> Result<Option<Inputs>> {
-        if (x - range.active_strain[1]).abs() <= 1e-12 {
+    let end = |k: usize| -> Result<Option<Inputs>> {
+        if coincides(range, k) {
             return Ok(None);
         }
-        inputs_at(spec, profiles, range, nominal, x).map(Some)
+        inputs_at(spec, profiles, range, nominal, k).map(Some)
     };
-    Ok([end(range.active_strain[0])?, end(range.active_strain[2])?])
+    Ok([end(0)?, end(2)?])
 }
 
-/// The range's summary from the [low, nominal, high] records.
-pub fn summarize(range: &Range, records: [&Record; 3]) -> Uncertainty {
+/// The range's summary from the [low, nominal, high] records and the inputs they were
+/// solved from.
+pub fn summarize(range: &Range, records: [&Record; 3], inputs: [&Inputs; 3]) -> Uncertainty {
     Uncertainty {
         source: range.source.clone(),
         active_strain: range.active_strain,
+        curvature_gain_factor: range.gain_factor,
         kappa_per_mm: records.map(|r| r.kappa.used_per_mm[1]),
         overcurvature: records.map(|r| r.overcurvature),
         facets: records.map(|r| r.facets),
         regimes: records.map(|r| r.regime),
+        triangles: records.map(|r| r.triangles),
+        iterations: records.map(|r| r.iterations),
+        estimated_error_overcurvature: inputs.map(|i| i.accuracy.map(|c| c.estimated_error)),
     }
 }
 
@@ -196,6 +354,11 @@ where
             pick(&low, &nom.record),
             &nom.record,
             pick(&high, &nom.record),
+        ],
+        [
+            low_in.as_ref().unwrap_or(nominal_inputs),
+            nominal_inputs,
+            high_in.as_ref().unwrap_or(nominal_inputs),
         ],
     );
     Ok((nom, u))
