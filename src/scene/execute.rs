@@ -25,8 +25,10 @@ use crate::spec::Spec;
 use crate::theory::revolution::Ribbon;
 use std::path::{Path, PathBuf};
 
-/// How a scene runs its solves: the CLI shows progress, a test or a pipe does not.
-pub trait Solver {
+/// How a scene runs its solves: the CLI shows progress, a test or a pipe does not. A
+/// ribbon's nominal solve and its strain range's ends run at once, so a solver is shared
+/// between threads.
+pub trait Solver: Sync {
     /// Solve one prediction.
     fn solve(&self, inputs: &Inputs) -> Result<Prediction>;
 }
@@ -186,23 +188,31 @@ fn predict_cached(
 ) -> Result<(Prediction, bool)> {
     let (inputs, w) = predict::inputs(spec, profiles)?;
     warnings.extend(w.into_iter().map(|w| format!("{}: {w}", spec.name)));
-    let (mut p, cached) = solve_cached(&inputs, &spec.name, dir, solver)?;
-    // The strain range's ends, each cached by its own inputs.
-    if let Some(range) = predict::uncertainty::strain_range(spec, profiles)? {
-        let ends = predict::uncertainty::end_inputs(spec, profiles, &range, &inputs)?;
-        let mut solved = Vec::new();
-        for i in ends.iter().flatten() {
-            solved.push(solve_cached(i, &spec.name, dir, solver)?.0.record);
-        }
-        let mut it = solved.iter();
-        let low = if ends[0].is_some() { it.next() } else { None };
-        let high = if ends[1].is_some() { it.next() } else { None };
+    // The strain range's ends, each cached by its own inputs, solved beside the nominal one
+    // as `predict` does.
+    let range = predict::uncertainty::strain_range(spec, profiles)?;
+    let ends = match &range {
+        Some(r) => predict::uncertainty::end_inputs(spec, profiles, r, &inputs)?,
+        None => [None, None],
+    };
+    let end = |e: &Option<Inputs>| {
+        e.as_ref()
+            .map(|i| solve_cached(i, &spec.name, dir, solver).map(|(p, _)| p.record))
+            .transpose()
+    };
+    let (nominal, (low, high)) = rayon::join(
+        || solve_cached(&inputs, &spec.name, dir, solver),
+        || rayon::join(|| end(&ends[0]), || end(&ends[1])),
+    );
+    let (mut p, cached) = nominal?;
+    let (low, high) = (low?, high?);
+    if let Some(range) = &range {
         let u = predict::uncertainty::summarize(
-            &range,
+            range,
             [
-                low.unwrap_or(&p.record),
+                low.as_ref().unwrap_or(&p.record),
                 &p.record,
-                high.unwrap_or(&p.record),
+                high.as_ref().unwrap_or(&p.record),
             ],
             [
                 ends[0].as_ref().unwrap_or(&inputs),
