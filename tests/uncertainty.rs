@@ -170,6 +170,39 @@ fn a_calibrated_latex_gain_gives_the_cut_route_a_kappa_range() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// A profile's stated uncertainty that cannot be a range is refused by its field name, not
+/// solved into a nonsense range.
+#[test]
+fn a_range_that_is_not_a_range_is_refused_by_name() {
+    let dir = common::tempdir("uncertainty-bad");
+    std::fs::create_dir_all(dir.join("profiles/materials")).unwrap();
+    let base = std::fs::read_to_string(common::root().join("profiles/materials/pla.toml")).unwrap();
+    let profiles = ProfileSet::new(Some(&dir.join("profiles")), None);
+    let cases = [
+        (
+            format!("{base}\nactive_strain_se = -0.01\n"),
+            "active_strain_se = -0.01",
+        ),
+        (
+            format!("{base}\nactive_strain_se = 0.01\npassive_strain_se = nan\n"),
+            "passive_strain_se = NaN",
+        ),
+        (
+            base.replace("active_strain_min = -0.30", "active_strain_min = 0.30"),
+            "active_strain_min..active_strain_max = 0.3..-0.1",
+        ),
+    ];
+    for (text, field) in cases {
+        std::fs::write(dir.join("profiles/materials/pla-bad.toml"), text).unwrap();
+        let spec = Spec::parse(&spec_text("pla-bad")).unwrap();
+        let err = uncertainty::strain_range(&spec, &profiles)
+            .expect_err("a bad range is refused")
+            .to_string();
+        assert!(err.contains(field) && err.contains("pla-bad"), "{err}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 mod charts {
     use ribbonfab::predict::uncertainty::Uncertainty;
     use ribbonfab::report::charts::{

@@ -124,6 +124,28 @@ pub fn strain_range(spec: &Spec, profiles: &ProfileSet) -> Result<Option<Range>>
     let m = profiles.material(&print.material)?;
     let (ep, ea) = (plan.passive_strain, plan.active_strain);
     let n = plan.active_layers;
+    let bad = |message: String| Error::Profile {
+        kind: "material".into(),
+        name: print.material.clone(),
+        message,
+    };
+    for (field, se) in [
+        ("active_strain_se", m.active_strain_se),
+        ("passive_strain_se", m.passive_strain_se),
+    ] {
+        if let Some(se) = se.filter(|se| !(se.is_finite() && *se >= 0.0)) {
+            return Err(bad(format!(
+                "{field} = {se} must be finite and >= 0 (refit it with `ribbonfab calibrate fit`, or remove it for the profile's min..max range)"
+            )));
+        }
+    }
+    if let (Some(lo), Some(hi)) = (m.active_strain_min, m.active_strain_max) {
+        if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
+            return Err(bad(format!(
+                "active_strain_min..active_strain_max = {lo}..{hi} must be finite with min <= max (e.g. the paper's -0.30..-0.10)"
+            )));
+        }
+    }
     let range = if let Some(se_a) = m.active_strain_se {
         let se = se_a.hypot(m.passive_strain_se.unwrap_or(0.0));
         let d = SPAN_STANDARD_ERRORS * se;
