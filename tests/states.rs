@@ -301,3 +301,74 @@ fn an_unknown_grading_is_refused_by_name() {
     let ok = thin_ring(5.0, 900) + "grading = \"corners\"\n";
     assert!(ribbonfab::spec::Spec::parse(&ok).unwrap().solver.graded);
 }
+
+/// `solver.extra_seeds`: while the lowest state has as many sides as the most-sided polygon
+/// seed tried, one more side is seeded (one at a time, at most that many), so the answer is
+/// not the edge of a fixed range unless the bound is hit. The nucleation range's own solves
+/// are the default prediction's, so the lowest state can only fall.
+#[test]
+fn a_lowest_state_at_the_edge_of_the_seeds_is_seeded_further_out() {
+    let text = thin_ring(5.0, 900).replace("max_iterations", "extra_seeds = 3\nmax_iterations");
+    let (i, _) = inputs(&Spec::parse(&text).unwrap(), &ProfileSet::bundled()).unwrap();
+    let given: Vec<u64> = i
+        .candidates
+        .iter()
+        .filter_map(|c| match c {
+            ribbonfab::spec::Initial::Polygon { sides } => Some(*sides as u64),
+            _ => None,
+        })
+        .collect();
+    assert!(given.len() >= 2, "{:?}", i.candidates);
+    let r = predict_json("states-extra", &text);
+    let attempts = r["attempts"].as_array().unwrap();
+    let seed = |a: &Value| {
+        a["initial"]
+            .as_str()
+            .and_then(|s| s.strip_prefix("polygon="))
+            .map(|n| n.parse::<u64>().unwrap())
+    };
+    // The lowest converged state among the first k attempts: (U, facets).
+    let lowest = |k: usize| {
+        attempts[..k]
+            .iter()
+            .filter(|a| a["converged"] == true)
+            .map(|a| (f(&a["energy_total"]), a["facets"].as_u64()))
+            .min_by(|a, b| a.0.total_cmp(&b.0))
+            .unwrap()
+    };
+    let n_given = i.candidates.len();
+    let mut top = *given.iter().max().unwrap();
+    let extras = &attempts[n_given..];
+    for (k, a) in extras.iter().enumerate() {
+        // Each extra seed follows a lowest state at the top edge, one side past it.
+        let (_, m) = lowest(n_given + k);
+        let m = m.expect("a faceted lowest state");
+        assert!(
+            m >= top,
+            "seeded {a} with the lowest at {m} sides inside ..{top}"
+        );
+        assert_eq!(seed(a), Some(m + 1), "{a}");
+        top = top.max(m + 1);
+    }
+    assert!(extras.len() <= 3);
+    let (u_end, m_end) = lowest(attempts.len());
+    if extras.len() < 3 {
+        assert!(
+            m_end.unwrap_or(0) < top,
+            "stopped at the edge: {attempts:?}"
+        );
+    }
+    // The top-level answer is the lowest over every seed, never above the range's own.
+    assert_eq!(f(&r["energy"]["total"]), u_end);
+    assert!(u_end <= lowest(n_given).0);
+    assert_eq!(r["facets"].as_u64(), m_end);
+    // This ring's lowest sits at the range's top on this mesh, so the search runs.
+    assert!(!extras.is_empty(), "{attempts:?}");
+    // The key is validated by name.
+    let bad = thin_ring(5.0, 900).replace("max_iterations", "extra_seeds = 9\nmax_iterations");
+    let e = Spec::parse(&bad).unwrap_err().to_string();
+    assert!(
+        e.contains("solver.extra_seeds") && e.contains("[0, 8]"),
+        "{e}"
+    );
+}

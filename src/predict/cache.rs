@@ -104,7 +104,8 @@ pub(crate) fn cache_key(i: &Inputs) -> String {
         .field("geodesic", &o.geodesic.to_string())
         .field("grading", &format!("{:?}", o.grading));
     h.field("candidates", &format!("{:?}", i.candidates))
-        .field("fallback", &format!("{:?}", i.fallback));
+        .field("fallback", &format!("{:?}", i.fallback))
+        .field("extra_seeds", &i.extra_seeds.to_string());
     h.hex()
 }
 

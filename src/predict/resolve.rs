@@ -27,6 +27,9 @@ pub struct Inputs {
     /// The start to solve as well when none of `candidates` converges (the flat default
     /// behind a shortcut start; None when the spec names its start).
     pub fallback: Option<Initial>,
+    /// Polygon seeds a prediction may add past the edge of `candidates`' polygon range
+    /// (`solver.extra_seeds`; 0 when the spec names its start).
+    pub extra_seeds: usize,
     /// The paper's analytic model of the same ribbon.
     pub analytic: Analytic,
     /// The mesh and tolerance chosen for `solver.tolerance_overcurvature` (None when the spec
@@ -157,6 +160,11 @@ pub fn inputs(spec: &Spec, profiles: &ProfileSet) -> Result<(Inputs, Vec<String>
         kappa_target_per_mm: r.kappa_per_mm,
         candidates,
         fallback,
+        extra_seeds: if spec.solver.auto_initial {
+            spec.solver.extra_seeds
+        } else {
+            0
+        },
         analytic: an,
         accuracy,
     };

@@ -109,8 +109,10 @@ fn column_edges(coords: &[[f64; 2]], span_rad: f64, closed: bool) -> Option<Vec<
     (widths.len() >= 2 && narrowest < widest * (1.0 - 1e-6)).then_some(ths)
 }
 
-/// Solve every candidate (in parallel), keep the lowest total energy; when none converged
-/// and the inputs name a fallback start, solve that too. Refused before any solve when its estimated peak memory does not fit ([`memory::check`]).
+/// Solve every candidate (in parallel), keep the lowest total energy; while the lowest sits
+/// at the edge of the polygon seeds tried, seed one side further out (at most
+/// `solver.extra_seeds` more); when none converged and the inputs name a fallback start, solve
+/// that too. Refused before any solve when its estimated peak memory does not fit ([`memory::check`]).
 pub fn predict(i: &Inputs, progress: Option<ProgressFn>) -> Result<Prediction> {
     let start = std::time::Instant::now();
     let cost = memory::check(i, memory::limit_bytes()?)?;
@@ -118,6 +120,13 @@ pub fn predict(i: &Inputs, progress: Option<ProgressFn>) -> Result<Prediction> {
     tried.solve(i, &i.candidates, progress);
     // A stop the user asked for ends the prediction; it is not one start's failure.
     crate::interrupt::check()?;
+    for _ in 0..i.extra_seeds {
+        let Some(next) = tried.further_seed(i) else {
+            break;
+        };
+        tried.solve(i, &[next], progress);
+        crate::interrupt::check()?;
+    }
     if let Some(f) = i
         .fallback
         .filter(|_| !tried.best.as_ref().is_some_and(|b| b.0.converged))
@@ -168,6 +177,45 @@ impl Tried {
                 }
             }
         }
+    }
+
+    /// The polygon seed to try next when the lowest converged state sits at the edge of the
+    /// polygon seeds tried: with at least as many facets as the most-sided seed, one side
+    /// more than it has; with at most as many as the fewest-sided, one fewer (down to 3 on
+    /// a ring, 1 on an arc). Only for nucleation ranges (two or more polygon seeds): a spec
+    /// that names its start gets that start. The energy of a thin ring can keep falling with
+    /// more sides past eq. theta's count, so the lowest of a fixed range is not the lowest
+    /// the solver can find.
+    fn further_seed(&self, i: &Inputs) -> Option<Initial> {
+        let seeds: Vec<u32> = self
+            .attempts
+            .iter()
+            .filter_map(|a| match a.initial {
+                Initial::Polygon { sides } => Some(sides),
+                _ => None,
+            })
+            .collect();
+        let given = i
+            .candidates
+            .iter()
+            .filter(|c| matches!(c, Initial::Polygon { .. }))
+            .count();
+        if given < 2 {
+            return None;
+        }
+        let (b, cls) = self.best.as_ref()?;
+        let m = cls.facets.filter(|_| b.converged)? as u32;
+        let lo = *seeds.iter().min()?;
+        let hi = *seeds.iter().max()?;
+        let fewest = if i.problem.span.is_closed() { 3 } else { 1 };
+        let next = if m >= hi {
+            m + 1
+        } else if m <= lo && m > fewest {
+            m - 1
+        } else {
+            return None;
+        };
+        (!seeds.contains(&next)).then_some(Initial::Polygon { sides: next })
     }
 
     fn add(&mut self, i: &Inputs, initial: Initial, sol: Solution) {

@@ -150,6 +150,10 @@ pub struct SolverSettings {
     /// Also predict on the reference fields the written G-code gives (`as_built = true`,
     /// [`crate::predict::asbuilt`]).
     pub as_built: bool,
+    /// At most this many polygon seeds past the edge of the nucleation range, one at a
+    /// time, while the lowest state has as many sides as the most-sided seed tried (or as
+    /// few as the fewest) (`solver.extra_seeds`; 0, the default, keeps the range).
+    pub extra_seeds: usize,
 }
 
 impl Default for SolverSettings {
@@ -169,6 +173,7 @@ impl Default for SolverSettings {
             young_mpa: None,
             graded: false,
             as_built: false,
+            extra_seeds: 0,
         }
     }
 }

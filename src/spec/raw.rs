@@ -84,6 +84,8 @@ pub struct SolverToml {
     pub grading: Option<String>,
     /// Also predict on the reference fields the G-code really lays (print route).
     pub as_built: Option<bool>,
+    /// Polygon seeds past the edge of the nucleation range while the lowest state sits there.
+    pub extra_seeds: Option<i64>,
 }
 
 /// `initial = "flat" | "toroidal" | "overcurved"`, `initial = { lobes = 5, amplitude_mm = 0.5 }`

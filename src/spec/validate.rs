@@ -366,6 +366,9 @@ fn validate_cut(c: &raw::CutToml) -> Result<CutSettings> {
     })
 }
 
+/// The most polygon seeds `solver.extra_seeds` may add.
+const MAX_EXTRA_SEEDS: i64 = 8;
+
 fn validate_solver(s: &raw::SolverToml) -> Result<SolverSettings> {
     let mut out = SolverSettings {
         resolution_given: s.target_triangles.is_some() || s.mesh_size_mm.is_some(),
@@ -431,6 +434,16 @@ fn validate_solver(s: &raw::SolverToml) -> Result<SolverSettings> {
         }
     };
     out.as_built = s.as_built.unwrap_or(false);
+    if let Some(n) = s.extra_seeds {
+        if !(0..=MAX_EXTRA_SEEDS).contains(&n) {
+            return Err(Error::invalid(
+                "solver.extra_seeds",
+                n,
+                format!("expected a number of polygon seeds in [0, {MAX_EXTRA_SEEDS}] (each one more solve)"),
+            ));
+        }
+        out.extra_seeds = n as usize;
+    }
     out.auto_initial = s.initial.is_none();
     out.initial = s
         .initial
