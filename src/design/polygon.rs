@@ -90,15 +90,19 @@ pub fn polygon(d: &mut Designer) -> Result<Design> {
     };
     let mut best: Option<Evaluated> = None;
     let mut rounds = 0;
-    let mut last_facets = None;
-    let (mut last_r, mut last_w) = (rc, 0.0);
+    // Each round's lowest state: its sides, circumradius and the ring (R, w) it came from.
+    let mut found: Vec<(Option<usize>, Option<f64>, f64, f64)> = Vec::new();
     for _ in 0..POLYGON_SOLVES {
         rounds += 1;
         let (p, stack) = super::correct::ring(d, n, rc, ring.sides, ring.mid_radius_mm)?;
         let text = d.spec_text(&p, stack.as_ref());
         let (spec, pred) = d.forward(&text)?;
-        last_facets = pred.record.facets;
-        (last_r, last_w) = (p.mid_radius_mm, p.width_mm);
+        found.push((
+            pred.record.facets,
+            pred.record.shape.circumradius_mm,
+            p.mid_radius_mm,
+            p.width_mm,
+        ));
         let (score, error) = measured_polygon(&pred, n, rc);
         let done = score <= 1.0;
         ring.correct(&pred, n, rc);
@@ -125,10 +129,49 @@ pub fn polygon(d: &mut Designer) -> Result<Design> {
             b.params.width_mm,
             100.0 * b.score * CIRCUM_TOLERANCE
         ))),
-        None => Err(Error::Solver(format!(
-            "after {rounds} forward solves the lowest-energy state found has {} sides, not {n} (the last ring tried: R = {last_r:.1} mm, w = {last_w:.2} mm); a larger circumradius or a thinner bilayer leaves more room",
-            last_facets.map_or("no".to_string(), |m| m.to_string())
-        ))),
+        None => Err(never_n(n, rc, rounds, &found)),
+    }
+}
+
+/// The refusal of a target whose count no round's lowest state had: the counts the rounds
+/// found (the count a ring takes is not monotone in R/w once kappa w and the stack follow
+/// it, and on a uniform mesh more corners look cheaper), and as the nearest feasible target
+/// the found count closest to n, at the circumradius its ring reached.
+fn never_n(
+    n: u32,
+    rc: f64,
+    rounds: usize,
+    found: &[(Option<usize>, Option<f64>, f64, f64)],
+) -> Error {
+    let seen: Vec<String> = found
+        .iter()
+        .map(|(m, _, r, w)| {
+            format!(
+                "{} at R/w = {:.2}",
+                m.map_or("unfaceted".to_string(), |m| format!("{m} sides")),
+                r / w
+            )
+        })
+        .collect();
+    let nearest = found
+        .iter()
+        .filter_map(|&(m, c, r, w)| Some((m?, c?, r, w)))
+        .min_by_key(|&(m, ..)| ((m as i64 - n as i64).abs(), m))
+        .map_or(
+            "fewer sides, or a larger circumradius_mm".to_string(),
+            |(m, c, r, w)| {
+                format!(
+                    "sides = {m} (its ring R = {r:.1} mm, w = {w:.2} mm reached circumradius {c:.1} mm)"
+                )
+            },
+        );
+    Error::Infeasible {
+        limit: "target.sides".into(),
+        why: format!(
+            "in {rounds} forward solves the lowest-energy state found never had {n} sides ({}); circumradius {rc} mm",
+            seen.join(", ")
+        ),
+        nearest,
     }
 }
 
@@ -154,4 +197,38 @@ fn first_sides(d: &Designer, n: u32, rc: f64) -> Result<f64> {
         }
     }
     Ok(lo)
+}
+
+#[cfg(test)]
+mod test {
+    use super::*;
+
+    #[test]
+    fn a_count_never_found_is_refused_naming_the_closest_count_found() {
+        let found = [
+            (Some(10), Some(58.0), 60.0, 11.8),
+            (Some(8), Some(61.0), 60.0, 11.6),
+            (Some(6), Some(59.0), 60.0, 13.6),
+            (None, None, 60.0, 16.0),
+        ];
+        let e = never_n(7, 60.0, 4, &found);
+        let Error::Infeasible {
+            limit,
+            why,
+            nearest,
+        } = &e
+        else {
+            panic!("{e}")
+        };
+        assert_eq!(limit, "target.sides");
+        assert!(why.contains("never had 7 sides") && why.contains("10 sides at R/w = 5.08"));
+        assert!(why.contains("unfaceted at R/w = 3.75"), "{why}");
+        // 6 and 8 are both one off; the fewer sides are named.
+        assert!(
+            nearest.starts_with("sides = 6 ") && nearest.contains("59.0 mm"),
+            "{nearest}"
+        );
+        let e = never_n(7, 60.0, 1, &found[3..]);
+        assert!(e.to_string().contains("fewer sides"), "{e}");
+    }
 }
