@@ -29,6 +29,11 @@ use target::{Make, Shape, Target};
 const TORUS_TRIANGLES: usize = 2000;
 const POLYGON_TRIANGLES: usize = 1000;
 
+/// The polygon seeds a polygon design's spec lets `predict` add past the edge of its
+/// nucleation range (`solver.extra_seeds`): the n-gon must be the lowest state found with
+/// n + 1 and beyond tried, not only the lowest of eq. theta's n - 1..n + 1.
+const POLYGON_EXTRA_SEEDS: usize = 3;
+
 /// The route with what its limits need.
 #[derive(Debug, Clone)]
 pub enum Fab {
@@ -187,6 +192,12 @@ impl<'a> Designer<'a> {
             "target_triangles".into(),
             Value::Integer(self.triangles as i64),
         );
+        if let Shape::Polygon { .. } = t.shape {
+            solver.insert(
+                "extra_seeds".into(),
+                Value::Integer(POLYGON_EXTRA_SEEDS as i64),
+            );
+        }
         doc.insert("solver".into(), Value::Table(solver));
         let body = toml::to_string(&doc).unwrap_or_default();
         format!(
