@@ -17,7 +17,7 @@ use crate::error::{Error, Result};
 use crate::predict::Prediction;
 
 /// Forward predictions a polygon may take.
-const POLYGON_SOLVES: usize = 6;
+const POLYGON_SOLVES: usize = 4;
 
 /// The circumradius error the design promises.
 const PROMISE: f64 = 0.03;
