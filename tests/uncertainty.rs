@@ -357,6 +357,21 @@ mod charts {
     }
 }
 
+/// The bundled half-ring's nominal inputs and its strain range's high end.
+fn bundled_high_end() -> (ribbonfab::predict::Inputs, ribbonfab::predict::Inputs) {
+    let (spec, _) = Spec::load(&common::root().join("examples/pla-half-ring.toml")).unwrap();
+    let profiles = ProfileSet::bundled();
+    let (nominal, _) = inputs(&spec, &profiles).unwrap();
+    let range = uncertainty::strain_range(&spec, &profiles)
+        .unwrap()
+        .unwrap();
+    let [_, high] = uncertainty::end_inputs(&spec, &profiles, &range, &nominal).unwrap();
+    (
+        nominal,
+        high.expect("the bundled PLA's range has a high end"),
+    )
+}
+
 /// The range's high end of the bundled half-ring (kappa w = 7.4, intermediate) solved from
 /// its own seed (the nominal's start, a torus rolled to the end's kappa) against a warm start
 /// from the nominal solution (kappa w = 1.48): the nominal shape is nearly flat beside the
@@ -368,14 +383,7 @@ mod charts {
 fn warm_start_against_cold() {
     use ribbonfab::predict::states::SAME_STATE_RELATIVE;
     use ribbonfab::shell;
-    let (spec, _) = Spec::load(&common::root().join("examples/pla-half-ring.toml")).unwrap();
-    let profiles = ProfileSet::bundled();
-    let (nominal, _) = inputs(&spec, &profiles).unwrap();
-    let range = uncertainty::strain_range(&spec, &profiles)
-        .unwrap()
-        .unwrap();
-    let [_, high] = uncertainty::end_inputs(&spec, &profiles, &range, &nominal).unwrap();
-    let high = high.unwrap();
+    let (nominal, high) = bundled_high_end();
     let mut o = nominal.options.clone();
     o.initial = nominal.candidates[0];
     let t = std::time::Instant::now();
@@ -505,14 +513,7 @@ fn a_toroidal_end_on_its_coarser_mesh_is_within_the_stated_accuracy() {
 #[ignore]
 fn intermediate_end_by_mesh() {
     use ribbonfab::shell;
-    let (spec, _) = Spec::load(&common::root().join("examples/pla-half-ring.toml")).unwrap();
-    let profiles = ProfileSet::bundled();
-    let (nominal, _) = inputs(&spec, &profiles).unwrap();
-    let range = uncertainty::strain_range(&spec, &profiles)
-        .unwrap()
-        .unwrap();
-    let [_, high] = uncertainty::end_inputs(&spec, &profiles, &range, &nominal).unwrap();
-    let high = high.unwrap();
+    let (_, high) = bundled_high_end();
     let mut previous: Option<(shell::model::Model, Vec<f64>)> = None;
     let mut lambdas = Vec::new();
     for n in [300, 500, 800, 1200, 2000, 3500] {
