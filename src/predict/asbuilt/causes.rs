@@ -3,10 +3,12 @@
 //! The curvature field's share of the lambda change is split between the edge bands and
 //! the interior in proportion to their part of the change of the width-mean kappa (lambda
 //! follows the mean kappa to first order, eq. lambda); the in-plane shrink's share is what
-//! the second solve adds to the first.
+//! the second solve adds to the first. On the latex route the whole curvature change is the
+//! slits' kerf (the strips are as long as the plan's and the sheets uncut otherwise).
 
 use super::{AsBuilt, Band, Shape};
 use crate::shell::Problem;
+use crate::spec::Route;
 
 /// One cause, its estimated share of the relative lambda change (None for a ring), and
 /// its share of the relative change of the mean kappa.
@@ -36,7 +38,43 @@ fn kappa_share(a: &AsBuilt, bands: &[Band]) -> f64 {
 }
 
 /// The causes, largest estimated effect first.
-pub(super) fn list(a: &AsBuilt, problem: &Problem) -> Vec<String> {
+pub(super) fn list(a: &AsBuilt, problem: &Problem, route: Route) -> Vec<String> {
+    let mut out = if route == Route::Cut {
+        vec![kerf(a)]
+    } else {
+        toolpaths(a)
+    };
+    out.push(shrink(a, problem, route));
+    let size = |c: &Cause| c.lambda.unwrap_or(c.weight).abs();
+    out.sort_by(|x, y| size(y).total_cmp(&size(x)));
+    out.into_iter()
+        .map(|c| match c.lambda {
+            Some(l) => format!("{}: lambda {:+.2}%", c.text, 100.0 * l),
+            None => format!("{}: mean kappa {:+.2}%", c.text, 100.0 * c.weight),
+        })
+        .collect()
+}
+
+/// The latex route's slits: their kerf narrows the strips, most at the inner edge.
+fn kerf(a: &AsBuilt) -> Cause {
+    let removed = |b: Option<&Band>| 1.0 - b.map_or(1.0, mean_active);
+    let (first, last) = (a.bands.first(), a.bands.last());
+    let k = |b: Option<&Band>| b.map_or(0.0, |b| b.kappa_per_mm);
+    Cause {
+        text: format!(
+            "the slits' kerf removes {:.1}% of the active sheet at the inner edge and {:.1}% at the outer (the narrower strips stretch more, a thinner share pulls): kappa {:.4} (inner) to {:.4} (outer) /mm",
+            100.0 * removed(first),
+            100.0 * removed(last),
+            k(first),
+            k(last)
+        ),
+        lambda: a.overcurvature_change_curvature,
+        weight: kappa_share(a, &a.bands),
+    }
+}
+
+/// The print route's toolpaths: the edge bands and the interior.
+fn toolpaths(a: &AsBuilt) -> Vec<Cause> {
     let n = a.bands.len();
     let (edges, interior) = if n >= 3 {
         (
@@ -91,20 +129,12 @@ pub(super) fn list(a: &AsBuilt, problem: &Problem) -> Vec<String> {
             weight: w,
         });
     }
-    out.push(shrink(a, problem));
-    let size = |c: &Cause| c.lambda.unwrap_or(c.weight).abs();
-    out.sort_by(|x, y| size(y).total_cmp(&size(x)));
-    out.into_iter()
-        .map(|c| match c.lambda {
-            Some(l) => format!("{}: lambda {:+.2}%", c.text, 100.0 * l),
-            None => format!("{}: mean kappa {:+.2}%", c.text, 100.0 * c.weight),
-        })
-        .collect()
+    out
 }
 
 /// The in-plane shrink: radial and hoop shrink differ, so the flat midline turns by
 /// `(1 + e_h) / (1 + e_r)` x theta0 (a ring gains that excess over 2 pi).
-fn shrink(a: &AsBuilt, problem: &Problem) -> Cause {
+fn shrink(a: &AsBuilt, problem: &Problem, route: Route) -> Cause {
     let [er, eh] = a.in_plane_strain;
     let turn = (1.0 + eh) / (1.0 + er);
     let excess = (turn - 1.0) * problem.span.angle_rad().to_degrees();
@@ -114,9 +144,14 @@ fn shrink(a: &AsBuilt, problem: &Problem) -> Cause {
         .map(|(f, c)| f - c);
     Cause {
         text: format!(
-            "the mid-surface shrinks {:.2}% radially and {:.2}% along the ribbon (the active lines shrink along themselves): the flat midline turns {turn:.4} x its angle, {excess:+.2} deg{}",
+            "the mid-surface shrinks {:.2}% radially and {:.2}% along the ribbon ({}): the flat midline turns {turn:.4} x its angle, {excess:+.2} deg{}",
             -100.0 * er,
-            -100.0 * eh,
+            0.0 - 100.0 * eh,
+            if route == Route::Cut {
+                "the released strips pull the passive sheet in along r only"
+            } else {
+                "the active lines shrink along themselves"
+            },
             if problem.span.is_closed() {
                 " of angular excess"
             } else {

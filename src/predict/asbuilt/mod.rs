@@ -4,10 +4,13 @@
 //! mid-surface's radial and hoop shrink, which change bbar and abar of eq. abbb
 //! ([`crate::shell::RadialTable`]). The ribbon is solved twice more on the nominal mesh
 //! from the nominal starts: on the measured curvature alone, and with the in-plane shrink as
-//! well, so that the record can say which of the two moves the shape.
+//! well, so that the record can say which of the two moves the shape. The latex route's
+//! fields come from its cut files instead ([`slits`]): the slits' kerf narrows the strips,
+//! which changes both their strain and the share of the active sheet that pulls.
 
 pub mod bands;
 mod causes;
+pub mod slits;
 
 pub use bands::{Band, Plies};
 
@@ -52,7 +55,8 @@ pub struct AsBuilt {
     pub source: String,
     /// What each radial band of the G-code holds, inner edge first.
     pub bands: Vec<Band>,
-    /// The nominal plan's kappa (what the nominal prediction used).
+    /// The nominal plan's kappa (what the nominal prediction used); for the latex route,
+    /// whose kappa(r) varies across the width, its area-weighted mean over the bands.
     pub nominal_kappa_per_mm: f64,
     /// The smallest and largest band kappa the as-built solves used.
     pub kappa_per_mm: [f64; 2],
@@ -78,24 +82,41 @@ pub struct AsBuilt {
     pub causes: Vec<String>,
 }
 
-/// The measured bands of `spec`'s G-code, which must take the print route.
+/// The measured bands of what `spec`'s route writes (the print route's G-code, or the latex
+/// route's slits) and the nominal kappa they are compared with.
 pub fn measure(spec: &Spec, profiles: &ProfileSet) -> Result<(Vec<Band>, f64)> {
+    match route_of(spec)? {
+        Route::Cut => {
+            let plan = crate::cut::plan(spec, profiles)?;
+            let sector = crate::print::Sector::of(&spec.ribbon);
+            let bands = slits::measure(&plan, &sector, TABLE_BANDS);
+            let nominal = slits::nominal_mean_kappa_per_mm(&plan, &bands);
+            Ok((bands, nominal))
+        }
+        _ => {
+            let printed = crate::print::generate(spec, profiles)?;
+            let g = crate::print::parse::parse(&printed.gcode.text)
+                .map_err(|message| Error::ReadBack { message })?;
+            let sector = crate::print::Sector::of(&spec.ribbon);
+            let plan = &printed.plan;
+            let bands = bands::measure(&g, plan, &sector, plan.centre_mm, TABLE_BANDS);
+            Ok((bands, plan.kappa_per_mm()))
+        }
+    }
+}
+
+/// The route whose files the as-built prediction reads: print or cut, not the target.
+fn route_of(spec: &Spec) -> Result<Route> {
     let route = spec.solver.route.unwrap_or_else(|| default_route(spec));
-    if route != Route::Print {
+    if route == Route::Target {
         return Err(Error::invalid(
             "solver.route",
             format!("\"{}\"", super::record::route_name(route)),
-            "--as-built reads back the print route's G-code: give a [print] table (and \
-             solver.route = \"print\" if the spec also has [cut])",
+            "--as-built reads back what a fabrication route writes: give a [print] table \
+             (G-code) or a [cut] table (laser files)",
         ));
     }
-    let printed = crate::print::generate(spec, profiles)?;
-    let g = crate::print::parse::parse(&printed.gcode.text)
-        .map_err(|message| Error::ReadBack { message })?;
-    let sector = crate::print::Sector::of(&spec.ribbon);
-    let plan = &printed.plan;
-    let bands = bands::measure(&g, plan, &sector, plan.centre_mm, TABLE_BANDS);
-    Ok((bands, plan.kappa_per_mm()))
+    Ok(route)
 }
 
 /// The tables of the bands: the curvature alone, and the curvature with the shrink.
@@ -133,13 +154,17 @@ pub struct Prepared {
     pub curvature_only: Inputs,
     /// The solve on the curvature and the in-plane shrink.
     pub full: Inputs,
+    /// The route whose files were measured.
+    pub route: Route,
 }
 
 /// Measure `spec`'s G-code and set up the two as-built solves beside `nominal_inputs`.
 pub fn prepare(spec: &Spec, profiles: &ProfileSet, nominal_inputs: &Inputs) -> Result<Prepared> {
+    let route = route_of(spec)?;
     let (bands, nominal_kappa_per_mm) = measure(spec, profiles)?;
     let (curv, full) = tables(&bands, spec.ribbon.mid_radius_mm);
     Ok(Prepared {
+        route,
         curvature_only: inputs_with(nominal_inputs, curv),
         full: inputs_with(nominal_inputs, full),
         bands,
@@ -172,6 +197,7 @@ pub fn compare(p: Prepared, nominal: &Record, c: &Record, f: &Record) -> AsBuilt
         bands,
         nominal_kappa_per_mm: nominal_kappa,
         full: inputs,
+        route,
         ..
     } = p;
     let area = |b: &Band| b.r_mm[1] * b.r_mm[1] - b.r_mm[0] * b.r_mm[0];
@@ -189,7 +215,10 @@ pub fn compare(p: Prepared, nominal: &Record, c: &Record, f: &Record) -> AsBuilt
             .map(|(n, a)| (a - n) / n)
     };
     let mut a = AsBuilt {
-        source: "the print route's G-code, read back".into(),
+        source: match route {
+            Route::Cut => "the latex route's slits, as the strips job cuts them".into(),
+            _ => "the print route's G-code, read back".into(),
+        },
         nominal_kappa_per_mm: nominal_kappa,
         kappa_per_mm: range,
         kappa_mean_per_mm: mean(&|b| b.kappa_per_mm),
@@ -204,7 +233,7 @@ pub fn compare(p: Prepared, nominal: &Record, c: &Record, f: &Record) -> AsBuilt
         causes: Vec::new(),
         bands,
     };
-    a.causes = causes::list(&a, &inputs.problem);
+    a.causes = causes::list(&a, &inputs.problem, route);
     a
 }
 
