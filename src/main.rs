@@ -95,8 +95,9 @@ JSON fields and the solver; docs/making.md: comparing a real ribbon with the pre
         /// Also write the actuated mesh (PLY, OBJ) into this folder.
         #[arg(short, long, value_name = "DIR")]
         output: Option<PathBuf>,
-        /// Also solve on the reference fields the written G-code really gives (read back
-        /// band by band: kappa(u) and the in-plane shrink), beside the nominal prediction.
+        /// Also solve on the reference fields the written files really give (the G-code read
+        /// back, or the latex route's slits with their kerf; band by band: kappa(u) and the
+        /// in-plane shrink), beside the nominal prediction.
         #[arg(long)]
         as_built: bool,
         /// Solve the nominal strain only: no low and high ends of the material's strain

@@ -27,7 +27,7 @@ pub fn run_with(
 }
 
 /// [`run_with`] with `(as_built, range)`: `as_built` adds the prediction on the reference
-/// fields of the G-code the spec writes ([`predict::asbuilt`], JSON key `as_built`);
+/// fields of the files the spec writes ([`predict::asbuilt`], JSON key `as_built`);
 /// without `range` the material's strain range is not solved (no `uncertainty`).
 pub fn run_with_flags(
     spec_path: &Path,
