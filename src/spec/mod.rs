@@ -147,8 +147,8 @@ pub struct SolverSettings {
     /// Columns graded at the corners of each faceted state (`solver.grading = "corners"`)
     /// instead of equal columns.
     pub graded: bool,
-    /// Also predict on the reference fields the written G-code gives (`as_built = true`,
-    /// [`crate::predict::asbuilt`]).
+    /// Also predict on the reference fields the written files give (the G-code, or the latex
+    /// route's slits; `as_built = true`, [`crate::predict::asbuilt`]).
     pub as_built: bool,
     /// At most this many polygon seeds past the edge of the nucleation range, one at a
     /// time, while the lowest state has as many sides as the most-sided seed tried (or as
