@@ -207,9 +207,8 @@ impl Tried {
         let (b, cls) = self.best.as_ref()?;
         let m = cls.facets.filter(|_| b.converged)? as u32;
         let lo = *seeds.iter().min()?;
-        let hi = *seeds.iter().max()?;
         let fewest = if i.problem.span.is_closed() { 3 } else { 1 };
-        let next = if m >= hi {
+        let next = if super::states::at_most_sides_tried(&seeds, m as usize) {
             m + 1
         } else if m <= lo && m > fewest {
             m - 1

@@ -61,6 +61,14 @@ pub fn paper_facets(a: &Analytic) -> Option<usize> {
     (a.regime == Regime::Faceted).then(|| a.sides.round().max(1.0) as usize)
 }
 
+/// Whether a lowest state with `facets` sides sits at the upper edge of the polygon seeds
+/// tried (`seeds`, their sides): as many facets as the most-sided seed, or more. The energy
+/// of a thin ring can keep falling with more sides past eq. theta's count, so such a state is
+/// only the lowest of the seeds tried, and more sides are worth a try (`solver.extra_seeds`).
+pub fn at_most_sides_tried(seeds: &[u32], facets: usize) -> bool {
+    seeds.iter().max().is_some_and(|&hi| facets >= hi as usize)
+}
+
 fn same(a: &Found, b: &State) -> bool {
     let scale = a.energy.total.abs().max(b.energy.total.abs());
     a.facets == b.facets
@@ -149,6 +157,14 @@ mod test {
             faceted_below_thickness_mm: 1.0,
             toroidal_above_thickness_mm: 1.0,
         }
+    }
+
+    #[test]
+    fn a_lowest_state_with_the_most_sides_tried_is_at_the_edge() {
+        assert!(at_most_sides_tried(&[4, 5, 6], 6));
+        assert!(at_most_sides_tried(&[6, 4, 5], 8));
+        assert!(!at_most_sides_tried(&[4, 5, 6], 5));
+        assert!(!at_most_sides_tried(&[], 6));
     }
 
     #[test]

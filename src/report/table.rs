@@ -150,7 +150,27 @@ fn state_choice(r: &Record) -> String {
         None => ", not among the converged states".into(),
     };
     let lowest = r.states.first().map_or("none converged".into(), shape);
-    format!("{lowest} / {rule}{where_rule}; {} distinct", r.states.len())
+    let seeds: Vec<u32> = r
+        .attempts
+        .iter()
+        .filter_map(|a| match a.initial {
+            crate::spec::Initial::Polygon { sides } => Some(sides),
+            _ => None,
+        })
+        .collect();
+    let edge = match r.states.first().and_then(|s| s.facets) {
+        Some(m) if seeds.len() >= 2 && crate::predict::states::at_most_sides_tried(&seeds, m) => {
+            format!(
+                "; the lowest has the most sides tried (polygon seeds {}): `[solver] extra_seeds = 2` tries more (off by default, docs/solver.md)",
+                seeds.iter().map(u32::to_string).collect::<Vec<_>>().join(", ")
+            )
+        }
+        _ => String::new(),
+    };
+    format!(
+        "{lowest} / {rule}{where_rule}; {} distinct{edge}",
+        r.states.len()
+    )
 }
 
 /// One row per distinct converged state, lowest energy first.
