@@ -77,8 +77,9 @@ fn bands_of(spec: &Spec, thicker: f64) -> Vec<Band> {
     asbuilt::bands::measure(&g, &plan, &sector, plan.centre_mm, TABLE_BANDS)
 }
 
-/// lambda of the spec on the nominal kappa and on the bands' curvature field.
-fn lambdas(spec: &Spec, bands: &[Band]) -> (f64, f64) {
+/// lambda of the spec on the nominal kappa and on the bands' curvature field (shared with
+/// the latex route's tests).
+pub(crate) fn lambdas(spec: &Spec, bands: &[Band]) -> (f64, f64) {
     let (nominal, _) = inputs(spec, &ProfileSet::bundled()).unwrap();
     let (curvature, _) = asbuilt::tables(bands, spec.ribbon.mid_radius_mm);
     let built = asbuilt::inputs_with(&nominal, curvature);

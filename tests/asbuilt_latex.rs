@@ -3,9 +3,9 @@
 //! by the same width, most in proportion where they are narrowest (the inner edge), and
 //! kappa and lambda move as Timoshenko's formula on the narrowed strips says.
 
+use crate::asbuilt::lambdas;
 use ribbonfab::cut;
 use ribbonfab::predict::asbuilt::{self, slits, Band};
-use ribbonfab::predict::{inputs, predict};
 use ribbonfab::print::Sector;
 use ribbonfab::profile::ProfileSet;
 use ribbonfab::shell::TABLE_BANDS;
@@ -32,15 +32,6 @@ fn bands_with_kerf(spec: &Spec, kerf_mm: f64) -> (cut::Plan, Vec<Band>) {
 
 fn mid(b: &Band) -> f64 {
     0.5 * (b.r_mm[0] + b.r_mm[1])
-}
-
-/// lambda on the nominal kappa(r) and on the bands' curvature field.
-fn lambdas(spec: &Spec, bands: &[Band]) -> (f64, f64) {
-    let (nominal, _) = inputs(spec, &ProfileSet::bundled()).unwrap();
-    let (curvature, _) = asbuilt::tables(bands, spec.ribbon.mid_radius_mm);
-    let built = asbuilt::inputs_with(&nominal, curvature);
-    let l = |i| predict(i, None).unwrap().record.overcurvature.unwrap();
-    (l(&nominal), l(&built))
 }
 
 #[test]
