@@ -124,24 +124,23 @@ pub fn strain_range(spec: &Spec, profiles: &ProfileSet) -> Result<Option<Range>>
     let m = profiles.material(&print.material)?;
     let (ep, ea) = (plan.passive_strain, plan.active_strain);
     let n = plan.active_layers;
-    let bad = |message: String| Error::Profile {
-        kind: "material".into(),
-        name: print.material.clone(),
-        message,
-    };
     for (field, se) in [
         ("active_strain_se", m.active_strain_se),
         ("passive_strain_se", m.passive_strain_se),
     ] {
-        if let Some(se) = se.filter(|se| !(se.is_finite() && *se >= 0.0)) {
-            return Err(bad(format!(
-                "{field} = {se} must be finite and >= 0 (refit it with `ribbonfab calibrate fit`, or remove it for the profile's min..max range)"
-            )));
+        if let Some(se) = se {
+            standard_error(
+                &print.material,
+                field,
+                se,
+                "calibrate fit",
+                "the profile's min..max range",
+            )?;
         }
     }
     if let (Some(lo), Some(hi)) = (m.active_strain_min, m.active_strain_max) {
         if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
-            return Err(bad(format!(
+            return Err(profile_error(&print.material, format!(
                 "active_strain_min..active_strain_max = {lo}..{hi} must be finite with min <= max (e.g. the paper's -0.30..-0.10)"
             )));
         }
@@ -177,6 +176,26 @@ pub fn strain_range(spec: &Spec, profiles: &ProfileSet) -> Result<Option<Range>>
     Ok(range)
 }
 
+fn profile_error(material: &str, message: String) -> Error {
+    Error::Profile {
+        kind: "material".into(),
+        name: material.into(),
+        message,
+    }
+}
+
+/// A stated standard error must be a spread: finite and not negative. `refit` is the
+/// `ribbonfab` command that writes it, `without` what the profile gives with it removed.
+fn standard_error(material: &str, field: &str, se: f64, refit: &str, without: &str) -> Result<()> {
+    if se.is_finite() && se >= 0.0 {
+        return Ok(());
+    }
+    Err(profile_error(
+        material,
+        format!("{field} = {se} must be finite and >= 0 (refit it with `ribbonfab {refit}`, or remove it for {without})"),
+    ))
+}
+
 /// The cut route's range: the active sheet's calibrated curvature gain factor, two standard
 /// errors either side (the low end keeps a positive gain); None without
 /// `curvature_gain_factor_se`.
@@ -189,15 +208,13 @@ fn gain_range(spec: &Spec, profiles: &ProfileSet) -> Result<Option<Range>> {
         return Ok(None);
     };
     let f = m.curvature_gain_factor.unwrap_or(1.0);
-    if !(se.is_finite() && se >= 0.0) {
-        return Err(Error::Profile {
-            kind: "material".into(),
-            name: cut.active.clone(),
-            message: format!(
-                "curvature_gain_factor_se = {se} must be finite and >= 0 (refit it with `ribbonfab calibrate fit --material latex`, or remove it for no range)"
-            ),
-        });
-    }
+    standard_error(
+        &cut.active,
+        "curvature_gain_factor_se",
+        se,
+        "calibrate fit --material latex",
+        "no range",
+    )?;
     let d = SPAN_STANDARD_ERRORS * se;
     let eps0 = crate::cut::latex_curvature(spec, profiles)?.profile.eps0;
     Ok(Some(Range {
