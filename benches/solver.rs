@@ -8,7 +8,8 @@
 //! initial state, `--descent N` for N steps of steepest descent (the paper's method) with
 //! lambda along the way, `--coarse N` to solve on N triangles first and prolongate that
 //! state to each target mesh (coarse-to-fine continuation), `--geodesic` for
-//! Gauss-Newton steps along their geodesic acceleration, `--tol X` for Newton's tolerance.
+//! Gauss-Newton steps along their geodesic acceleration, `--tol X` for Newton's tolerance,
+//! `--history` for U every 10 iterations.
 use ribbonfab::shell::{solve, Initial, Kappa, Problem, Solution, SolveOptions, Span};
 
 fn main() {
@@ -26,6 +27,7 @@ fn main() {
     let mut exact_below = SolveOptions::default().exact_below;
     let mut initial = Initial::Flat;
     let mut coarse = None;
+    let mut history = false;
     let mut geodesic = SolveOptions::default().geodesic;
     let mut tolerance = SolveOptions::default().tolerance;
     let mut it = args.iter();
@@ -56,6 +58,7 @@ fn main() {
                 max_iterations = it.next().and_then(|v| v.parse().ok()).expect("a number")
             }
             "--once" => runs = 1,
+            "--history" => history = true,
             "--geodesic" => geodesic = true,
             "--tol" => tolerance = it.next().and_then(|v| v.parse().ok()).expect("a number"),
             "--coarse" => coarse = it.next().and_then(|v| v.parse().ok()),
@@ -140,6 +143,13 @@ fn main() {
                     "{} triangles: facets {:?}, stable {:?}, |g|/|g0| {:.2e}, {} factorisations",
                     s.triangles, s.facets, s.stable, s.gradient_norm, s.timings.factorisations
                 );
+                if history {
+                    let h = &s.energy_history;
+                    let u = *h.last().unwrap_or(&f64::NAN);
+                    for (k, e) in h.iter().enumerate().step_by(10) {
+                        eprintln!("  iteration {k}: U = {e:.6e}, U - U_final = {:.3e}", e - u);
+                    }
+                }
                 let mut walls: Vec<f64> = runs
                     .iter()
                     .map(|r| r.as_ref().map_or(f64::NAN, |s| s.wall_s))
