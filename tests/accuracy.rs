@@ -190,6 +190,44 @@ mod report {
     }
 
     #[test]
+    fn a_ladder_without_an_extrapolation_is_measured_against_its_finest_mesh() {
+        // U falls, rises, falls: no monotone Richardson estimate.
+        let mut r = synthetic();
+        r.estimate = None;
+        for (run, v) in r
+            .runs
+            .iter_mut()
+            .zip([1.00, 1.05, 1.03, 1.049, 1.0425, 1.0440])
+        {
+            run.value = v;
+        }
+        let finest = r.finest_reference().unwrap();
+        assert_eq!((finest.run.across, finest.next_across), (24, 16));
+        assert!((finest.gap - (1.0425f64 - 1.044).abs() / 1.044).abs() < 1e-12);
+        // Errors against the finest mesh, none for the finest itself, and no power law.
+        let e = r.error(&r.runs[0]).unwrap();
+        assert!((e - 0.044 / 1.044).abs() < 1e-12, "{e}");
+        assert_eq!(r.error(&r.runs[5]), None);
+        assert_eq!(r.error_model(), None);
+        let machine = report::Machine {
+            cpu: "cpu".into(),
+            cores: 2,
+            rustc: "rustc".into(),
+            command: "ribbonfab bench".into(),
+        };
+        let md = report::markdown(std::slice::from_ref(&r), &machine, "b.svg");
+        assert!(
+            md.contains("errors are relative to the finest mesh"),
+            "{md}"
+        );
+        assert!(
+            md.contains("not monotone") && md.contains("gap 1.44e-3"),
+            "{md}"
+        );
+        assert!(!md.contains("error model ("), "{md}");
+    }
+
+    #[test]
     fn document_and_plot_show_every_run() {
         let r = synthetic();
         let machine = report::Machine {

@@ -38,7 +38,7 @@ impl Plan {
             across: vec![2, 4, 6, 8, 12, 16, 24],
             tolerances: vec![1e-2, 1e-4, 1e-9],
             tolerance_sweep_max_across: 12,
-            slow_max_across: 12,
+            slow_max_across: 16,
             max_iterations: 200,
         }
     }
@@ -58,7 +58,7 @@ impl Plan {
             across: vec![2, 4, 6, 8, 12, 16, 24, 32],
             tolerances: vec![1e-2, 1e-4, 1e-6, 1e-9],
             tolerance_sweep_max_across: 16,
-            slow_max_across: 12,
+            slow_max_across: 24,
             max_iterations: 200,
         }
     }
@@ -109,6 +109,17 @@ impl Estimate {
     }
 }
 
+/// The finest mesh as the reference of a ladder that does not converge monotonically.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FinestReference<'a> {
+    /// The finest reference-tolerance run.
+    pub run: &'a Run,
+    /// Its relative difference from the next finest.
+    pub gap: f64,
+    /// The next finest run's cells across.
+    pub next_across: usize,
+}
+
 /// All runs of one case.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CaseResult {
@@ -137,10 +148,37 @@ impl CaseResult {
         self.runs.iter().filter(|r| r.tolerance == tol).collect()
     }
 
-    /// Relative error of a run's measured quantity against the estimate.
+    /// Relative error of a run's measured quantity against the estimate; without one,
+    /// against the finest mesh ([`CaseResult::finest_reference`]), whose own error is not
+    /// known (None).
     pub fn error(&self, run: &Run) -> Option<f64> {
-        self.estimate
-            .map(|e| ((run.value - e.finest.value) / e.finest.value).abs())
+        let reference = match self.estimate {
+            Some(e) => e.finest.value,
+            None => {
+                let f = self.finest_reference()?;
+                if std::ptr::eq(run, f.run) {
+                    return None;
+                }
+                f.run.value
+            }
+        };
+        Some(((run.value - reference) / reference).abs())
+    }
+
+    /// Where the ladder does not converge monotonically (a faceted state's energy can move
+    /// between nearby minima from one mesh to the next), no extrapolation holds: the finest
+    /// reference-tolerance run is then the reference, and its relative gap to the next finest
+    /// says how far it is trusted. None with fewer than two reference runs.
+    pub fn finest_reference(&self) -> Option<FinestReference<'_>> {
+        let refs = self.reference_runs();
+        let [.., next, run] = refs[..] else {
+            return None;
+        };
+        Some(FinestReference {
+            run,
+            gap: ((next.value - run.value) / run.value).abs(),
+            next_across: next.across,
+        })
     }
 
     /// The power law `relative error = C n^(-p)` in the cells across the width n, fitted by
@@ -149,6 +187,8 @@ impl CaseResult {
     /// the extrapolation itself). Returns (C, p); None with fewer than two usable runs, or
     /// when the errors do not fall with n (no power law describes them).
     pub fn error_model(&self) -> Option<(f64, f64)> {
+        // Errors against a finest mesh that is not converged have no power law to fit.
+        self.estimate?;
         let refs = self.reference_runs();
         let usable = refs.len().saturating_sub(3);
         let pts: Vec<(f64, f64)> = refs[..usable]

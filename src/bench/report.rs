@@ -66,7 +66,7 @@ fn fmt_value(v: f64) -> String {
     }
 }
 
-fn estimate_line(e: &Option<Estimate>) -> String {
+fn estimate_line(r: &CaseResult, e: &Option<Estimate>) -> String {
     match e {
         Some(e) => format!(
             "{} = {} (observed order p = {:.2} in h; the three coarser meshes give {}, a relative gap of {})",
@@ -80,7 +80,21 @@ fn estimate_line(e: &Option<Estimate>) -> String {
             )),
             fmt_err(e.uncertainty())
         ),
-        None => "no monotone Richardson estimate (the ladder does not converge monotonically)".into(),
+        None => match r.finest_reference().filter(|_| r.estimate.is_none()) {
+            Some(f) => format!(
+                "no monotone Richardson estimate (the ladder does not converge monotonically): \
+                 errors are relative to the finest mesh, {} = {} on {} triangles ({} cells \
+                 across), which differs from {} cells across by {}",
+                r.case.quantity.symbol(),
+                fmt_value(f.run.value),
+                f.run.triangles,
+                f.run.across,
+                f.next_across,
+                fmt_err(Some(f.gap))
+            ),
+            None => "no monotone Richardson estimate (the ladder does not converge monotonically)"
+                .into(),
+        },
     }
 }
 
@@ -145,9 +159,18 @@ pub fn markdown(results: &[CaseResult], machine: &Machine, plot: &str) -> String
     );
     let _ = writeln!(s, "|---|---|---|---|---|");
     for r in results {
-        let (v, p) = r.estimate.map_or(("-".into(), "-".into()), |e| {
-            (fmt_value(e.finest.value), format!("{:.2}", e.finest.order))
-        });
+        let (v, p) = match (r.estimate, r.finest_reference()) {
+            (Some(e), _) => (fmt_value(e.finest.value), format!("{:.2}", e.finest.order)),
+            (None, Some(f)) => (
+                format!(
+                    "none; finest mesh {} (gap {})",
+                    fmt_value(f.run.value),
+                    fmt_err(Some(f.gap))
+                ),
+                "not monotone".into(),
+            ),
+            (None, None) => ("-".into(), "-".into()),
+        };
         let d = &r.default_run;
         let _ = writeln!(
             s,
@@ -164,9 +187,9 @@ pub fn markdown(results: &[CaseResult], machine: &Machine, plot: &str) -> String
     let _ = writeln!(s);
     for r in results {
         let _ = writeln!(s, "## {}: {}\n", r.case.id, r.case.title);
-        let _ = writeln!(s, "- {}", estimate_line(&r.estimate));
+        let _ = writeln!(s, "- {}", estimate_line(r, &r.estimate));
         if r.case.quantity.symbol() != "U" {
-            let _ = writeln!(s, "- {}", estimate_line(&r.energy_estimate));
+            let _ = writeln!(s, "- {}", estimate_line(r, &r.energy_estimate));
             if let Some(line) = revolution_line(r) {
                 let _ = writeln!(s, "- {line}");
             }
@@ -219,6 +242,10 @@ second estimate; their gap bounds the estimate's own error.\n\
 - Errors are relative to that estimate; a run is on the Pareto front (*) when no other run \
 of the case is both faster and more accurate. Wall time is one solve (mesh, model, Newton, \
 measurements).\n\
+- Where the three finest meshes do not converge monotonically (a faceted state's energy can \
+move between nearby minima from one mesh to the next), there is no extrapolation: errors \
+are then relative to the finest mesh, whose gap to the next finest says how far that is \
+trusted, and no error model is fitted.\n\
 - The error model fitted here (relative error = C n^(-p)) is the one \
 `[solver] tolerance_overcurvature` uses (`src/predict/accuracy.rs`).\n";
 
