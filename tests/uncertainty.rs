@@ -222,8 +222,10 @@ mod charts {
             overcurvature: [Some(1.056), Some(1.056), Some(1.273)],
             facets: [None, None, None],
             regimes: [Regime::Toroidal, Regime::Toroidal, Regime::Intermediate],
+            overcurvature_of_states: [None; 3],
             triangles: [3500; 3],
             iterations: [4, 4, 84],
+            starts: Default::default(),
             estimated_error_overcurvature: [None; 3],
         };
         let nominal = Point {
@@ -373,7 +375,7 @@ fn bundled_high_end() -> (ribbonfab::predict::Inputs, ribbonfab::predict::Inputs
 }
 
 /// The range's high end of the bundled half-ring (kappa w = 7.4, intermediate) solved from
-/// its own seed (the nominal's start, a torus rolled to the end's kappa) against a warm start
+/// the nominal's start (a torus rolled to the end's kappa) on the nominal's mesh against a warm start
 /// from the nominal solution (kappa w = 1.48): the nominal shape is nearly flat beside the
 /// end's, so continuing from it reaches the end by the flat start's path, to a state of
 /// higher energy. Slow; it prints the iterations and wall times of both:
@@ -394,8 +396,10 @@ fn warm_start_against_cold() {
         t.elapsed().as_secs_f64(),
         nom.overcurvature
     );
-    let mut oh = high.options.clone();
-    oh.initial = high.candidates[0];
+    // The end on the nominal's mesh from the nominal's start, as the range solved it before
+    // it took the end's own start.
+    let mut oh = nominal.options.clone();
+    oh.initial = nominal.candidates[0];
     let t = std::time::Instant::now();
     let cold = shell::solve(&high.problem, &oh).unwrap();
     println!(
@@ -486,7 +490,8 @@ fn a_toroidal_end_on_its_coarser_mesh_is_within_the_stated_accuracy() {
         assert!(uncertainty::end_tolerance(&end, &nominal) < END_TOLERANCE_OVERCURVATURE);
         assert_eq!(end.options, nominal.options);
     }
-    // The bundled PLA's high end (kappa w = 7.4) can facet: the nominal's mesh.
+    // The bundled PLA's high end (kappa w = 7.4) can facet: no lambda accuracy is promised
+    // for it (`the_bundled_high_end_shows_its_regime_from_the_flat_start`).
     let (spec, _) = Spec::load(&common::root().join("examples/pla-half-ring.toml")).unwrap();
     let bundled = ProfileSet::bundled();
     let (nominal, _) = inputs(&spec, &bundled).unwrap();
@@ -497,8 +502,8 @@ fn a_toroidal_end_on_its_coarser_mesh_is_within_the_stated_accuracy() {
         "the bundled range starts at its nominal strain"
     );
     let high = high.unwrap();
-    assert_eq!(high.options, nominal.options);
     assert!(uncertainty::end_mesh(&high, &nominal).is_none());
+    assert!(high.accuracy.is_none());
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -506,7 +511,7 @@ fn a_toroidal_end_on_its_coarser_mesh_is_within_the_stated_accuracy() {
 /// triangles from its torus seed, and each solve carried onto the next finer mesh
 /// ([`ribbonfab::shell::prolong`]): lambda and U differ from mesh to mesh by far more than
 /// the 0.5% a coarser end would promise (different states, not one state's discretisation
-/// error), which is why an end that can facet keeps the nominal mesh. Slow; it prints the
+/// error): no mesh gives that end a lambda to an accuracy. Slow; it prints the
 /// triangles, iterations, factorisations, lambda, U and wall time of each:
 /// `cargo test --release --test tests intermediate_end_by_mesh -- --ignored --nocapture`.
 #[test]
@@ -518,7 +523,7 @@ fn intermediate_end_by_mesh() {
     let mut lambdas = Vec::new();
     for n in [300, 500, 800, 1200, 2000, 3500] {
         let mut o = high.options.clone();
-        o.initial = high.candidates[0];
+        o.initial = ribbonfab::spec::Initial::Toroidal;
         o.target_triangles = n;
         let t = std::time::Instant::now();
         let s = shell::solve(&high.problem, &o).unwrap();
@@ -557,4 +562,102 @@ fn intermediate_end_by_mesh() {
         hi / lo - 1.0 > 0.005,
         "lambda {lo} .. {hi} across the meshes"
     );
+}
+
+/// The bundled half-ring's range ends in the intermediate band (kappa w = 7.4) where the
+/// nominal is toroidal: the high end is solved from its flat start alone on the coarse
+/// intermediate mesh (6 cells across), and reports the regime and facets that the end's full
+/// nucleation set finds on the same mesh (every start agrees there), with a lambda the
+/// summary calls one state's.
+#[test]
+fn the_bundled_high_end_shows_its_regime_from_the_flat_start() {
+    use ribbonfab::predict::uncertainty::INTERMEDIATE_END_ACROSS;
+    use ribbonfab::spec::Initial;
+    use ribbonfab::theory::transitions::Regime;
+    let (spec, _) = Spec::load(&common::root().join("examples/pla-half-ring.toml")).unwrap();
+    let profiles = ProfileSet::bundled();
+    let (nominal, _) = inputs(&spec, &profiles).unwrap();
+    let range = uncertainty::strain_range(&spec, &profiles)
+        .unwrap()
+        .unwrap();
+    let [_, high] = uncertainty::end_inputs(&spec, &profiles, &range, &nominal).unwrap();
+    let high = high.unwrap();
+    assert_eq!(high.candidates, vec![Initial::Flat]);
+    assert_eq!((high.fallback, high.extra_seeds), (None, 0));
+    let p = &high.problem;
+    let length = p.mid_radius_mm * p.span.angle_rad();
+    let across = |o: &ribbonfab::shell::SolveOptions| {
+        ribbonfab::shell::mesh::resolution(
+            p.width_mm,
+            length,
+            o.target_triangles,
+            o.mesh_size_mm,
+            false,
+        )
+        .0
+    };
+    assert_eq!(across(&high.options), INTERMEDIATE_END_ACROSS);
+    assert!(across(&nominal.options) > INTERMEDIATE_END_ACROSS);
+    let (p_nom, u) = uncertainty::with_range(&spec, &profiles, &range, &nominal, || {
+        predict(&nominal, None)
+    })
+    .unwrap();
+    assert_eq!(
+        u.regimes,
+        [Regime::Toroidal, Regime::Toroidal, Regime::Intermediate]
+    );
+    assert_eq!(u.facets, [None; 3]);
+    assert_eq!(u.starts[2], vec!["flat".to_string()]);
+    assert_eq!(u.starts[1], vec!["toroidal".to_string()]);
+    assert!(u.triangles[2] < u.triangles[1]);
+    assert_eq!(u.estimated_error_overcurvature[2], None);
+    // The end overcurves more than the nominal does (eq. lambda grows with kappa w).
+    assert!(u.overcurvature[2].unwrap() > p_nom.record.overcurvature.unwrap());
+    // The end's own nucleation set (flat, pre-overcurved, polygons) on the same mesh: its
+    // lowest state, and every other, is in the same regime with the same facets.
+    let mut full = high.clone();
+    full.candidates = ribbonfab::predict::nucleation_candidates(&high.analytic, p.span).0;
+    assert!(full.candidates.len() > 2);
+    let all = predict(&full, None).unwrap().record;
+    assert_eq!((all.regime, all.facets), (u.regimes[2], u.facets[2]));
+    for s in &all.states {
+        assert_eq!((s.regime, s.facets), (u.regimes[2], u.facets[2]), "{s:?}");
+    }
+    let text = uncertainty::lines(&u).join("\n");
+    assert!(
+        text.contains("high end: intermediate, not faceted, from the flat start")
+            && text.contains("not a single number"),
+        "{text}"
+    );
+}
+
+/// A faceted end has no lambda in the range (tubular sections joined at corners), and the
+/// summary says so with its facets.
+#[test]
+fn a_faceted_end_says_lambda_is_not_defined() {
+    use ribbonfab::predict::uncertainty::Uncertainty;
+    use ribbonfab::theory::transitions::Regime;
+    let u = Uncertainty {
+        source: "test".into(),
+        active_strain: [-0.10, -0.10, -0.30],
+        curvature_gain_factor: None,
+        kappa_per_mm: [0.1, 0.1, 0.5],
+        overcurvature: [Some(1.05), Some(1.05), None],
+        overcurvature_of_states: [None; 3],
+        facets: [None, None, Some(3)],
+        regimes: [Regime::Toroidal, Regime::Toroidal, Regime::Faceted],
+        triangles: [3500; 3],
+        iterations: [4, 4, 30],
+        starts: [vec![], vec![], vec!["flat".into(), "polygon=3".into()]],
+        estimated_error_overcurvature: [None; 3],
+    };
+    let text = uncertainty::lines(&u).join("\n");
+    assert!(
+        text.contains(
+            "high end: faceted, 3 facets, the lowest state of 2 starts (flat, polygon=3)"
+        ) && text.contains("lambda is not defined"),
+        "{text}"
+    );
+    assert!(text.contains("lambda 1.050 .. 1.050 .. -"), "{text}");
+    assert!(!text.contains("low end"), "{text}");
 }

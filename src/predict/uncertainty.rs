@@ -16,14 +16,19 @@
 //! Latex bilayers"), on the same strips. The target route, and
 //! a profile with neither, state no uncertainty.
 //!
-//! The ends need far less accuracy than the nominal: the range spans tens of percent in
-//! lambda, so an end whose ribbon is toroidal (beyond the intermediate band of the analytic
-//! model) is solved on the coarsest mesh the lambda error model ([`super::accuracy`]) gives
-//! for [`END_TOLERANCE_OVERCURVATURE`] (or a quarter of the end's distance from the nominal
-//! in eq. lambda, [`end_tolerance`], so a narrow range keeps its order), when that is
-//! coarser than the nominal's. An end that
-//! can facet keeps the nominal mesh: its states are not mesh-converged at the nominal
-//! resolution, so no coarser mesh can promise an accuracy there.
+//! Each end is the prediction of its strain: it is solved from its own starts (those a
+//! prediction of that strain alone would try, so its lowest state is the one reported), on
+//! the nominal's mesh unless it needs less. The ends need far less accuracy than the
+//! nominal: the range spans tens of percent in lambda, so an end whose ribbon is toroidal
+//! (beyond the intermediate band of the analytic model) is solved on the coarsest mesh the
+//! lambda error model ([`super::accuracy`]) gives for [`END_TOLERANCE_OVERCURVATURE`] (or a
+//! quarter of the end's distance from the nominal in eq. lambda, [`end_tolerance`], so a
+//! narrow range keeps its order), when that is coarser than the nominal's. An arc's end in
+//! the intermediate band whose nominal is toroidal needs no lambda at all, only its regime
+//! and facets, which every start agrees on there: it is solved from the flat start on a
+//! coarse mesh ([`INTERMEDIATE_END_ACROSS`]), and its lambda is reported as one state's.
+//! A faceted entry has no lambda (null). Any other end that can facet keeps the nominal's
+//! mesh and its own nucleation seeds.
 
 use super::accuracy::{self, Choice};
 use super::analytic::{analytic, boundary_distance, CALIBRATION};
@@ -63,8 +68,14 @@ pub struct Uncertainty {
     pub curvature_gain_factor: Option<[f64; 3]>,
     /// The curvature at the midline.
     pub kappa_per_mm: [f64; 3],
-    /// lambda (eq. lambda); null for rings.
+    /// lambda (eq. lambda); null for rings, and for a faceted entry (tubular sections
+    /// joined at corners: no torus to overcurve).
     pub overcurvature: [Option<f64>; 3],
+    /// The lowest and highest lambda over the distinct states of an entry's solve, when it
+    /// found two or more with a lambda: an entry outside the toroidal regime has no single
+    /// lambda, and this is how far apart its states lie.
+    #[serde(default)]
+    pub overcurvature_of_states: [Option<[f64; 2]>; 3],
     /// Tubular sections, when faceted.
     pub facets: [Option<usize>; 3],
     /// The classified regimes.
@@ -72,9 +83,12 @@ pub struct Uncertainty {
     /// Triangles of each solve (an end on a coarser mesh than the nominal has fewer).
     #[serde(default)]
     pub triangles: [usize; 3],
-    /// Newton iterations of each solve.
+    /// Newton iterations of each solve (of its lowest state).
     #[serde(default)]
     pub iterations: [usize; 3],
+    /// The starts each solve tried (its reported state is the lowest of them).
+    #[serde(default)]
+    pub starts: [Vec<String>; 3],
     /// The lambda error model's relative error for each entry whose mesh it chose (a
     /// toroidal end's, [`END_TOLERANCE_OVERCURVATURE`]; the nominal's when the spec asks
     /// for an accuracy); null on a mesh the spec or the nominal named.
@@ -235,12 +249,12 @@ fn coincides(range: &Range, k: usize) -> bool {
 }
 
 /// The inputs of `spec` printed with `nominal`'s layers (the G-code is the same, only its
-/// strain differs) and the active strain `ea`, solved from `nominal`'s starts on `nominal`'s
-/// mesh, or on the coarser one of [`end_tolerance`] for a toroidal end
-/// ([`end_mesh`]): the ends then cost at most what the nominal solve does (a larger kappa
-/// would otherwise choose a finer mesh and more seeds), at the price of a state that only
-/// another seed finds. A nominal mesh too coarse for an end's curl is refined for that end
-/// only.
+/// strain differs) and the active strain `ea`: the end's own starts (a range end is the
+/// prediction of that strain, so its lowest state over the seeds a prediction of it would
+/// try), on `nominal`'s mesh, or on a coarser one where its regime or its lambda allows:
+/// the error model's for a toroidal end ([`end_mesh`]), [`intermediate_end`]'s for an arc
+/// whose end lies in the intermediate band and whose nominal is toroidal. A nominal mesh too
+/// coarse for an end's curl is refined for that end only.
 fn inputs_at(
     spec: &Spec,
     profiles: &ProfileSet,
@@ -273,17 +287,77 @@ fn inputs_at(
         target_triangles: triangles,
         ..nominal.options.clone()
     };
-    i.candidates = nominal.candidates.clone();
-    i.fallback = nominal.fallback;
-    i.accuracy = nominal.accuracy;
+    i.accuracy = None;
     if let Some(c) = end_mesh(&i, nominal) {
         c.apply(&mut i.options);
         // Never a looser Newton tolerance than the error model's, never a tighter one than
         // the nominal's.
         i.options.tolerance = nominal.options.tolerance.max(c.tolerance);
         i.accuracy = Some(c);
+    } else if spec.solver.auto_initial {
+        intermediate_end(&mut i, nominal);
     }
     Ok(i)
+}
+
+/// Cells across the width of an intermediate end's mesh ([`intermediate_end`]) ...
+pub const INTERMEDIATE_END_ACROSS: usize = 6;
+/// ... and how many times longer than wide its cells are.
+pub const INTERMEDIATE_END_ASPECT: f64 = 2.0;
+
+/// The factor within which the calibrated faceted boundary X_b matches the solver's
+/// boundary points ([`CALIBRATION`]).
+pub const BOUNDARY_SCATTER: f64 = 1.32;
+
+/// An arc's end in the intermediate band of the calibrated model (eq. trans1, trans2), or
+/// below its faceted boundary by no more than the model's scatter ([`BOUNDARY_SCATTER`]),
+/// where the nominal cannot facet (toroidal beyond the band). What the user learns there is
+/// that the regime changes and whether the end facets, and every start agrees on both
+/// there; its lambda is no single number, as the band's states lie within a few percent in
+/// energy of one another, far apart in lambda, and which is lowest changes with the mesh
+/// (docs/making.md, step 6). So the end is solved from the flat start only (the cheapest
+/// of its starts to converge), with no extra seeds, on [`INTERMEDIATE_END_ACROSS`] cells
+/// across, [`INTERMEDIATE_END_ASPECT`] times as long, when that is coarser than the end's
+/// mesh: the coarsest on which every start's state was classified as on the finer meshes.
+/// Other ends keep their own starts and mesh: deeper in the faceted regime the polygon
+/// seeds are what find the faceted states.
+fn intermediate_end(end: &mut Inputs, nominal: &Inputs) {
+    let p = &end.problem;
+    let arc = matches!(p.span, crate::spec::Span::Arc { .. });
+    let band = CALIBRATION.band.ln();
+    let d = boundary_distance(&end.analytic);
+    if !arc
+        || d >= band
+        || d < -BOUNDARY_SCATTER.ln()
+        || boundary_distance(&nominal.analytic) < band
+    {
+        return;
+    }
+    if !end.candidates.contains(&crate::spec::Initial::Flat) {
+        return;
+    }
+    end.candidates = vec![crate::spec::Initial::Flat];
+    end.fallback = None;
+    end.extra_seeds = 0;
+    let length = p.mid_radius_mm * p.span.angle_rad();
+    let o = &end.options;
+    let (across, _) = crate::shell::mesh::resolution(
+        p.width_mm,
+        length,
+        o.target_triangles,
+        o.mesh_size_mm,
+        false,
+    );
+    let cell_along_mm = INTERMEDIATE_END_ASPECT * p.width_mm / INTERMEDIATE_END_ACROSS as f64;
+    let along = (length / cell_along_mm).ceil() as usize;
+    let coarse = crate::shell::SolveOptions {
+        target_triangles: 2 * INTERMEDIATE_END_ACROSS * along,
+        mesh_size_mm: None,
+        ..o.clone()
+    };
+    if INTERMEDIATE_END_ACROSS < across && super::coarse::check(p, &coarse, &end.analytic).is_ok() {
+        end.options = coarse;
+    }
 }
 
 /// The relative accuracy of lambda an end is solved to: [`END_TOLERANCE_OVERCURVATURE`], or
@@ -361,13 +435,31 @@ pub fn summarize(range: &Range, records: [&Record; 3], inputs: [&Inputs; 3]) -> 
         active_strain: range.active_strain,
         curvature_gain_factor: range.gain_factor,
         kappa_per_mm: records.map(|r| r.kappa.used_per_mm[1]),
-        overcurvature: records.map(|r| r.overcurvature),
+        overcurvature: records.map(|r| r.overcurvature.filter(|_| r.regime != Regime::Faceted)),
+        overcurvature_of_states: records.map(states_overcurvature),
         facets: records.map(|r| r.facets),
         regimes: records.map(|r| r.regime),
         triangles: records.map(|r| r.triangles),
         iterations: records.map(|r| r.iterations),
+        starts: records.map(|r| {
+            r.attempts
+                .iter()
+                .map(|a| super::record::initial_name(&a.initial))
+                .collect()
+        }),
         estimated_error_overcurvature: inputs.map(|i| i.accuracy.map(|c| c.estimated_error)),
     }
+}
+
+/// The lowest and highest lambda over a record's distinct states, when two or more have one.
+fn states_overcurvature(r: &Record) -> Option<[f64; 2]> {
+    let l: Vec<f64> = r.states.iter().filter_map(|s| s.overcurvature).collect();
+    (l.len() >= 2).then(|| {
+        [
+            l.iter().copied().fold(f64::INFINITY, f64::min),
+            l.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        ]
+    })
 }
 
 /// Solve the range's ends beside `nominal` (the caller's solve), all three in parallel.
@@ -412,7 +504,7 @@ fn pick<'a>(end: &'a Option<Prediction>, nominal: &'a Record) -> &'a Record {
 pub fn lines(u: &Uncertainty) -> Vec<String> {
     let lam = |v: Option<f64>| v.map_or("-".to_string(), |l| format!("{l:.3}"));
     let sides = |v: Option<usize>| v.map_or("-".to_string(), |n| n.to_string());
-    vec![
+    let mut out = vec![
         format!(
             "uncertainty ({}): kappa {:.4} .. {:.4} .. {:.4} /mm (low, nominal, high)",
             u.source, u.kappa_per_mm[0], u.kappa_per_mm[1], u.kappa_per_mm[2]
@@ -442,5 +534,42 @@ pub fn lines(u: &Uncertainty) -> Vec<String> {
                 "stays the same"
             }
         ),
-    ]
+    ];
+    for (k, name) in [(0, "low"), (2, "high")] {
+        if let Some(line) = end_line(u, k, name) {
+            out.push(line);
+        }
+    }
+    out
+}
+
+/// What an end outside the toroidal regime shows, where its regime is not the nominal's:
+/// its facets, and why its lambda is no single number (or none).
+fn end_line(u: &Uncertainty, k: usize, name: &str) -> Option<String> {
+    let regime = u.regimes[k];
+    if regime == Regime::Toroidal || regime == u.regimes[1] {
+        return None;
+    }
+    let facets = u.facets[k].map_or("not faceted".to_string(), |n| format!("{n} facets"));
+    let starts = match u.starts[k].as_slice() {
+        [one] => format!("from the {one} start on {} triangles", u.triangles[k]),
+        many => format!(
+            "the lowest state of {} starts ({}) on {} triangles",
+            many.len(),
+            many.join(", "),
+            u.triangles[k]
+        ),
+    };
+    let lambda = match (u.overcurvature[k], u.overcurvature_of_states[k]) {
+        (None, _) => "lambda is not defined there (tubular sections joined at corners)".to_string(),
+        (Some(l), Some([lo, hi])) => {
+            format!("lambda {l:.3} is no single number there: its states span {lo:.3} .. {hi:.3}")
+        }
+        (Some(l), None) => {
+            format!("lambda {l:.3} is one state's, not a single number outside the toroidal regime")
+        }
+    };
+    Some(format!(
+        "  {name} end: {regime}, {facets}, {starts}; {lambda}"
+    ))
 }
