@@ -583,7 +583,10 @@ fn the_bundled_high_end_shows_its_regime_from_the_flat_start() {
     let [_, high] = uncertainty::end_inputs(&spec, &profiles, &range, &nominal).unwrap();
     let high = high.unwrap();
     assert_eq!(high.candidates, vec![Initial::Flat]);
-    assert_eq!((high.fallback, high.extra_seeds), (None, 0));
+    assert_eq!(
+        (high.fallback, high.extra_seeds),
+        (Some(Initial::Overcurved), 0)
+    );
     let p = &high.problem;
     let length = p.mid_radius_mm * p.span.angle_rad();
     let across = |o: &ribbonfab::shell::SolveOptions| {

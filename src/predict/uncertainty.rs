@@ -316,7 +316,7 @@ pub const BOUNDARY_SCATTER: f64 = 1.32;
 /// there; its lambda is no single number, as the band's states lie within a few percent in
 /// energy of one another, far apart in lambda, and which is lowest changes with the mesh
 /// (docs/making.md, step 6). So the end is solved from the flat start only (the cheapest
-/// of its starts to converge), with no extra seeds, on [`INTERMEDIATE_END_ACROSS`] cells
+/// of its starts to converge; the pre-overcurved arc if it does not), with no extra seeds, on [`INTERMEDIATE_END_ACROSS`] cells
 /// across, [`INTERMEDIATE_END_ASPECT`] times as long, when that is coarser than the end's
 /// mesh: the coarsest on which every start's state was classified as on the finer meshes.
 /// Other ends keep their own starts and mesh: deeper in the faceted regime the polygon
@@ -337,7 +337,8 @@ fn intermediate_end(end: &mut Inputs, nominal: &Inputs) {
         return;
     }
     end.candidates = vec![crate::spec::Initial::Flat];
-    end.fallback = None;
+    // Should the flat start not converge, the regime is not read off its last iterate.
+    end.fallback = Some(crate::spec::Initial::Overcurved);
     end.extra_seeds = 0;
     let length = p.mid_radius_mm * p.span.angle_rad();
     let o = &end.options;
