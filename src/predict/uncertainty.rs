@@ -316,9 +316,10 @@ pub const BOUNDARY_SCATTER: f64 = 1.32;
 /// there; its lambda is no single number, as the band's states lie within a few percent in
 /// energy of one another, far apart in lambda, and which is lowest changes with the mesh
 /// (docs/making.md, step 6). So the end is solved from the flat start only (the cheapest
-/// of its starts to converge; the pre-overcurved arc if it does not), with no extra seeds, on [`INTERMEDIATE_END_ACROSS`] cells
-/// across, [`INTERMEDIATE_END_ASPECT`] times as long, when that is coarser than the end's
-/// mesh: the coarsest on which every start's state was classified as on the finer meshes.
+/// of its starts to converge; the pre-overcurved arc if it does not), with no extra seeds,
+/// on [`INTERMEDIATE_END_ACROSS`] cells across, [`INTERMEDIATE_END_ASPECT`] times as long,
+/// when that is coarser than the end's mesh: the coarsest on which every start's state was
+/// classified as on the finer meshes.
 /// Other ends keep their own starts and mesh: deeper in the faceted regime the polygon
 /// seeds are what find the faceted states.
 fn intermediate_end(end: &mut Inputs, nominal: &Inputs) {
@@ -562,7 +563,10 @@ fn end_line(u: &Uncertainty, k: usize, name: &str) -> Option<String> {
         ),
     };
     let lambda = match (u.overcurvature[k], u.overcurvature_of_states[k]) {
-        (None, _) => "lambda is not defined there (tubular sections joined at corners)".to_string(),
+        (None, _) if regime == Regime::Faceted => {
+            "lambda is not defined there (tubular sections joined at corners)".to_string()
+        }
+        (None, _) => "no lambda (a closed ring)".to_string(),
         (Some(l), Some([lo, hi])) => {
             format!("lambda {l:.3} is no single number there: its states span {lo:.3} .. {hi:.3}")
         }
