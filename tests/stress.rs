@@ -5,10 +5,10 @@
 //! or name why it stopped, and give bit-identical results when run twice. A grid too coarse
 //! for the corner is refused up front, naming the setting and a value that works.
 //!
-//! The fast part (CI) solves each corner on a small mesh and a representative subset of the
-//! crossed corners; the long sweep (`cargo test --release --test tests -- --ignored
-//! stress_sweep`) crosses them all and adds large meshes, printing a summary: every corner
-//! converges or is refused.
+//! The fast part (CI) solves each corner on a small mesh and the 72 crossed corners on 200
+//! triangles; the long sweep (`cargo test --release --test tests -- --ignored stress_sweep`)
+//! adds the large meshes and solves each refused grid past its refusal, printing a summary:
+//! every corner converges or is refused.
 
 use ribbonfab::shell::{self, Kappa, Problem, Solution, SolveOptions, StopReason};
 use ribbonfab::spec::{Initial, Span};
@@ -278,10 +278,10 @@ fn stress_unfrustrated_huge_arc_converges_at_the_round_off_floor() {
     assert!((l - 1.0).abs() < 1e-3, "lambda {l}");
 }
 
-// A thin tight ring (R/w = 0.6, t/w = 1e-3, kappa w = pi, nu = 0.5) reaches, after 1250
-// iterations, a state where the true Hessian factors and the Newton decrement -g.d = 9e-23
-// lies under U's round-off (3e-21 at U = 1.25e-6): no step can pass Armijo though
-// |g| / |g0| = 1.2e-6. The solver reports that energy floor as convergence.
+// A thin tight ring (R/w = 0.6, t/w = 1e-3, kappa w = pi, nu = 0.5) reaches, after about
+// 1250 iterations (within the default budget), a state where the true Hessian factors and
+// the Newton decrement -g.d lies under U's round-off: no step can pass Armijo though
+// |g| / |g0| is near 1e-6. The solver reports that energy floor as convergence.
 #[test]
 fn stress_energy_round_off_floor_converges() {
     let c = with(|c| {
@@ -291,11 +291,7 @@ fn stress_energy_round_off_floor_converges() {
         c.opening_deg = None;
         c.triangles = 200;
     });
-    let o = SolveOptions {
-        max_iterations: 3000,
-        ..options(&c)
-    };
-    let s = shell::solve(&problem(&c), &o).unwrap();
+    let s = shell::solve(&problem(&c), &options(&c)).unwrap();
     let v = violations(&s);
     assert!(v.is_empty(), "{v:?}");
     assert_converged_at_a_floor(&s);
@@ -511,25 +507,11 @@ fn sweep(corners: &[Corner], probe_refused: bool) -> SweepSummary {
     sum
 }
 
-/// The crossed corners Newton itself still stops on, on grids the refusal accepts: thin
-/// (t/w = 1e-3) tight (R/w = 0.6) ribbons, the nu = 0.5 ring at kappa w = pi (it converges
-/// past the default iteration budget, or on a finer grid) and the 5-degree arcs at
-/// kappa w = 4 pi. The long sweep keeps them; CI leaves them out.
-fn newton_stops(c: &Corner) -> bool {
-    c.t_over_w == 1e-3
-        && c.r_over_w == 0.6
-        && ((c.kappa_w == PI && c.nu == 0.5 && c.opening_deg.is_none())
-            || (c.kappa_w == 4.0 * PI && c.opening_deg == Some(5.0)))
-}
-
-/// The crossed corners but those, in CI: each converges or is refused up front, with a
-/// triangle count the solver accepts.
+/// The crossed corners in CI: each converges or is refused up front, with a triangle count
+/// the solver accepts.
 #[test]
 fn stress_crossed_corners_converge_or_are_refused() {
-    let corners: Vec<Corner> = crossed_corners()
-        .into_iter()
-        .filter(|c| !newton_stops(c))
-        .collect();
+    let corners = crossed_corners();
     assert!(corners.len() >= 20);
     let sum = sweep(&corners, false);
     assert!(sum.failed.is_empty(), "{:?}", sum.failed);
@@ -561,6 +543,11 @@ fn stress_sweep() {
 /// solver's own grid rule couples them), bypassing the too-coarse refusal: the measurement
 /// the refusal's thresholds come from.
 fn solve_on_grid(c: &Corner, across: usize, along: usize) -> Solution {
+    solve_on_grid_with(c, across, along, &options(c))
+}
+
+/// [`solve_on_grid`] with other solver options.
+fn solve_on_grid_with(c: &Corner, across: usize, along: usize, o: &SolveOptions) -> Solution {
     use ribbonfab::shell::mesh::Mesh;
     use ribbonfab::shell::model::{Geometry, Model};
     let p = problem(c);
@@ -582,10 +569,9 @@ fn solve_on_grid(c: &Corner, across: usize, along: usize) -> Solution {
         p.poisson,
         p.thickness_mm,
     );
-    let o = options(c);
     let q0 =
         ribbonfab::shell::initial::state(&model, o.initial, kappa.at(r, 0.0), span, p.width_mm);
-    shell::solve_model(&model, q0, &o, None).unwrap()
+    shell::solve_model(&model, q0, o, None).unwrap()
 }
 
 /// A corner solved on the grid the solver would build for it, past the refusal.
@@ -670,11 +656,14 @@ fn stress_rows_and_aspect_measurement() {
     }
 }
 
-/// The corners Newton still stops on ([`newton_stops`]), on finer grids than the solver's:
-/// whether rows or columns would make them converge (they do not: see docs/solver.md).
+/// The slowest crossed corners, thin (t/w = 1e-3) and tight (R/w = 0.6): the nu = 0.5
+/// ring at kappa w = pi and the 5-degree arcs at kappa w = 4 pi. Each on the solver's grid
+/// with a budget far above the default (how many iterations it needs from flat), with the
+/// geodesic acceleration and from the toroidal start (whether the straight steps or the
+/// start are what costs), and the ring and the nu = 0 arc on other grids.
 #[test]
 #[ignore]
-fn stress_remaining_stops_measurement() {
+fn stress_slow_corners_measurement() {
     let ring = Corner {
         t_over_w: 1e-3,
         kappa_w: PI,
@@ -689,23 +678,55 @@ fn stress_remaining_stops_measurement() {
         nu: 0.0,
         ..ring
     };
+    let arc_nu = Corner { nu: 0.5, ..arc };
+    let grid = |c: &Corner| {
+        let p = problem(c);
+        shell::mesh::resolution(
+            p.width_mm,
+            p.mid_radius_mm * p.span.angle_rad(),
+            c.triangles,
+            None,
+            p.span.is_closed(),
+        )
+    };
+    let mut runs: Vec<(Corner, usize, usize, &str)> = Vec::new();
+    for c in [ring, arc, arc_nu] {
+        let (across, along) = grid(&c);
+        for how in ["straight", "geodesic", "toroidal start"] {
+            runs.push((c, across, along, how));
+        }
+    }
     for (c, across, along) in [
-        (ring, 6, 18),
         (ring, 12, 36),
-        (arc, 44, 2),
-        (arc, 44, 4),
-        (arc, 44, 8),
         (arc, 22, 2),
         (arc, 88, 2),
+        (arc, 44, 4),
+        (arc, 44, 8),
     ] {
+        runs.push((c, across, along, "straight"));
+    }
+    for (c, across, along, how) in runs {
+        let o = SolveOptions {
+            max_iterations: 20_000,
+            geodesic: how == "geodesic",
+            initial: if how == "toroidal start" {
+                Initial::Toroidal
+            } else {
+                Initial::Flat
+            },
+            ..options(&c)
+        };
         let start = std::time::Instant::now();
-        let s = solve_on_grid(&c, across, along);
+        let s = solve_on_grid_with(&c, across, along, &o);
         eprintln!(
-            "{c:?}: {across} x {along} cells: {} in {} it, |g|/|g0| = {:.1e}, U {:.4e} ({:.1} s)",
+            "{c:?}: {across} x {along} cells, {how}: {} in {} it, |g|/|g0| = {:.1e}, \
+             U {:.6e}, lambda {}, stable {:?} ({:.1} s)",
             s.stop.as_str(),
             s.iterations,
             s.gradient_norm,
             s.energy.total,
+            s.overcurvature.map_or("-".into(), |l| format!("{l:.6}")),
+            s.stable,
             start.elapsed().as_secs_f64()
         );
     }

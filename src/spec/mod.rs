@@ -163,8 +163,9 @@ impl Default for SolverSettings {
             mesh_size_mm: None,
             tolerance: 1e-8,
             // Thin, strongly curved ribbons crawl from a flat start (several hundred Newton
-            // iterations near t/w = 0.005, kappa w = pi): the budget leaves them room.
-            max_iterations: 1000,
+            // iterations near t/w = 0.005, kappa w = pi, over a thousand on tight radii at
+            // t/w = 1e-3): the budget leaves them room.
+            max_iterations: 2000,
             initial: Initial::Flat,
             auto_initial: true,
             tolerance_overcurvature: None,

@@ -58,7 +58,9 @@ impl Convexify {
 pub struct NewtonSettings {
     /// Stop when |g| / |g0| falls below this.
     pub tolerance: f64,
-    /// The iteration budget.
+    /// The iteration budget. Thin ribbons on tight radii roll their cross-section from a
+    /// flat start by Gauss-Newton steps cut to 1e-3..1e-2 and need over a thousand
+    /// iterations (docs/solver.md, "Robustness: the stress corners").
     pub max_iterations: usize,
     /// How the Hessian is made PSD away from the minimum.
     pub convexify: Convexify,
@@ -83,7 +85,7 @@ impl Default for NewtonSettings {
     fn default() -> Self {
         NewtonSettings {
             tolerance: 1e-8,
-            max_iterations: 1000,
+            max_iterations: 2000,
             convexify: Convexify::GaussNewton,
             exact_below: 1e-2,
             max_saddle_escapes: 8,
