@@ -589,7 +589,8 @@ fn solve_refused_grid(c: &Corner) -> Solution {
 
 /// The measurement behind the refusal's two thresholds: corners solved from flat on grids
 /// of chosen rows across and cell aspect, printing the stop, the iterations, the cross-section
-/// turn per row (kappa w / rows) and the cell aspect (length along / width across).
+/// turn per row (kappa w / rows) and the cell aspect (length along / width across). With the
+/// budget of 1000 iterations the thresholds were measured with (docs/solver.md).
 #[test]
 #[ignore]
 fn stress_rows_and_aspect_measurement() {
@@ -637,7 +638,11 @@ fn stress_rows_and_aspect_measurement() {
     }
     for (c, across, along) in runs {
         let start = std::time::Instant::now();
-        let s = solve_on_grid(&c, across, along);
+        let o = SolveOptions {
+            max_iterations: 1000,
+            ..options(&c)
+        };
+        let s = solve_on_grid_with(&c, across, along, &o);
         let length = c.r_over_w * c.opening_deg.map_or(2.0 * PI, f64::to_radians);
         eprintln!(
             "t/w {:.0e} kw {:.3} R/w {} {:?}: {across} x {along} cells, turn {:.0} deg/row, \
