@@ -151,8 +151,12 @@ enum Outcome {
 }
 
 fn run(c: &Corner) -> Outcome {
+    run_with(c, &options(c))
+}
+
+/// [`run`] with other solver options.
+fn run_with(c: &Corner, o: &SolveOptions) -> Outcome {
     let p = problem(c);
-    let o = options(c);
     match std::panic::catch_unwind(|| shell::solve(&p, &o)) {
         Ok(Ok(s)) => Outcome::Ok(Box::new(s)),
         Ok(Err(e)) => refused(&e.to_string()).map_or(Outcome::Error(e.to_string()), |m| {
@@ -192,13 +196,18 @@ fn suggested_triangles(message: &str) -> usize {
 
 /// Solve a corner twice and assert every property.
 fn check(c: Corner) -> Solution {
-    let a = match run(&c) {
+    check_with(c, &options(&c))
+}
+
+/// [`check`] with other solver options.
+fn check_with(c: Corner, o: &SolveOptions) -> Solution {
+    let a = match run_with(&c, o) {
         Outcome::Ok(s) => *s,
         other => panic!("{c:?}: {other:?}"),
     };
     let v = violations(&a);
     assert!(v.is_empty(), "{c:?}: {v:?}");
-    let b = match run(&c) {
+    let b = match run_with(&c, o) {
         Outcome::Ok(s) => *s,
         other => panic!("{c:?} (second run): {other:?}"),
     };
@@ -257,7 +266,21 @@ fn check_refused_then_suggested(c: Corner) -> Solution {
     };
     let n = suggested_triangles(&m);
     assert!(n > c.triangles, "{c:?}: suggests {n} triangles: {m}");
-    check(Corner { triangles: n, ..c })
+    // A refusal promises an accepted grid, not convergence: the thin ring's suggested grid
+    // does not converge (docs/solver.md), and its properties are checked within a budget
+    // of 1000 iterations, solved twice, rather than the default's.
+    let fixed = Corner { triangles: n, ..c };
+    let o = SolveOptions {
+        max_iterations: 1000,
+        ..options(&fixed)
+    };
+    let s = check_with(fixed, &o);
+    eprintln!(
+        "{fixed:?}: {} in {} iterations",
+        s.stop.as_str(),
+        s.iterations
+    );
+    s
 }
 
 // kappa w = 1e-3 on a 359-degree arc of R = 10 m: U falls to 6e-20, where the gradient is
