@@ -157,7 +157,7 @@ fn run(c: &Corner) -> Outcome {
 /// [`run`] with other solver options.
 fn run_with(c: &Corner, o: &SolveOptions) -> Outcome {
     let p = problem(c);
-    match std::panic::catch_unwind(|| shell::solve(&p, &o)) {
+    match std::panic::catch_unwind(|| shell::solve(&p, o)) {
         Ok(Ok(s)) => Outcome::Ok(Box::new(s)),
         Ok(Err(e)) => refused(&e.to_string()).map_or(Outcome::Error(e.to_string()), |m| {
             Outcome::Refused(m.to_string())
