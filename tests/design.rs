@@ -311,3 +311,44 @@ fn pentagon_to_octagon_designs_have_their_sides() {
         polygon_case(n, rc, 1000);
     }
 }
+
+/// After its first round a polygon's search moves R/w alone: the ring for another count
+/// keeps kappa w and the bilayer's thickness, and its re-solved active strain gives the
+/// ring's kappa (Timoshenko, as the print plan computes it).
+#[test]
+fn the_polygon_search_holds_kappa_w_and_the_bilayer() {
+    use ribbonfab::design::{correct, guess, Designer};
+    use ribbonfab::print::plan::bilayer_kappa_per_mm;
+    use ribbonfab::profile::ProfileSet;
+    let text =
+        std::fs::read_to_string(common::root().join("examples/designs/octagon.toml")).unwrap();
+    let target = Target::parse(&text, "octagon.toml").unwrap();
+    let profiles = ProfileSet::bundled();
+    let d = Designer::new(&target, &profiles).unwrap();
+    let passive = profiles.material("pla").unwrap().passive_strain.unwrap();
+    let (p, s) = correct::ring(&d, 8, 80.0, 6.0, 80.0).unwrap();
+    let s = s.unwrap();
+    for sides in [5.6, 6.4] {
+        let (q, t) = correct::ring_held(&d, 8, 80.0, sides, 80.0, (&p, Some(&s))).unwrap();
+        let t = t.unwrap();
+        let rw = q.mid_radius_mm / q.width_mm;
+        assert!((rw / guess::r_over_w(sides) - 1.0).abs() < 1e-12, "{rw}");
+        let kw = q.kappa_per_mm * q.width_mm;
+        assert!(
+            (kw / (p.kappa_per_mm * p.width_mm) - 1.0).abs() < 1e-12,
+            "{kw}"
+        );
+        assert_eq!(t.thickness_mm, s.thickness_mm);
+        let k = bilayer_kappa_per_mm(
+            t.passive_layer_mm,
+            passive,
+            t.active_layers as f64 * t.active_layer_mm,
+            t.active_strain,
+        );
+        assert!(
+            (k / q.kappa_per_mm - 1.0).abs() < 1e-9,
+            "{k} {}",
+            q.kappa_per_mm
+        );
+    }
+}

@@ -89,6 +89,7 @@ impl Designer<'_> {
             error: e.error,
             iterations,
             forward_solves: self.solves,
+            rounds: Vec::new(),
             pre_stretch: None,
             wall_s: 0.0,
         }
@@ -239,41 +240,10 @@ pub(crate) fn measured_polygon(p: &Prediction, n: u32, rc: f64) -> (f64, Map<Str
 /// kappa w the smallest in `POLYGON_KAPPA_W` that puts it `FACETED_MARGIN` below the faceted
 /// boundary at the route's thinnest stack. Refused, naming the binding limit, when the width,
 /// the bed or the thickness cannot allow it.
-pub(crate) fn ring(
-    d: &Designer,
-    n: u32,
-    rc: f64,
-    sides: f64,
-    r: f64,
-) -> Result<(Params, Option<Stack>)> {
+pub fn ring(d: &Designer, n: u32, rc: f64, sides: f64, r: f64) -> Result<(Params, Option<Stack>)> {
     let rw = guess::r_over_w(sides);
-    let w = r / rw;
+    let w = fits(d, n, rc, rw, r)?;
     let to_rc = rc / r;
-    let max_w = feasible::max_width_mm(&d.target.limits);
-    if w > max_w {
-        return Err(Error::Infeasible {
-            limit: "limits.max_width_mm".into(),
-            why: format!(
-                "a {n}-sided ring needs R/w = {rw:.2} (eq. theta); circumradius {rc} mm is R = {r:.1} mm, so w = {w:.1} mm > {max_w} mm"
-            ),
-            nearest: format!("circumradius_mm = {:.1}", to_rc * rw * max_w),
-        });
-    }
-    if let Fab::Print(pr) = &d.fab {
-        let r_max = pr.max_mid_radius_mm(rw);
-        if r > r_max {
-            return Err(Error::Infeasible {
-                limit: format!("the {}'s bed", pr.printer_name),
-                why: format!(
-                    "a {n}-sided ring needs R/w = {rw:.2} (eq. theta); circumradius {rc} mm is R = {r:.1} mm, w = {w:.1} mm, {:.0} mm across, and the bed is {} x {} mm",
-                    2.0 * r + w,
-                    pr.bed_mm[0],
-                    pr.bed_mm[1]
-                ),
-                nearest: format!("circumradius_mm = {:.1}", to_rc * r_max),
-            });
-        }
-    }
     let mut thinnest: Option<(f64, f64)> = None;
     let mut last_err = None;
     for k in 0..=KAPPA_W_STEPS {
@@ -329,4 +299,71 @@ pub(crate) fn ring(
         ),
         nearest,
     })
+}
+
+/// The width of a ring of R/w = `rw` at mid-radius `r`, refused, naming the binding limit
+/// and the nearest circumradius, when the width limit or the printer's bed cannot take it.
+fn fits(d: &Designer, n: u32, rc: f64, rw: f64, r: f64) -> Result<f64> {
+    let w = r / rw;
+    let to_rc = rc / r;
+    let max_w = feasible::max_width_mm(&d.target.limits);
+    if w > max_w {
+        return Err(Error::Infeasible {
+            limit: "limits.max_width_mm".into(),
+            why: format!(
+                "a {n}-sided ring needs R/w = {rw:.2} (eq. theta); circumradius {rc} mm is R = {r:.1} mm, so w = {w:.1} mm > {max_w} mm"
+            ),
+            nearest: format!("circumradius_mm = {:.1}", to_rc * rw * max_w),
+        });
+    }
+    if let Fab::Print(pr) = &d.fab {
+        let r_max = pr.max_mid_radius_mm(rw);
+        if r > r_max {
+            return Err(Error::Infeasible {
+                limit: format!("the {}'s bed", pr.printer_name),
+                why: format!(
+                    "a {n}-sided ring needs R/w = {rw:.2} (eq. theta); circumradius {rc} mm is R = {r:.1} mm, w = {w:.1} mm, {:.0} mm across, and the bed is {} x {} mm",
+                    2.0 * r + w,
+                    pr.bed_mm[0],
+                    pr.bed_mm[1]
+                ),
+                nearest: format!("circumradius_mm = {:.1}", to_rc * r_max),
+            });
+        }
+    }
+    Ok(w)
+}
+
+/// The ring for `sides` (eq. theta, possibly fractional) at mid-radius `r` with kappa w and
+/// the bilayer held at `held`'s (a polygon's search after its first round): w from R/w,
+/// kappa = kappa w / w, the print's active strain re-solved on the same layers (or the
+/// nearest thickness that reaches kappa). Holding
+/// them keeps the ring on one line of the phase diagram, where the count rises with R/w
+/// (eq. theta); re-choosing them per round moved X = R t kappa^2 too and made the count
+/// jump. Refused, naming the binding limit, when the width, the bed or the strain cannot
+/// allow it.
+pub fn ring_held(
+    d: &Designer,
+    n: u32,
+    rc: f64,
+    sides: f64,
+    r: f64,
+    held: (&Params, Option<&Stack>),
+) -> Result<(Params, Option<Stack>)> {
+    let rw = guess::r_over_w(sides);
+    let w = fits(d, n, rc, rw, r)?;
+    let (p0, stack0) = held;
+    let kappa = p0.kappa_per_mm * p0.width_mm / w;
+    let stack = match (&d.fab, stack0) {
+        (Fab::Print(pr), Some(s)) => Some(pr.stack_near(s, kappa, &d.target.limits)?),
+        _ => None,
+    };
+    let p = Params {
+        mid_radius_mm: r,
+        width_mm: w,
+        opening_deg: None,
+        kappa_per_mm: kappa,
+    };
+    d.spec(&d.spec_text(&p, stack.as_ref()))?;
+    Ok((p, stack))
 }

@@ -152,6 +152,46 @@ impl PrintRoute {
             .ok_or_else(|| self.unreachable(kappa, limits))
     }
 
+    /// The stack for `kappa` whose thickness is nearest `stack`'s: its own layers with the
+    /// active strain re-solved when the strain range allows (Timoshenko's formula is linear
+    /// in it), else the nearest thickness whose layer split reaches `kappa`. A polygon's R/w
+    /// search holds t and kappa w, so its count moves with R/w alone (eq. theta).
+    /// Infeasible when no stack within the limits reaches `kappa`.
+    pub fn stack_near(&self, stack: &Stack, kappa: f64, limits: &Limits) -> Result<Stack> {
+        let [smin, smax] = self.strain_range;
+        let same = |p: f64, a: f64, n: u32| {
+            (p - stack.passive_layer_mm).abs() + (a - stack.active_layer_mm).abs() < 1e-12
+                && n == stack.active_layers
+        };
+        let mut best: Option<(Stack, (f64, u8, f64))> = None;
+        for (p, a, n, gain) in self.stacks(limits) {
+            let strain = self.passive_strain - kappa / gain;
+            if strain < smin - 1e-12 || strain > smax + 1e-12 {
+                continue;
+            }
+            let t = p + n as f64 * a;
+            let key = (
+                (t - stack.thickness_mm).abs(),
+                u8::from(!same(p, a, n)),
+                (strain - self.default_active_strain).abs(),
+            );
+            if best.as_ref().is_none_or(|(_, k)| key < *k) {
+                best = Some((
+                    Stack {
+                        passive_layer_mm: p,
+                        active_layer_mm: a,
+                        active_layers: n,
+                        active_strain: strain,
+                        thickness_mm: t,
+                    },
+                    key,
+                ));
+            }
+        }
+        best.map(|b| b.0)
+            .ok_or_else(|| self.unreachable(kappa, limits))
+    }
+
     /// The curvature range the stacks reach within the limits.
     pub fn kappa_range(&self, limits: &Limits) -> Option<[f64; 2]> {
         let [smin, smax] = self.strain_range;

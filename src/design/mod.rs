@@ -68,6 +68,9 @@ pub struct Design {
     pub iterations: usize,
     /// Forward predictions run.
     pub forward_solves: usize,
+    /// What each polygon round's prediction found (sides, circumradius, and the ring it
+    /// solved: R, w, kappa w, t), in order; empty for a torus.
+    pub rounds: Vec<Value>,
     /// The cut's pre-stretch eps0 (cut route).
     pub pre_stretch: Option<f64>,
     /// Wall time of the design.
@@ -304,6 +307,9 @@ impl Design {
         doc.insert("error".into(), self.error.clone().into());
         doc.insert("forward_solves".into(), self.forward_solves.into());
         doc.insert("iterations".into(), self.iterations.into());
+        if !self.rounds.is_empty() {
+            doc.insert("rounds".into(), self.rounds.clone().into());
+        }
         doc.insert("wall_s".into(), self.wall_s.into());
         doc.into()
     }
