@@ -313,8 +313,9 @@ fn pentagon_to_octagon_designs_have_their_sides() {
 }
 
 /// After its first round a polygon's search moves R/w alone: the ring for another count
-/// keeps kappa w and the bilayer's thickness, and its re-solved active strain gives the
-/// ring's kappa (Timoshenko, as the print plan computes it).
+/// keeps kappa w and, where its layers' strain range reaches the new kappa, the bilayer; its
+/// re-solved active strain gives the ring's kappa (Timoshenko, as the print plan computes
+/// it).
 #[test]
 fn the_polygon_search_holds_kappa_w_and_the_bilayer() {
     use ribbonfab::design::{correct, guess, Designer};
@@ -326,19 +327,23 @@ fn the_polygon_search_holds_kappa_w_and_the_bilayer() {
     let profiles = ProfileSet::bundled();
     let d = Designer::new(&target, &profiles).unwrap();
     let passive = profiles.material("pla").unwrap().passive_strain.unwrap();
-    let (p, s) = correct::ring(&d, 8, 80.0, 6.0, 80.0).unwrap();
+    let (first, s) = correct::ring(&d, 8, 80.0, 6.0, 80.0).unwrap();
+    let kw0 = first.kappa_per_mm * first.width_mm;
+    // A wider ring has a smaller kappa: the first stack's layers may need a thicker split.
+    let (p, s) = correct::ring_held(&d, 8, 80.0, 5.6, 80.0, (&first, s.as_ref())).unwrap();
     let s = s.unwrap();
-    for sides in [5.6, 6.4] {
-        let (q, t) = correct::ring_held(&d, 8, 80.0, sides, 80.0, (&p, Some(&s))).unwrap();
+    for (sides, (q, t)) in [5.6, 5.8, 6.4].map(|n| {
+        (
+            n,
+            correct::ring_held(&d, 8, 80.0, n, 80.0, (&p, Some(&s))).unwrap(),
+        )
+    }) {
         let t = t.unwrap();
         let rw = q.mid_radius_mm / q.width_mm;
         assert!((rw / guess::r_over_w(sides) - 1.0).abs() < 1e-12, "{rw}");
         let kw = q.kappa_per_mm * q.width_mm;
-        assert!(
-            (kw / (p.kappa_per_mm * p.width_mm) - 1.0).abs() < 1e-12,
-            "{kw}"
-        );
-        assert_eq!(t.thickness_mm, s.thickness_mm);
+        assert!((kw / kw0 - 1.0).abs() < 1e-12, "{kw} {kw0}");
+        assert_eq!(t.thickness_mm, s.thickness_mm, "{sides}");
         let k = bilayer_kappa_per_mm(
             t.passive_layer_mm,
             passive,

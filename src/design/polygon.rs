@@ -145,7 +145,9 @@ pub fn polygon(d: &mut Designer) -> Result<Design> {
                 (p0, s0.as_ref()),
             )?,
         };
-        held.get_or_insert((p, stack));
+        // The next round holds this one's kappa w and bilayer (the same as the first's
+        // unless its layers ran out of strain range here).
+        held = Some((p, stack));
         let text = d.spec_text(&p, stack.as_ref());
         let (spec, pred) = d.forward(&text)?;
         let r = Round {
