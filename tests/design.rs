@@ -304,12 +304,17 @@ fn square_design_has_four_sides_and_its_circumradius() {
 
 #[test]
 #[ignore = "faceted forward solves take minutes; docs/design.md has the command"]
-fn pentagon_to_octagon_designs_have_their_sides() {
-    // More facets need a larger R/w, a narrower ring that facets only when thinner: at 60 mm
-    // eight sides ask for a thinner bilayer than the print lays, so the octagon is larger.
-    for (n, rc) in [(5, 60.0), (6, 60.0), (7, 60.0), (8, 80.0)] {
-        polygon_case(n, rc, 1000);
+fn pentagon_to_octagon_designs_have_their_sides_or_are_refused() {
+    for n in [5, 6, 7] {
+        polygon_case(n, 60.0, 1000);
     }
+    // At 80 mm the solver's count steps from 7 to 9 sides along R/w (kappa w and t held):
+    // refused, naming the count and the nearest target found.
+    assert_refused(
+        "[target]\nshape = \"polygon\"\nsides = 8\ncircumradius_mm = 80.0\n[make]\nroute = \"print\"\n",
+        "design-8",
+        "target.sides",
+    );
 }
 
 /// After its first round a polygon's search moves R/w alone: the ring for another count
