@@ -219,7 +219,7 @@ fn never_n(n: u32, rc: f64, rounds: usize, found: &[Round]) -> Error {
         .collect();
     let held = found.first().map_or(String::new(), |f| {
         format!(
-            " (kappa w = {:.2}, t = {:.3} mm held)",
+            " (kappa w = {:.2} held; t = {:.3} mm where not given)",
             f.kappa_w, f.thickness_mm
         )
     });
@@ -332,7 +332,9 @@ mod test {
         assert_eq!(limit, "target.sides");
         assert!(why.contains("never had 7 sides") && why.contains("10 sides at R/w = 5.08"));
         assert!(
-            why.contains("unfaceted at R/w = 3.75 (kappa w = 4.32, t = 0.150 mm held)"),
+            why.contains(
+                "unfaceted at R/w = 3.75 (kappa w = 4.32 held; t = 0.150 mm where not given)"
+            ),
             "{why}"
         );
         // 6 and 8 are both one off; the fewer sides are named.
