@@ -337,11 +337,9 @@ fn fits(d: &Designer, n: u32, rc: f64, rw: f64, r: f64) -> Result<f64> {
 /// The ring for `sides` (eq. theta, possibly fractional) at mid-radius `r` with kappa w and
 /// the bilayer held at `held`'s (a polygon's search after its first round): w from R/w,
 /// kappa = kappa w / w, the print's active strain re-solved on the same layers (or the
-/// nearest thickness that reaches kappa). Holding
-/// them keeps the ring on one line of the phase diagram, where the count rises with R/w
-/// (eq. theta); re-choosing them per round moved X = R t kappa^2 too and made the count
-/// jump. Refused, naming the binding limit, when the width, the bed or the strain cannot
-/// allow it.
+/// nearest thickness that reaches kappa). Holding them keeps the ring on one line of the
+/// phase diagram, where the count rises with R/w (eq. theta). Refused, naming the binding
+/// limit, when the width, the bed or the strain cannot allow it.
 pub fn ring_held(
     d: &Designer,
     n: u32,

@@ -29,8 +29,8 @@ const PROMISE: f64 = 0.03;
 /// The solver's count over eq. theta's on the designed rings (the thin rings' lowest state
 /// has more sides than eq. theta's rounded count): the first round asks eq. theta for
 /// n / this, so it starts near the R/w it ends at, and the kappa w and bilayer it chooses
-/// and holds suit the rings the search then solves. From the rings the square to octagon
-/// designs ended at (docs/design.md), 1.25 to 1.6.
+/// and holds suit the rings the search then solves (docs/design.md has the ratios the
+/// square to octagon designs ended at).
 const SOLVER_OVER_THETA: f64 = 1.35;
 
 /// The fewest sides, as a fraction of the first count, the first round may ask eq. theta for.
