@@ -304,10 +304,61 @@ fn square_design_has_four_sides_and_its_circumradius() {
 
 #[test]
 #[ignore = "faceted forward solves take minutes; docs/design.md has the command"]
-fn pentagon_to_octagon_designs_have_their_sides() {
-    // More facets need a larger R/w, a narrower ring that facets only when thinner: at 60 mm
-    // eight sides ask for a thinner bilayer than the print lays, so the octagon is larger.
-    for (n, rc) in [(5, 60.0), (6, 60.0), (7, 60.0), (8, 80.0)] {
-        polygon_case(n, rc, 1000);
+fn pentagon_to_octagon_designs_have_their_sides_or_are_refused() {
+    for n in [5, 6, 7] {
+        polygon_case(n, 60.0, 1000);
+    }
+    // At 80 mm the solver's count steps from 7 to 9 sides along R/w (kappa w and t held):
+    // refused, naming the count and the nearest target found.
+    assert_refused(
+        "[target]\nshape = \"polygon\"\nsides = 8\ncircumradius_mm = 80.0\n[make]\nroute = \"print\"\n",
+        "design-8",
+        "target.sides",
+    );
+}
+
+/// After its first round a polygon's search moves R/w alone: the ring for another count
+/// keeps kappa w and, where its layers' strain range reaches the new kappa, the bilayer; its
+/// re-solved active strain gives the ring's kappa (Timoshenko, as the print plan computes
+/// it).
+#[test]
+fn the_polygon_search_holds_kappa_w_and_the_bilayer() {
+    use ribbonfab::design::{correct, guess, Designer};
+    use ribbonfab::print::plan::bilayer_kappa_per_mm;
+    use ribbonfab::profile::ProfileSet;
+    let text =
+        std::fs::read_to_string(common::root().join("examples/designs/octagon.toml")).unwrap();
+    let target = Target::parse(&text, "octagon.toml").unwrap();
+    let profiles = ProfileSet::bundled();
+    let d = Designer::new(&target, &profiles).unwrap();
+    let passive = profiles.material("pla").unwrap().passive_strain.unwrap();
+    let (first, s) = correct::ring(&d, 8, 80.0, 6.0, 80.0).unwrap();
+    let kw0 = first.kappa_per_mm * first.width_mm;
+    // A wider ring has a smaller kappa: the first stack's layers may need a thicker split.
+    let (p, s) = correct::ring_held(&d, 8, 80.0, 5.6, 80.0, (&first, s.as_ref())).unwrap();
+    let s = s.unwrap();
+    for (sides, (q, t)) in [5.6, 5.8, 6.4].map(|n| {
+        (
+            n,
+            correct::ring_held(&d, 8, 80.0, n, 80.0, (&p, Some(&s))).unwrap(),
+        )
+    }) {
+        let t = t.unwrap();
+        let rw = q.mid_radius_mm / q.width_mm;
+        assert!((rw / guess::r_over_w(sides) - 1.0).abs() < 1e-12, "{rw}");
+        let kw = q.kappa_per_mm * q.width_mm;
+        assert!((kw / kw0 - 1.0).abs() < 1e-12, "{kw} {kw0}");
+        assert_eq!(t.thickness_mm, s.thickness_mm, "{sides}");
+        let k = bilayer_kappa_per_mm(
+            t.passive_layer_mm,
+            passive,
+            t.active_layers as f64 * t.active_layer_mm,
+            t.active_strain,
+        );
+        assert!(
+            (k / q.kappa_per_mm - 1.0).abs() < 1e-9,
+            "{k} {}",
+            q.kappa_per_mm
+        );
     }
 }
