@@ -359,8 +359,17 @@ mod charts {
     }
 }
 
-/// The bundled half-ring's nominal inputs and its strain range's high end.
-fn bundled_high_end() -> (ribbonfab::predict::Inputs, ribbonfab::predict::Inputs) {
+/// The bundled half-ring's spec and profiles, its strain range, its nominal inputs and the
+/// range's high end.
+struct BundledRange {
+    spec: Spec,
+    profiles: ProfileSet,
+    range: uncertainty::Range,
+    nominal: ribbonfab::predict::Inputs,
+    high: ribbonfab::predict::Inputs,
+}
+
+fn bundled_range() -> BundledRange {
     let (spec, _) = Spec::load(&common::root().join("examples/pla-half-ring.toml")).unwrap();
     let profiles = ProfileSet::bundled();
     let (nominal, _) = inputs(&spec, &profiles).unwrap();
@@ -368,10 +377,19 @@ fn bundled_high_end() -> (ribbonfab::predict::Inputs, ribbonfab::predict::Inputs
         .unwrap()
         .unwrap();
     let [_, high] = uncertainty::end_inputs(&spec, &profiles, &range, &nominal).unwrap();
-    (
+    BundledRange {
+        high: high.expect("the bundled PLA's range has a high end"),
+        spec,
+        profiles,
+        range,
         nominal,
-        high.expect("the bundled PLA's range has a high end"),
-    )
+    }
+}
+
+/// The bundled half-ring's nominal inputs and its strain range's high end.
+fn bundled_high_end() -> (ribbonfab::predict::Inputs, ribbonfab::predict::Inputs) {
+    let b = bundled_range();
+    (b.nominal, b.high)
 }
 
 /// The range's high end of the bundled half-ring (kappa w = 7.4, intermediate) solved from
@@ -574,14 +592,13 @@ fn the_bundled_high_end_shows_its_regime_from_the_flat_start() {
     use ribbonfab::predict::uncertainty::INTERMEDIATE_END_ACROSS;
     use ribbonfab::spec::Initial;
     use ribbonfab::theory::transitions::Regime;
-    let (spec, _) = Spec::load(&common::root().join("examples/pla-half-ring.toml")).unwrap();
-    let profiles = ProfileSet::bundled();
-    let (nominal, _) = inputs(&spec, &profiles).unwrap();
-    let range = uncertainty::strain_range(&spec, &profiles)
-        .unwrap()
-        .unwrap();
-    let [_, high] = uncertainty::end_inputs(&spec, &profiles, &range, &nominal).unwrap();
-    let high = high.unwrap();
+    let BundledRange {
+        spec,
+        profiles,
+        range,
+        nominal,
+        high,
+    } = bundled_range();
     assert_eq!(high.candidates, vec![Initial::Flat]);
     assert_eq!(
         (high.fallback, high.extra_seeds),
