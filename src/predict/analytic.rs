@@ -104,3 +104,9 @@ pub fn analytic(problem: &Problem) -> Analytic {
 pub fn boundary_distance(a: &Analytic) -> f64 {
     (a.rtk2 / a.faceted_below_rtk2).ln()
 }
+
+/// Whether the calibrated model puts the ribbon beyond the intermediate band, on its
+/// toroidal side: no facets to nucleate there, one start is enough.
+pub fn beyond_band(a: &Analytic) -> bool {
+    boundary_distance(a) >= CALIBRATION.band.ln()
+}

@@ -8,7 +8,7 @@
 //! angle theta_c (eq. theta), `R theta_c` long: the cells must draw a section with its two
 //! corners, at least [`CELLS_PER_FACET_MIN`] cells each.
 
-use super::analytic::{boundary_distance, Analytic, CALIBRATION};
+use super::analytic::{beyond_band, Analytic};
 use crate::error::Result;
 use crate::shell::check::{refusal, too_coarse as shell_too_coarse};
 use crate::shell::mesh::cell_size_mm;
@@ -20,8 +20,7 @@ pub(crate) const CELLS_PER_FACET_MIN: f64 = 2.0;
 /// The longest cell along the midline (mm) that resolves this ribbon's facets, or None when
 /// the ribbon cannot facet (toroidal beyond the intermediate band).
 fn longest_facet_cell_mm(problem: &Problem, an: &Analytic) -> Option<f64> {
-    (boundary_distance(an) < CALIBRATION.band.ln())
-        .then(|| problem.mid_radius_mm * an.theta_c_rad / CELLS_PER_FACET_MIN)
+    (!beyond_band(an)).then(|| problem.mid_radius_mm * an.theta_c_rad / CELLS_PER_FACET_MIN)
 }
 
 /// Why a grid is too coarse, or None.

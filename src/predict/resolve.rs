@@ -3,7 +3,7 @@
 //! (facet nucleation only where it can matter).
 
 use super::accuracy::{self, Choice};
-use super::analytic::{analytic, boundary_distance, Analytic, CALIBRATION};
+use super::analytic::{analytic, beyond_band, Analytic};
 use crate::error::{Error, Result};
 use crate::profile::ProfileSet;
 use crate::shell::{Kappa, Problem, SolveOptions};
@@ -203,7 +203,7 @@ pub(crate) fn rolls_along_geodesic(i: &Inputs, initial: Initial) -> bool {
 /// did, which can end below the energy the flat start reaches.
 pub fn nucleation_candidates(an: &Analytic, span: Span) -> (Vec<Initial>, Option<Initial>) {
     // Above the intermediate band: no facets expected.
-    if boundary_distance(an) >= CALIBRATION.band.ln() {
+    if beyond_band(an) {
         return match span {
             Span::Arc { .. } => (vec![Initial::Toroidal], Some(Initial::Flat)),
             Span::Closed => (vec![Initial::Flat], None),

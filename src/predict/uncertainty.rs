@@ -31,7 +31,7 @@
 //! mesh and its own nucleation seeds.
 
 use super::accuracy::{self, Choice};
-use super::analytic::{analytic, boundary_distance, CALIBRATION};
+use super::analytic::{analytic, beyond_band, boundary_distance};
 use super::resolve::{default_route, inputs, Inputs};
 use super::solve::predict;
 use super::{Prediction, Record};
@@ -306,7 +306,7 @@ pub const INTERMEDIATE_END_ACROSS: usize = 6;
 pub const INTERMEDIATE_END_ASPECT: f64 = 2.0;
 
 /// The factor within which the calibrated faceted boundary X_b matches the solver's
-/// boundary points ([`CALIBRATION`]).
+/// boundary points ([`CALIBRATION`](super::analytic::CALIBRATION)).
 pub const BOUNDARY_SCATTER: f64 = 1.32;
 
 /// An arc's end in the intermediate band of the calibrated model (eq. trans1, trans2), or
@@ -325,12 +325,10 @@ pub const BOUNDARY_SCATTER: f64 = 1.32;
 fn intermediate_end(end: &mut Inputs, nominal: &Inputs) {
     let p = &end.problem;
     let arc = matches!(p.span, crate::spec::Span::Arc { .. });
-    let band = CALIBRATION.band.ln();
-    let d = boundary_distance(&end.analytic);
     if !arc
-        || d >= band
-        || d < -BOUNDARY_SCATTER.ln()
-        || boundary_distance(&nominal.analytic) < band
+        || beyond_band(&end.analytic)
+        || boundary_distance(&end.analytic) < -BOUNDARY_SCATTER.ln()
+        || !beyond_band(&nominal.analytic)
     {
         return;
     }
@@ -393,7 +391,7 @@ fn end_resolved(spec: &Spec, profiles: &ProfileSet, range: &Range, k: usize) -> 
 /// checks pass on it); None otherwise.
 pub fn end_mesh(end: &Inputs, nominal: &Inputs) -> Option<Choice> {
     let p = &end.problem;
-    if boundary_distance(&end.analytic) < CALIBRATION.band.ln() {
+    if !beyond_band(&end.analytic) {
         return None;
     }
     let c = accuracy::choose(end_tolerance(end, nominal), p.width_mm);

@@ -6,7 +6,7 @@
 use super::grid::SweepPoint;
 use super::row::Row;
 use crate::error::Result;
-use crate::predict::analytic::{boundary_distance, Analytic, CALIBRATION};
+use crate::predict::analytic::{beyond_band, Analytic};
 use crate::predict::solve::classify_solution;
 use crate::predict::{inputs, predict, Inputs, Record};
 use crate::profile::ProfileSet;
@@ -112,7 +112,7 @@ pub struct Warm {
 /// nucleate, one minimum), so a toroidal neighbour's shape starts in the same basin and
 /// only the thickness or curvature step is left to solve.
 fn warm_eligible(i: &Inputs) -> bool {
-    boundary_distance(&i.analytic) >= CALIBRATION.band.ln()
+    beyond_band(&i.analytic)
 }
 
 /// Solve one sweep point, from `from` (a solved neighbour) where [`warm_eligible`]
