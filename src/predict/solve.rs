@@ -188,14 +188,7 @@ impl Tried {
     /// more sides past eq. theta's count, so the lowest of a fixed range is not the lowest
     /// the solver can find.
     fn further_seed(&self, i: &Inputs) -> Option<Initial> {
-        let seeds: Vec<u32> = self
-            .attempts
-            .iter()
-            .filter_map(|a| match a.initial {
-                Initial::Polygon { sides } => Some(sides),
-                _ => None,
-            })
-            .collect();
+        let seeds = super::states::polygon_seeds(&self.attempts);
         let given = i
             .candidates
             .iter()

@@ -61,6 +61,17 @@ pub fn paper_facets(a: &Analytic) -> Option<usize> {
     (a.regime == Regime::Faceted).then(|| a.sides.round().max(1.0) as usize)
 }
 
+/// The sides of the polygon seeds among `attempts`, in the order tried.
+pub fn polygon_seeds(attempts: &[super::record::Attempt]) -> Vec<u32> {
+    attempts
+        .iter()
+        .filter_map(|a| match a.initial {
+            Initial::Polygon { sides } => Some(sides),
+            _ => None,
+        })
+        .collect()
+}
+
 /// Whether a lowest state with `facets` sides sits at the upper edge of the polygon seeds
 /// tried (`seeds`, their sides): as many facets as the most-sided seed, or more. The energy
 /// of a thin ring can keep falling with more sides past eq. theta's count, so such a state is

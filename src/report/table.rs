@@ -150,14 +150,7 @@ fn state_choice(r: &Record) -> String {
         None => ", not among the converged states".into(),
     };
     let lowest = r.states.first().map_or("none converged".into(), shape);
-    let seeds: Vec<u32> = r
-        .attempts
-        .iter()
-        .filter_map(|a| match a.initial {
-            crate::spec::Initial::Polygon { sides } => Some(sides),
-            _ => None,
-        })
-        .collect();
+    let seeds = crate::predict::states::polygon_seeds(&r.attempts);
     let edge = match r.states.first().and_then(|s| s.facets) {
         Some(m) if seeds.len() >= 2 && crate::predict::states::at_most_sides_tried(&seeds, m) => {
             format!(
