@@ -8,8 +8,11 @@
 //! initial state, `--descent N` for N steps of steepest descent (the paper's method) with
 //! lambda along the way, `--coarse N` to solve on N triangles first and prolongate that
 //! state to each target mesh (coarse-to-fine continuation), `--geodesic` for
-//! Gauss-Newton steps along their geodesic acceleration, `--tol X` for Newton's tolerance,
-//! `--history` for U every 10 iterations.
+//! Gauss-Newton steps along their geodesic acceleration, `--geodesic-on-stall` for that only
+//! once straight steps stall, `--tol X` for Newton's tolerance, `--history` for U every 10
+//! iterations. Staged solves: `--coarse-geodesic` bends only the coarse stage of `--coarse`,
+//! `--fine-exact-below X` sets the second stage's switch to the true Hessian, `--t-from T`
+//! solves at thickness T first and then at `--t` from there (continuation in thickness).
 use ribbonfab::shell::{solve, Initial, Kappa, Problem, Solution, SolveOptions, Span};
 
 fn main() {
@@ -29,7 +32,9 @@ fn main() {
     let mut coarse = None;
     let mut history = false;
     let mut geodesic = SolveOptions::default().geodesic;
+    let mut geodesic_on_stall = SolveOptions::default().geodesic_on_stall;
     let mut tolerance = SolveOptions::default().tolerance;
+    let mut stage = Stage::default();
     let mut it = args.iter();
     while let Some(a) = it.next() {
         match a.as_str() {
@@ -60,8 +65,12 @@ fn main() {
             "--once" => runs = 1,
             "--history" => history = true,
             "--geodesic" => geodesic = true,
+            "--geodesic-on-stall" => geodesic_on_stall = true,
             "--tol" => tolerance = it.next().and_then(|v| v.parse().ok()).expect("a number"),
             "--coarse" => coarse = it.next().and_then(|v| v.parse().ok()),
+            "--coarse-geodesic" => stage.coarse_geodesic = true,
+            "--fine-exact-below" => stage.fine_exact_below = it.next().and_then(|v| v.parse().ok()),
+            "--t-from" => stage.t_from = it.next().and_then(|v| v.parse().ok()),
             "--descent" => descent = it.next().and_then(|v| v.parse().ok()),
             "--toroidal" => initial = Initial::Toroidal,
             "--overcurved" => initial = Initial::Overcurved,
@@ -127,13 +136,15 @@ fn main() {
             exact_below,
             max_iterations,
             geodesic,
+            geodesic_on_stall,
             tolerance,
             ..SolveOptions::default()
         };
         // Three runs: the machine is shared, so report the fastest and the median wall time.
         let runs: Vec<_> = (0..runs)
             .map(|_| match coarse {
-                Some(c) => coarse_to_fine(&problem, &opts, c),
+                Some(c) => coarse_to_fine(&problem, &opts, c, &stage),
+                None if stage.t_from.is_some() => thin_from_thick(&problem, &opts, &stage),
                 None => solve(&problem, &opts),
             })
             .collect();
@@ -263,21 +274,77 @@ fn coarse_to_fine(
     problem: &Problem,
     opts: &SolveOptions,
     coarse: usize,
+    stage: &Stage,
 ) -> ribbonfab::error::Result<Solution> {
     use ribbonfab::shell::{build_model, prolong::prolong, solve_model};
     let start = std::time::Instant::now();
     let copts = SolveOptions {
         target_triangles: coarse,
+        geodesic: opts.geodesic || stage.coarse_geodesic,
         ..opts.clone()
     };
     let cm = build_model(problem, &copts)?;
     let c = solve(problem, &copts)?;
     let fm = build_model(problem, opts)?;
     let q0 = prolong(&cm, &c.state, &fm);
-    let mut s = solve_model(&fm, q0, opts, None)?;
+    let fopts = SolveOptions {
+        exact_below: stage.fine_exact_below.unwrap_or(opts.exact_below),
+        ..opts.clone()
+    };
+    let mut s = solve_model(&fm, q0, &fopts, None)?;
     eprintln!(
         "coarse {} triangles: {} iterations, {:.3} s, U = {:.4e}; fine {} iterations",
         c.triangles, c.iterations, c.wall_s, c.energy.total, s.iterations
+    );
+    let mid = ribbonfab::shell::measure::midline(&fm, &s.state);
+    s.overcurvature = match problem.span {
+        Span::Arc { opening_rad } => ribbonfab::shell::measure::overcurvature(&mid, opening_rad),
+        Span::Closed => None,
+    };
+    s.iterations += c.iterations;
+    s.wall_s = start.elapsed().as_secs_f64();
+    Ok(s)
+}
+
+/// What the staged solves (`--coarse`, `--t-from`) change between their stages.
+#[derive(Default)]
+struct Stage {
+    /// `--coarse-geodesic`: the coarse stage bends its steps along the geodesic
+    /// acceleration, the fine one does not (unless `--geodesic`).
+    coarse_geodesic: bool,
+    /// `--fine-exact-below X`: the second stage's switch to the true Hessian.
+    fine_exact_below: Option<f64>,
+    /// `--t-from T`: solve at thickness T first (with the geodesic acceleration when
+    /// `--coarse-geodesic`), then at the target thickness from there on the same mesh.
+    t_from: Option<f64>,
+}
+
+/// `--t-from T`: continuation in thickness, one thick stage then the target.
+fn thin_from_thick(
+    problem: &Problem,
+    opts: &SolveOptions,
+    stage: &Stage,
+) -> ribbonfab::error::Result<Solution> {
+    use ribbonfab::shell::{build_model, solve_model};
+    let start = std::time::Instant::now();
+    let thick = Problem {
+        thickness_mm: stage.t_from.unwrap_or(problem.thickness_mm),
+        ..*problem
+    };
+    let topts = SolveOptions {
+        geodesic: opts.geodesic || stage.coarse_geodesic,
+        ..opts.clone()
+    };
+    let c = solve(&thick, &topts)?;
+    let fm = build_model(problem, opts)?;
+    let fopts = SolveOptions {
+        exact_below: stage.fine_exact_below.unwrap_or(opts.exact_below),
+        ..opts.clone()
+    };
+    let mut s = solve_model(&fm, c.state.clone(), &fopts, None)?;
+    eprintln!(
+        "thick t = {} mm: {} iterations, U = {:.4e}; thin {} iterations",
+        thick.thickness_mm, c.iterations, c.energy.total, s.iterations
     );
     let mid = ribbonfab::shell::measure::midline(&fm, &s.state);
     s.overcurvature = match problem.span {

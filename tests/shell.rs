@@ -1298,3 +1298,46 @@ fn the_material_translation_of_a_faceted_ring_is_a_near_null_mode() {
         "curvature of U along the material tangent {soft:.3e}, along a generic direction {stiff:.3e}"
     );
 }
+
+/// Bending the Gauss-Newton steps only once straight ones stall leaves a solve whose steps
+/// never stall as it was (the thick half-ring: the same iterates to the bit), and on a thin
+/// half-ring from flat, whose rolling cuts the straight steps to a few percent, it reaches a
+/// strict minimum in under half the iterations, at most 0.5% above the straight path's (thin
+/// ribbons have many minima of nearly the same energy; at 400 triangles it lies 2.4% below).
+#[test]
+fn geodesic_on_stall_bends_only_a_stalled_solve() {
+    let solve = |p: &Problem, on_stall: bool| {
+        let opts = SolveOptions {
+            target_triangles: 400,
+            geodesic_on_stall: on_stall,
+            ..Default::default()
+        };
+        let sol = shell::solve(p, &opts).unwrap();
+        assert!(sol.converged, "{:?}", sol.stop);
+        assert_eq!(sol.stable, Some(true));
+        check_history(&sol);
+        sol
+    };
+    let thick = half_ring(PI / 2.0);
+    assert_eq!(
+        solve(&thick, false).energy_history,
+        solve(&thick, true).energy_history
+    );
+    let thin = Problem {
+        thickness_mm: 0.05,
+        ..half_ring(PI)
+    };
+    let (straight, bent) = (solve(&thin, false), solve(&thin, true));
+    assert!(
+        2 * bent.iterations < straight.iterations,
+        "{} against {} iterations",
+        bent.iterations,
+        straight.iterations
+    );
+    assert!(
+        bent.energy.total < straight.energy.total * (1.0 + 5e-3),
+        "U {:e} against {:e}",
+        bent.energy.total,
+        straight.energy.total
+    );
+}

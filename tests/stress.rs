@@ -687,8 +687,9 @@ fn stress_rows_and_aspect_measurement() {
 /// The slowest crossed corners, thin (t/w = 1e-3) and tight (R/w = 0.6): the nu = 0.5
 /// ring at kappa w = pi and the 5-degree arcs at kappa w = 4 pi. Each on the solver's grid
 /// with a budget far above the default (how many iterations it needs from flat), with the
-/// geodesic acceleration and from the toroidal start (whether the straight steps or the
-/// start are what costs), and the ring and the nu = 0 arc on other grids.
+/// geodesic acceleration (on every Gauss-Newton step, and only once straight steps stall)
+/// and from the toroidal start (whether the straight steps or the start are what costs), and
+/// the ring and the nu = 0 arc on other grids.
 #[test]
 #[ignore]
 fn stress_slow_corners_measurement() {
@@ -720,7 +721,12 @@ fn stress_slow_corners_measurement() {
     let mut runs: Vec<(Corner, usize, usize, &str)> = Vec::new();
     for c in [ring, arc, arc_nu] {
         let (across, along) = grid(&c);
-        for how in ["straight", "geodesic", "toroidal start"] {
+        for how in [
+            "straight",
+            "geodesic",
+            "geodesic on stall",
+            "toroidal start",
+        ] {
             runs.push((c, across, along, how));
         }
     }
@@ -737,6 +743,7 @@ fn stress_slow_corners_measurement() {
         let o = SolveOptions {
             max_iterations: 20_000,
             geodesic: how == "geodesic",
+            geodesic_on_stall: how == "geodesic on stall",
             initial: if how == "toroidal start" {
                 Initial::Toroidal
             } else {

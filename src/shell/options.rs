@@ -29,6 +29,9 @@ pub struct SolveOptions {
     pub max_saddle_escapes: usize,
     /// Bend Gauss-Newton steps along their geodesic acceleration (off by default).
     pub geodesic: bool,
+    /// Bend them only once straight steps stall (off by default); see
+    /// [`NewtonSettings::geodesic_on_stall`].
+    pub geodesic_on_stall: bool,
     /// The |g0| the tolerance is relative to (None: the first iterate's); see
     /// [`NewtonSettings::reference_gradient`].
     pub reference_gradient: Option<f64>,
@@ -49,6 +52,7 @@ impl Default for SolveOptions {
             exact_below: d.exact_below,
             max_saddle_escapes: d.max_saddle_escapes,
             geodesic: d.geodesic,
+            geodesic_on_stall: d.geodesic_on_stall,
             reference_gradient: d.reference_gradient,
         }
     }
@@ -64,6 +68,7 @@ impl SolveOptions {
             exact_below: self.exact_below,
             max_saddle_escapes: self.max_saddle_escapes,
             geodesic: self.geodesic,
+            geodesic_on_stall: self.geodesic_on_stall,
             reference_gradient: self.reference_gradient,
         }
     }

@@ -75,6 +75,12 @@ pub struct NewtonSettings {
     /// toroidal arcs and cuts those of thin ribbons from flat sixfold, but reaches other,
     /// slightly higher minima there and is slower from polygon seeds.
     pub geodesic: bool,
+    /// Bend Gauss-Newton steps along their geodesic acceleration only once straight ones
+    /// stall: after [`STALL_STEPS`] straight steps in a row cut to [`STALL_LENGTH`] or less,
+    /// every further Gauss-Newton step of the solve is bent. Off by default: from flat it
+    /// cuts a thin half-ring's iterations 5.6x but ends 0.2% higher than the straight path
+    /// (docs/solver.md, "The rolling phase").
+    pub geodesic_on_stall: bool,
     /// The |g0| the tolerance is relative to, when given: a warm start (a state carried over
     /// from another mesh) begins near a minimum, and a tolerance relative to its own small
     /// first gradient would ask for far more than the cold solve did.
@@ -90,10 +96,20 @@ impl Default for NewtonSettings {
             exact_below: 1e-2,
             max_saddle_escapes: 8,
             geodesic: false,
+            geodesic_on_stall: false,
             reference_gradient: None,
         }
     }
 }
+
+/// Straight steps in a row (Gauss-Newton or true-Hessian) cut to [`STALL_LENGTH`] or less
+/// after which [`NewtonSettings::geodesic_on_stall`] bends the Gauss-Newton steps: a few, so
+/// that an occasional cut step does not switch a path whose steps are otherwise full.
+pub const STALL_STEPS: usize = 3;
+
+/// The step length at or below which a straight step counts as stalled: the rolling of a
+/// thin ribbon cuts Gauss-Newton steps to 1e-3..1e-2.
+pub const STALL_LENGTH: f64 = 0.125;
 
 /// One iteration's state, for progress reporting.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -184,7 +200,9 @@ pub fn minimize(
             }
             break;
         }
-        let accel = (settings.geodesic && !exact).then(|| {
+        let bend =
+            settings.geodesic || (settings.geodesic_on_stall && run.stalled_steps >= STALL_STEPS);
+        let accel = (bend && !exact).then(|| {
             let _c = clock(&clocks.solve);
             sys.acceleration(&run.q, &d)
         });
@@ -197,6 +215,14 @@ pub fn minimize(
             let _c = clock(&clocks.line_search);
             linesearch::search(&run.q, run.energy, &sys.free, path, slope, &total)
         };
+        if accel.is_none() {
+            // A bent path is not a straight one stalling: once bending, the count stays.
+            run.stalled_steps = if step.t <= STALL_LENGTH {
+                run.stalled_steps + 1
+            } else {
+                0
+            };
+        }
         match step.energy {
             Some(e) if !step.stalled(run.energy) => run.accept(step.state, e),
             _ => {
@@ -228,6 +254,8 @@ struct Run {
     stop: StopReason,
     escapes: usize,
     stable: Option<bool>,
+    /// Straight steps in a row cut to [`STALL_LENGTH`] or less.
+    stalled_steps: usize,
 }
 
 impl Run {
@@ -255,6 +283,7 @@ impl Run {
             stop: StopReason::MaxIterations,
             escapes: 0,
             stable: None,
+            stalled_steps: 0,
         })
     }
 
