@@ -1303,7 +1303,7 @@ fn the_material_translation_of_a_faceted_ring_is_a_near_null_mode() {
 /// never stall as it was (the thick half-ring: the same iterates to the bit), and on a thin
 /// half-ring from flat, whose rolling cuts the straight steps to a few percent, it reaches a
 /// strict minimum in under half the iterations, at most 0.5% above the straight path's (thin
-/// ribbons have many minima of nearly the same energy; at 400 triangles it lies 2.4% below).
+/// ribbons have many minima of nearly the same energy; on this mesh it lies below).
 #[test]
 fn geodesic_on_stall_bends_only_a_stalled_solve() {
     let solve = |p: &Problem, on_stall: bool| {

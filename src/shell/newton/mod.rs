@@ -77,9 +77,10 @@ pub struct NewtonSettings {
     pub geodesic: bool,
     /// Bend Gauss-Newton steps along their geodesic acceleration only once straight ones
     /// stall: after [`STALL_STEPS`] straight steps in a row cut to [`STALL_LENGTH`] or less,
-    /// every further Gauss-Newton step of the solve is bent. Off by default: from flat it
-    /// cuts a thin half-ring's iterations 5.6x but ends 0.2% higher than the straight path
-    /// (docs/solver.md, "The rolling phase").
+    /// every further Gauss-Newton step of the solve is bent, so a solve whose straight steps
+    /// pass is unchanged. Off by default: it shortens a thin ribbon's rolling from flat
+    /// severalfold but, like `geodesic`, can end in another nearby minimum, and changes the
+    /// state some polygon seeds reach (docs/solver.md, "The rolling phase").
     pub geodesic_on_stall: bool,
     /// The |g0| the tolerance is relative to, when given: a warm start (a state carried over
     /// from another mesh) begins near a minimum, and a tolerance relative to its own small
@@ -108,7 +109,7 @@ impl Default for NewtonSettings {
 pub const STALL_STEPS: usize = 3;
 
 /// The step length at or below which a straight step counts as stalled: the rolling of a
-/// thin ribbon cuts Gauss-Newton steps to 1e-3..1e-2.
+/// thin ribbon cuts Gauss-Newton steps far below it.
 pub const STALL_LENGTH: f64 = 0.125;
 
 /// One iteration's state, for progress reporting.
