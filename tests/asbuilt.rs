@@ -11,17 +11,18 @@ use ribbonfab::print::{self, gcode, parse, Layer, Role, Sector, Stroke};
 use ribbonfab::profile::ProfileSet;
 use ribbonfab::shell::mesh::Mesh;
 use ribbonfab::shell::model::{Geometry, Model};
-use ribbonfab::shell::{Kappa, RadialTable, TABLE_BANDS};
+use ribbonfab::shell::{Kappa, ReferenceField, TABLE_BANDS};
 use ribbonfab::spec::Spec;
+use std::sync::Arc;
 
-const SPEC: &str = "name = \"ab\"\n[ribbon]\nmid_radius_mm = 30.0\nwidth_mm = 6.0\nopening_deg = 180.0\n\
+pub(crate) const SPEC: &str = "name = \"ab\"\n[ribbon]\nmid_radius_mm = 30.0\nwidth_mm = 6.0\nopening_deg = 180.0\n\
     kappa_per_mm = 0.25\npoisson = 0.36\n[print]\nprinter = \"prusa-mk3s\"\nmaterial = \"pla\"\n\
     passive_layer_mm = 0.15\nactive_layer_mm = 0.05\nactive_layers = 3\ncentre_mm = [125.0, 105.0]\n\
     [solver]\ntarget_triangles = 900\n";
 
 /// Radial lines from edge to edge, each bead as wide as its cell `r dtheta` (times
 /// `thicker` inside the mid radius), alternating direction.
-fn radial_layer(sector: &Sector, s: f64, h: f64, z: f64, thicker: f64) -> Layer {
+pub(crate) fn radial_layer(sector: &Sector, s: f64, h: f64, z: f64, thicker: f64) -> Layer {
     let n = (sector.opening_rad * sector.mid_radius_mm() / s).round() as usize;
     let dt = sector.opening_rad / n as f64;
     let steps = 24;
@@ -62,8 +63,13 @@ fn radial_layer(sector: &Sector, s: f64, h: f64, z: f64, thicker: f64) -> Layer 
 }
 
 /// The spec's G-code with its active layers replaced by [`radial_layer`]s, read back and
-/// measured.
+/// measured band by band.
 fn bands_of(spec: &Spec, thicker: f64) -> Vec<Band> {
+    measured_of(spec, thicker, 1).bands
+}
+
+/// [`bands_of`], and in `bins` cells along the ribbon.
+fn measured_of(spec: &Spec, thicker: f64, bins: usize) -> asbuilt::Measured {
     let profiles = ProfileSet::bundled();
     let (plan, _) = print::plan(spec, &profiles).unwrap();
     let mut part = print::part(spec, &plan);
@@ -74,7 +80,7 @@ fn bands_of(spec: &Spec, thicker: f64) -> Vec<Band> {
     }
     let out = gcode::emit(std::slice::from_ref(&part), &plan).unwrap();
     let g = parse::parse(&out.text).unwrap();
-    asbuilt::bands::measure(&g, &plan, &sector, plan.centre_mm, TABLE_BANDS)
+    asbuilt::bands::measure_cells(&g, &plan, &sector, plan.centre_mm, TABLE_BANDS, bins)
 }
 
 /// lambda of the spec on the nominal kappa and on the bands' curvature field (shared with
@@ -112,6 +118,16 @@ fn a_uniform_toolpath_gives_the_nominal_kappa_and_lambda() {
     assert!(
         (built / nominal - 1.0).abs() < 0.005,
         "lambda nominal {nominal} vs as built {built}"
+    );
+    // The same on the cells, a mesh column each along the ribbon.
+    let (i, _) = inputs(&spec, &ProfileSet::bundled()).unwrap();
+    let m = measured_of(&spec, 1.0, asbuilt::bins_for(&i));
+    let (cells, _) = asbuilt::fields(&m.cells, spec.ribbon.mid_radius_mm);
+    let built = asbuilt::inputs_with(&i, cells);
+    let on_cells = predict(&built, None).unwrap().record.overcurvature.unwrap();
+    assert!(
+        (on_cells / nominal - 1.0).abs() < 0.005,
+        "lambda nominal {nominal} vs as built on cells {on_cells}"
     );
 }
 
@@ -161,13 +177,13 @@ fn ring_mesh() -> Mesh {
 #[test]
 fn equal_bands_are_the_constant_curvature_and_zero_strain_the_flat_metric() {
     let k = 0.2;
-    let table = RadialTable::new([-3.0, 3.0], &[k; 6], &[0.0; 6], &[0.0; 6]);
-    assert!(Kappa::Table(table).in_plane_strain().is_none());
+    let table = ReferenceField::radial([-3.0, 3.0], &[k; 6], &[0.0; 6], &[0.0; 6]);
+    assert!(!table.has_strain());
     let geometry = Geometry::Arc {
         mid_radius_mm: 30.0,
     };
     let flat = Model::new(ring_mesh(), geometry, &|_| k, 0.36, 0.3);
-    let kt = Kappa::Table(table);
+    let kt = Kappa::Field(Arc::new(table));
     let tab = Model::new(ring_mesh(), geometry, &|u| kt.at(30.0, u), 0.36, 0.3);
     let zero = Model::with_strain(ring_mesh(), geometry, &|_| k, &|_| [0.0, 0.0], 0.36, 0.3);
     for (a, b) in flat.refs.iter().zip(&tab.refs) {

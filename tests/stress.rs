@@ -584,11 +584,11 @@ fn solve_on_grid_with(c: &Corner, across: usize, along: usize, o: &SolveOptions)
     let half_w = 0.5 * p.width_mm;
     let mesh = Mesh::grid(across + 1, nt, [-half_w, half_w], s_range, closed);
     let r = p.mid_radius_mm;
-    let kappa = p.kappa;
+    let kappa = &p.kappa;
     let model = Model::new(
         mesh,
         Geometry::Arc { mid_radius_mm: r },
-        &move |u| kappa.at(r, u),
+        &|u| kappa.at(r, u),
         p.poisson,
         p.thickness_mm,
     );

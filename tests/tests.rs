@@ -4,6 +4,7 @@
 mod accuracy;
 mod active;
 mod asbuilt;
+mod asbuilt_cells;
 mod asbuilt_latex;
 mod calibrate;
 mod classify;

@@ -18,7 +18,8 @@ use std::path::{Path, PathBuf};
 /// 6: the mesh is stored as the solver's own type, stop reasons and starts typed.
 /// 7: every distinct converged state (`states`).
 /// 8: the estimated and measured memory (`memory`).
-pub(crate) const CACHE_VERSION: u32 = 11;
+/// 12: as-built fields per (u, theta) cell, with the line direction and shear.
+pub(crate) const CACHE_VERSION: u32 = 12;
 
 /// A 128-bit FNV-1a hash (two 64-bit lanes with different offsets), hex encoded. Not
 /// cryptographic: it only has to tell inputs apart.
@@ -76,19 +77,26 @@ pub(crate) fn cache_key(i: &Inputs) -> String {
         Span::Arc { opening_rad } => h.f64("theta0", opening_rad),
         Span::Closed => h.field("span", "closed"),
     };
-    match p.kappa {
-        Kappa::Constant(k) => h.f64("kappa", k),
+    match &p.kappa {
+        Kappa::Constant(k) => h.f64("kappa", *k),
         Kappa::Latex(l) => h
             .f64("rmin", l.profile.r_min_mm)
             .f64("rmax", l.profile.r_max_mm)
             .f64("eps0", l.profile.eps0)
             .f64("gain", l.gain_per_mm),
-        Kappa::Table(t) => {
-            h.f64("u_lo", t.u_lo_mm).f64("u_hi", t.u_hi_mm);
-            for k in 0..t.len {
-                h.f64("k", t.kappa_per_mm[k])
-                    .f64("er", t.radial_strain[k])
-                    .f64("eh", t.hoop_strain[k]);
+        Kappa::Field(f) => {
+            h.f64("u_lo", f.u_mm[0])
+                .f64("u_hi", f.u_mm[1])
+                .f64("t_lo", f.theta_rad[0])
+                .f64("t_hi", f.theta_rad[1])
+                .field("closed", &f.closed.to_string())
+                .field("n_u", &f.n_u.to_string());
+            for c in &f.cells {
+                h.f64("k", c.kappa_per_mm)
+                    .f64("line", c.line_rad)
+                    .f64("er", c.radial_strain)
+                    .f64("eh", c.hoop_strain)
+                    .f64("erh", c.shear_strain);
             }
             &mut h
         }

@@ -21,6 +21,7 @@ pub(crate) mod check;
 pub mod descent;
 pub mod element;
 pub mod export;
+pub mod field;
 pub mod grade;
 pub mod hinge;
 pub mod initial;
@@ -33,11 +34,12 @@ mod problem;
 pub mod prolong;
 mod solution;
 
+pub use field::{Cell, ReferenceField, FIELD_BINS, TABLE_BANDS};
 pub use grade::{Grading, Refinement};
 pub use initial::Initial;
 pub use newton::{Convexify, Progress, StopReason, Timings};
 pub use options::SolveOptions;
-pub use problem::{Kappa, Problem, RadialTable, Span, TABLE_BANDS};
+pub use problem::{Kappa, Problem, Span};
 pub use solution::{ActuatedMesh, Energy, Solution};
 
 use crate::error::{Error, Result};
@@ -97,13 +99,26 @@ pub fn build_model_at(problem: &Problem, options: &SolveOptions, corners: &[f64]
         }
     };
     let r = problem.mid_radius_mm;
-    let kappa = problem.kappa;
+    let kappa = &problem.kappa;
     let geometry = Geometry::Arc { mid_radius_mm: r };
     let (nu, t) = (problem.poisson, problem.thickness_mm);
-    Ok(match problem.kappa.in_plane_strain() {
-        Some(table) => {
-            let strain = move |u| table.strain_at(u);
-            Model::with_strain(mesh, geometry, &move |u| kappa.at(r, u), &strain, nu, t)
+    Ok(match kappa.field() {
+        // A measured field is sampled face by face in (u, theta).
+        Some(field) => {
+            let fields = |c: [f64; 2]| {
+                let cell = field.at(c[0], c[1]);
+                model::Fields {
+                    kappa_per_mm: cell.kappa_per_mm,
+                    line_rad: cell.line_rad,
+                }
+            };
+            let strain = |c: [f64; 2]| field.at(c[0], c[1]).strain();
+            let strain: Option<&dyn Fn([f64; 2]) -> [f64; 3]> = if field.has_strain() {
+                Some(&strain)
+            } else {
+                None
+            };
+            Model::with_fields(mesh, geometry, &fields, strain, nu, t)
         }
         None => Model::new(mesh, geometry, &move |u| kappa.at(r, u), nu, t),
     })

@@ -53,21 +53,34 @@ impl Geometry {
         }
     }
 
-    /// The factor by which the strain `[e_r, e_h]` (along u, along the second coordinate)
-    /// stretches the segment p-q: the metric's ratio along it at its midpoint.
-    pub(crate) fn stretch(&self, p: [f64; 2], q: [f64; 2], strain: [f64; 2]) -> f64 {
-        let du = q[0] - p[0];
-        let ds = match *self {
-            Geometry::Arc { mid_radius_mm } => {
-                // A ring's seam joins theta near 2 pi to theta near 0: the angle between is
-                // the short way round, as in `distance`.
-                let dt = q[1] - p[1];
-                let dt = dt - std::f64::consts::TAU * (dt / std::f64::consts::TAU).round();
-                (mid_radius_mm + 0.5 * (p[0] + q[0])) * dt
-            }
-            Geometry::Straight => q[1] - p[1],
-        };
-        let (a, b) = ((1.0 + strain[0]) * du, (1.0 + strain[1]) * ds);
+    /// The coordinate difference q - p, its second component taken the short way round
+    /// (a ring's seam joins theta near 2 pi to theta near 0, as in `distance`).
+    fn delta(&self, p: [f64; 2], q: [f64; 2]) -> [f64; 2] {
+        let dt = q[1] - p[1];
+        match *self {
+            Geometry::Arc { .. } => [
+                q[0] - p[0],
+                dt - std::f64::consts::TAU * (dt / std::f64::consts::TAU).round(),
+            ],
+            Geometry::Straight => [q[0] - p[0], dt],
+        }
+    }
+
+    /// The (radial, hoop) components in mm of the coordinate step `d` at coordinate u.
+    fn physical(&self, u_mm: f64, d: [f64; 2]) -> [f64; 2] {
+        match *self {
+            Geometry::Arc { mid_radius_mm } => [d[0], (mid_radius_mm + u_mm) * d[1]],
+            Geometry::Straight => d,
+        }
+    }
+
+    /// The factor by which the strain `[e_r, e_h, e_rh]` (along u, along the second
+    /// coordinate, and their shear) stretches the segment p-q: `|(I + E) v| / |v|` for the
+    /// segment's physical vector v at its midpoint.
+    pub(crate) fn stretch(&self, p: [f64; 2], q: [f64; 2], strain: [f64; 3]) -> f64 {
+        let [du, ds] = self.physical(0.5 * (p[0] + q[0]), self.delta(p, q));
+        let [er, eh, erh] = strain;
+        let (a, b) = ((1.0 + er) * du + erh * ds, erh * du + (1.0 + eh) * ds);
         let l2 = du * du + ds * ds;
         if l2 > 0.0 {
             ((a * a + b * b) / l2).sqrt()
@@ -75,6 +88,15 @@ impl Geometry {
             1.0
         }
     }
+}
+
+/// The reference fields at one point of the coordinate domain.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Fields {
+    /// Curvature along the line direction.
+    pub kappa_per_mm: f64,
+    /// The line direction's angle from u (the radial), towards the second coordinate.
+    pub line_rad: f64,
 }
 
 /// Buffers reused across evaluations.
@@ -111,7 +133,11 @@ impl Model {
         poisson: f64,
         thickness_mm: f64,
     ) -> Model {
-        Self::build(mesh, geometry, kappa, None, poisson, thickness_mm)
+        let fields = |c: [f64; 2]| Fields {
+            kappa_per_mm: kappa(c[0]),
+            line_rad: 0.0,
+        };
+        Self::build(mesh, geometry, &fields, None, poisson, thickness_mm)
     }
 
     /// [`Model::new`] on a mid-surface that shrinks in its plane: `strain(u)` = (e_r, e_h),
@@ -127,21 +153,55 @@ impl Model {
         poisson: f64,
         thickness_mm: f64,
     ) -> Model {
-        Self::build(mesh, geometry, kappa, Some(strain), poisson, thickness_mm)
+        let fields = |c: [f64; 2]| Fields {
+            kappa_per_mm: kappa(c[0]),
+            line_rad: 0.0,
+        };
+        let strain = |c: [f64; 2]| {
+            let [er, eh] = strain(c[0]);
+            [er, eh, 0.0]
+        };
+        Self::build(
+            mesh,
+            geometry,
+            &fields,
+            Some(&strain),
+            poisson,
+            thickness_mm,
+        )
+    }
+
+    /// The reference data of fields that vary over the coordinate domain: `fields(u, s)`
+    /// at each face's centroid (bbar = kappa d d^T along the line direction d) and, when
+    /// given, the in-plane strain `[e_r, e_h, e_rh]` at each edge's midpoint (abar from
+    /// the stretched lengths, as in [`Model::with_strain`]).
+    pub fn with_fields(
+        mesh: Mesh,
+        geometry: Geometry,
+        fields: &dyn Fn([f64; 2]) -> Fields,
+        strain: Option<&dyn Fn([f64; 2]) -> [f64; 3]>,
+        poisson: f64,
+        thickness_mm: f64,
+    ) -> Model {
+        Self::build(mesh, geometry, fields, strain, poisson, thickness_mm)
     }
 
     fn build(
         mesh: Mesh,
         geometry: Geometry,
-        kappa: &dyn Fn(f64) -> f64,
-        strain: Option<&dyn Fn(f64) -> [f64; 2]>,
+        fields: &dyn Fn([f64; 2]) -> Fields,
+        strain: Option<&dyn Fn([f64; 2]) -> [f64; 3]>,
         poisson: f64,
         thickness_mm: f64,
     ) -> Model {
         let length = |p: [f64; 2], q: [f64; 2]| {
             let l = geometry.distance(p, q);
             match strain {
-                Some(e) => l * geometry.stretch(p, q, e(0.5 * (p[0] + q[0]))),
+                Some(e) => {
+                    let d = geometry.delta(p, q);
+                    let mid = [0.5 * (p[0] + q[0]), p[1] + 0.5 * d[1]];
+                    l * geometry.stretch(p, q, e(mid))
+                }
                 None => l,
             }
         };
@@ -151,9 +211,23 @@ impl Model {
             .map(|&[v0, v1, v2]| {
                 let (c0, c1, c2) = (mesh.coords[v0], mesh.coords[v1], mesh.coords[v2]);
                 let lengths = [length(c0, c1), length(c0, c2), length(c1, c2)];
-                let du = [c1[0] - c0[0], c2[0] - c0[0]];
-                let uc = (c0[0] + c1[0] + c2[0]) / 3.0;
-                FaceRef::new(lengths, du, kappa(uc), poisson, thickness_mm)
+                // Edge vectors taken the short way, so a face across a ring's seam has
+                // its centroid (and its line direction) where the face is.
+                let (d1, d2) = (geometry.delta(c0, c1), geometry.delta(c0, c2));
+                let centroid = [(c0[0] + c1[0] + c2[0]) / 3.0, c0[1] + (d1[1] + d2[1]) / 3.0];
+                let f = fields(centroid);
+                // bbar = kappa (e_i . d)(e_j . d): with radial lines (line_rad = 0) the
+                // components along d are exactly the du of eq. abbb's diag(kappa, 0).
+                let (cos, sin) = (f.line_rad.cos(), f.line_rad.sin());
+                let along = |d: [f64; 2]| {
+                    if f.line_rad == 0.0 {
+                        return d[0];
+                    }
+                    let [r, h] = geometry.physical(centroid[0], d);
+                    cos * r + sin * h
+                };
+                let du = [along(d1), along(d2)];
+                FaceRef::new(lengths, du, f.kappa_per_mm, poisson, thickness_mm)
             })
             .collect();
         let total: f64 = refs.iter().map(|r| r.area()).sum();

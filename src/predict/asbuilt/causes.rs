@@ -5,8 +5,11 @@
 //! follows the mean kappa to first order, eq. lambda); the in-plane shrink's share is what
 //! the second solve adds to the first. On the latex route the whole curvature change is the
 //! slits' kerf (the strips are as long as the plan's and the sheets uncut otherwise).
+//! What varies along the ribbon (an arc's ends, a ring's seam, a gap) leaves the width-mean
+//! kappa as it is to first order, so it gets no share of its own: it is described from the
+//! cells, and its effect is in the curvature field's column.
 
-use super::{AsBuilt, Band, Shape};
+use super::{AsBuilt, Band, Cells, Shape};
 use crate::shell::Problem;
 use crate::spec::Route;
 
@@ -47,12 +50,74 @@ pub(super) fn list(a: &AsBuilt, problem: &Problem, route: Route) -> Vec<String> 
     out.push(shrink(a, problem, route));
     let size = |c: &Cause| c.lambda.unwrap_or(c.weight).abs();
     out.sort_by(|x, y| size(y).total_cmp(&size(x)));
-    out.into_iter()
+    let mut lines: Vec<String> = out
+        .into_iter()
         .map(|c| match c.lambda {
             Some(l) => format!("{}: lambda {:+.2}%", c.text, 100.0 * l),
             None => format!("{}: mean kappa {:+.2}%", c.text, 100.0 * c.weight),
         })
-        .collect()
+        .collect();
+    lines.extend(along(&a.cells, problem));
+    lines
+}
+
+/// What varies along the ribbon: the end bins of an arc against the rest, and the bin
+/// whose width-mean kappa strays furthest from the cells' mean (a seam, a gap).
+fn along(c: &Cells, problem: &Problem) -> Option<String> {
+    let (n, m) = (c.n_r, c.n_theta);
+    if m < 3 || n == 0 {
+        return None;
+    }
+    // Width means per bin, each band weighted by its area (~ its radius).
+    let r = |j: usize| c.r_mm[0] + (j as f64 + 0.5) * (c.r_mm[1] - c.r_mm[0]) / n as f64;
+    let total: f64 = (0..n).map(r).sum();
+    let bin_mean = |k: usize, v: &dyn Fn(usize) -> f64| {
+        (0..n).map(|j| r(j) * v(c.index(j, k))).sum::<f64>() / total
+    };
+    let kappa: Vec<f64> = (0..m)
+        .map(|k| bin_mean(k, &|i| c.kappa_per_mm[i]))
+        .collect();
+    let active: Vec<f64> = (0..m).map(|k| bin_mean(k, &|i| c.mean_active(i))).collect();
+    let mean = kappa.iter().sum::<f64>() / m as f64;
+    let bin_deg = (c.theta_rad[1] - c.theta_rad[0]).to_degrees() / m as f64;
+    let theta_deg = |k: usize| c.theta_rad[0].to_degrees() + (k as f64 + 0.5) * bin_deg;
+    let inside = if problem.span.is_closed() {
+        0..m
+    } else {
+        1..m - 1
+    };
+    let worst = inside
+        .clone()
+        .max_by(|&x, &y| (kappa[x] - mean).abs().total_cmp(&(kappa[y] - mean).abs()))?;
+    let spread = |v: &[f64]| {
+        let v = &v[inside.clone()];
+        [
+            v.iter().copied().fold(f64::INFINITY, f64::min),
+            v.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        ]
+    };
+    let [a_lo, a_hi] = spread(&active);
+    let ends = if problem.span.is_closed() {
+        String::new()
+    } else {
+        format!(
+            "the end bins hold {:.2} and {:.2} of each active layer (kappa {:.4} and {:.4} /mm), ",
+            active[0],
+            active[m - 1],
+            kappa[0],
+            kappa[m - 1]
+        )
+    };
+    Some(format!(
+        "along the ribbon ({m} bins of {bin_deg:.2} deg): {ends}{} hold {a_lo:.3} .. {a_hi:.3}, kappa furthest from the mean at theta {:+.1} deg ({:+.2}%): in the curvature field's column",
+        if problem.span.is_closed() {
+            "the bins"
+        } else {
+            "the other bins"
+        },
+        theta_deg(worst),
+        100.0 * (kappa[worst] / mean - 1.0)
+    ))
 }
 
 /// The latex route's slits: their kerf narrows the strips, most at the inner edge.
@@ -183,9 +248,10 @@ pub(super) fn lines(a: &AsBuilt) -> Vec<String> {
     let (fl, ff, fr) = shape_text(&a.shape);
     let mut v = vec![
         format!(
-            "as built ({}, {} bands of {band_mm:.2} mm): kappa {:.4} .. {:.4} /mm, width mean {:.4} (nominal {:.4}, {:+.2}%)",
+            "as built ({}, {} bands of {band_mm:.2} mm x {} bins along): kappa {:.4} .. {:.4} /mm, width mean {:.4} (nominal {:.4}, {:+.2}%)",
             a.source,
             a.bands.len(),
+            a.cells.n_theta,
             a.kappa_per_mm[0],
             a.kappa_per_mm[1],
             a.kappa_mean_per_mm,

@@ -1,28 +1,33 @@
 //! As-built prediction: the reference fields of the toolpaths ribbonfab really writes, not
 //! of the plan's nominal layers. The print route's G-code is generated and read back
-//! ([`bands`]); each radial band's plies give, by Timoshenko, a local kappa(u) and the
-//! mid-surface's radial and hoop shrink, which change bbar and abar of eq. abbb
-//! ([`crate::shell::RadialTable`]). The ribbon is solved twice more on the nominal mesh
+//! ([`bands`]) into cells of about 1 mm across by one mesh column or more along the ribbon
+//! (so an arc's ends, a ring's seam or a gap in a layer are seen where they are); each
+//! cell's plies give, by Timoshenko, a local kappa along the active lines' mean direction
+//! and the mid-surface's radial, hoop and shear strain, which change bbar and abar of eq.
+//! abbb face by face ([`crate::shell::ReferenceField`]). Each band's cells summed along the
+//! ribbon are its summary. The ribbon is solved twice more on the nominal mesh
 //! from the nominal starts: on the measured curvature alone, and with the in-plane shrink as
 //! well, so that the record can say which of the two moves the shape. The latex route's
 //! fields come from its cut files instead ([`slits`]): the slits' kerf narrows the strips,
-//! which changes both their strain and the share of the active sheet that pulls.
+//! which changes both their strain and the share of the active sheet that pulls; they are
+//! measured band by band only (one bin along the ribbon).
 
 pub mod bands;
 mod causes;
 pub mod slits;
 
-pub use bands::{Band, Plies};
+pub use bands::{Band, Cells, Measured, Plies};
 
 use super::analytic::analytic;
 use super::resolve::{default_route, Inputs};
 use super::{Prediction, Record};
 use crate::error::{Error, Result};
 use crate::profile::ProfileSet;
-use crate::shell::{Kappa, RadialTable, TABLE_BANDS};
+use crate::shell::{Kappa, ReferenceField, FIELD_BINS, TABLE_BANDS};
 use crate::spec::{Route, Spec};
 use crate::theory::transitions::Regime;
 use serde::{Deserialize, Serialize};
+use std::sync::Arc;
 
 /// The shape one set of reference fields gives.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -53,12 +58,14 @@ impl Shape {
 pub struct AsBuilt {
     /// Where the fields come from.
     pub source: String,
-    /// What each radial band of the G-code holds, inner edge first.
+    /// What each radial band of the G-code holds over the whole length, inner edge first.
     pub bands: Vec<Band>,
+    /// What each cell holds: the fields the as-built solves used, face by face.
+    pub cells: Cells,
     /// The nominal plan's kappa (what the nominal prediction used); for the latex route,
     /// whose kappa(r) varies across the width, its area-weighted mean over the bands.
     pub nominal_kappa_per_mm: f64,
-    /// The smallest and largest band kappa the as-built solves used.
+    /// The smallest and largest band kappa (band summaries).
     pub kappa_per_mm: [f64; 2],
     /// The area-weighted mean of the band kappas.
     pub kappa_mean_per_mm: f64,
@@ -85,24 +92,53 @@ pub struct AsBuilt {
 /// The measured bands of what `spec`'s route writes (the print route's G-code, or the latex
 /// route's slits) and the nominal kappa they are compared with.
 pub fn measure(spec: &Spec, profiles: &ProfileSet) -> Result<(Vec<Band>, f64)> {
+    let (m, nominal) = measure_cells(spec, profiles, 1)?;
+    Ok((m.bands, nominal))
+}
+
+/// [`measure`] with the print route's bands cut into `bins` cells along the ribbon (the
+/// latex route's slits are measured in bands only).
+pub fn measure_cells(spec: &Spec, profiles: &ProfileSet, bins: usize) -> Result<(Measured, f64)> {
+    let sector = crate::print::Sector::of(&spec.ribbon);
     match route_of(spec)? {
         Route::Cut => {
             let plan = crate::cut::plan(spec, profiles)?;
-            let sector = crate::print::Sector::of(&spec.ribbon);
             let bands = slits::measure(&plan, &sector, TABLE_BANDS);
             let nominal = slits::nominal_mean_kappa_per_mm(&plan, &bands);
-            Ok((bands, nominal))
+            let theta = if sector.closed {
+                [0.0, sector.opening_rad]
+            } else {
+                [-0.5 * sector.opening_rad, 0.5 * sector.opening_rad]
+            };
+            let cells = Cells::of_bands(&bands, sector.closed, theta);
+            Ok((Measured { bands, cells }, nominal))
         }
         _ => {
             let printed = crate::print::generate(spec, profiles)?;
             let g = crate::print::parse::parse(&printed.gcode.text)
                 .map_err(|message| Error::ReadBack { message })?;
-            let sector = crate::print::Sector::of(&spec.ribbon);
             let plan = &printed.plan;
-            let bands = bands::measure(&g, plan, &sector, plan.centre_mm, TABLE_BANDS);
-            Ok((bands, plan.kappa_per_mm()))
+            let m = bands::measure_cells(&g, plan, &sector, plan.centre_mm, TABLE_BANDS, bins);
+            Ok((m, plan.kappa_per_mm()))
         }
     }
+}
+
+/// The bins along the ribbon for a solve with `inputs`: one per column of its uniform
+/// mesh, so that a cell is never smaller than a column (finer cells would only be averaged
+/// again by the faces).
+pub fn bins_for(inputs: &Inputs) -> usize {
+    let p = &inputs.problem;
+    let o = &inputs.options;
+    let length = p.mid_radius_mm * p.span.angle_rad();
+    let (_, along) = crate::shell::mesh::resolution(
+        p.width_mm,
+        length,
+        o.target_triangles,
+        o.mesh_size_mm,
+        p.span.is_closed(),
+    );
+    along.clamp(1, FIELD_BINS)
 }
 
 /// The route whose files the as-built prediction reads: print or cut, not the target.
@@ -119,26 +155,30 @@ fn route_of(spec: &Spec) -> Result<Route> {
     Ok(route)
 }
 
-/// The tables of the bands: the curvature alone, and the curvature with the shrink.
-pub fn tables(bands: &[Band], mid_radius_mm: f64) -> (RadialTable, RadialTable) {
+/// The fields of the bands alone (no variation along the ribbon): the curvature alone, and
+/// the curvature with the shrink.
+pub fn tables(bands: &[Band], mid_radius_mm: f64) -> (ReferenceField, ReferenceField) {
     let u = [
         bands.first().map_or(0.0, |b| b.r_mm[0]) - mid_radius_mm,
         bands.last().map_or(0.0, |b| b.r_mm[1]) - mid_radius_mm,
     ];
     let kappa: Vec<f64> = bands.iter().map(|b| b.kappa_per_mm).collect();
-    let zero = vec![0.0; bands.len()];
     let er: Vec<f64> = bands.iter().map(|b| b.radial_strain).collect();
     let eh: Vec<f64> = bands.iter().map(|b| b.hoop_strain).collect();
-    (
-        RadialTable::new(u, &kappa, &zero, &zero),
-        RadialTable::new(u, &kappa, &er, &eh),
-    )
+    let full = ReferenceField::radial(u, &kappa, &er, &eh);
+    (full.without_strain(), full)
 }
 
-/// `nominal` with the reference curvature `table`, on the nominal mesh from its starts.
-pub fn inputs_with(nominal: &Inputs, table: RadialTable) -> Inputs {
+/// The fields of the cells: the curvature alone, and the curvature with the shrink.
+pub fn fields(cells: &Cells, mid_radius_mm: f64) -> (ReferenceField, ReferenceField) {
+    let full = cells.field(mid_radius_mm);
+    (full.without_strain(), full)
+}
+
+/// `nominal` with the reference fields `field`, on the nominal mesh from its starts.
+pub fn inputs_with(nominal: &Inputs, field: ReferenceField) -> Inputs {
     let mut i = nominal.clone();
-    i.problem.kappa = Kappa::Table(table);
+    i.problem.kappa = Kappa::Field(Arc::new(field));
     i.analytic = analytic(&i.problem);
     i
 }
@@ -146,8 +186,8 @@ pub fn inputs_with(nominal: &Inputs, table: RadialTable) -> Inputs {
 /// The measured bands, the nominal kappa, and the inputs of the two as-built solves
 /// (curvature alone, curvature and shrink).
 pub struct Prepared {
-    /// What each band of the G-code holds.
-    pub bands: Vec<Band>,
+    /// What each band and cell of the G-code holds.
+    pub measured: Measured,
     /// The plan's kappa.
     pub nominal_kappa_per_mm: f64,
     /// The solve on the measured curvature alone.
@@ -161,13 +201,13 @@ pub struct Prepared {
 /// Measure `spec`'s G-code and set up the two as-built solves beside `nominal_inputs`.
 pub fn prepare(spec: &Spec, profiles: &ProfileSet, nominal_inputs: &Inputs) -> Result<Prepared> {
     let route = route_of(spec)?;
-    let (bands, nominal_kappa_per_mm) = measure(spec, profiles)?;
-    let (curv, full) = tables(&bands, spec.ribbon.mid_radius_mm);
+    let (measured, nominal_kappa_per_mm) = measure_cells(spec, profiles, bins_for(nominal_inputs))?;
+    let (curv, full) = fields(&measured.cells, spec.ribbon.mid_radius_mm);
     Ok(Prepared {
         route,
         curvature_only: inputs_with(nominal_inputs, curv),
         full: inputs_with(nominal_inputs, full),
-        bands,
+        measured,
         nominal_kappa_per_mm,
     })
 }
@@ -194,7 +234,7 @@ where
 /// shrink) beside `nominal`.
 pub fn compare(p: Prepared, nominal: &Record, c: &Record, f: &Record) -> AsBuilt {
     let Prepared {
-        bands,
+        measured: Measured { bands, cells },
         nominal_kappa_per_mm: nominal_kappa,
         full: inputs,
         route,
@@ -232,6 +272,7 @@ pub fn compare(p: Prepared, nominal: &Record, c: &Record, f: &Record) -> AsBuilt
         regime_change: f.regime != nominal.regime,
         causes: Vec::new(),
         bands,
+        cells,
     };
     a.causes = causes::list(&a, &inputs.problem, route);
     a

@@ -100,7 +100,7 @@ fn strip_integral(a: f64, b: f64, pitch_rad: f64, kerf_mm: f64) -> f64 {
 /// The bands of the latex route's cut files for a ribbon over `sector`, with at most
 /// `most` bands.
 pub fn measure(plan: &Plan, sector: &Sector, most: usize) -> Vec<Band> {
-    let grid = Grid::of(sector, most);
+    let grid = Grid::of(sector, most, 1);
     let slits = slits_of(plan);
     let strips = strips(&slits, plan.slits_closed);
     let k = plan.laser.kerf_mm;
