@@ -248,10 +248,13 @@ pub(super) fn lines(a: &AsBuilt) -> Vec<String> {
     let (fl, ff, fr) = shape_text(&a.shape);
     let mut v = vec![
         format!(
-            "as built ({}, {} bands of {band_mm:.2} mm x {} bins along): kappa {:.4} .. {:.4} /mm, width mean {:.4} (nominal {:.4}, {:+.2}%)",
+            "as built ({}, {} bands of {band_mm:.2} mm{}): kappa {:.4} .. {:.4} /mm, width mean {:.4} (nominal {:.4}, {:+.2}%)",
             a.source,
             a.bands.len(),
-            a.cells.n_theta,
+            match a.cells.n_theta {
+                1 => String::new(),
+                n => format!(" x {n} bins along"),
+            },
             a.kappa_per_mm[0],
             a.kappa_per_mm[1],
             a.kappa_mean_per_mm,
