@@ -59,8 +59,9 @@ pub struct FaceRef {
 
 impl FaceRef {
     /// From the reference edge lengths |x0 x1|, |x0 x2|, |x1 x2| (exact lengths under the
-    /// reference metric, so a flat reference gives zero strain), the coordinate differences
-    /// (du, d second coordinate) of e1 and e2, and kappa at the centroid:
+    /// reference metric, so a flat reference gives zero strain), the components `du` of e1
+    /// and e2 along the direction the reference bends (their u differences for eq. abbb's
+    /// radial bending), and kappa at the centroid:
     /// `abar = [l01^2, (l01^2 + l02^2 - l12^2)/2, l02^2]`, `bbar = J^T diag(kappa, 0) J`.
     pub fn new(
         lengths: [f64; 3],

@@ -6,7 +6,9 @@
 //! `(R+u)(cos theta, sin theta)`), which is an isometric embedding of the paper's metric
 //! `diag(1, (R+u)^2)` (eq. abbb). Evaluating the metric at the centroid instead would leave
 //! spurious shear in the reference. bbar = diag(kappa(u), 0) (eq. abbb) is pulled back
-//! through the coordinate Jacobian of the face's edge vectors.
+//! through the coordinate Jacobian of the face's edge vectors; a measured field
+//! ([`super::field`]) bends each face along its lines instead, bbar = kappa d d^T, and
+//! stretches each edge by its in-plane strain at the edge's midpoint.
 //!
 //! Parallel evaluation is deterministic: per-edge and per-face results are computed in
 //! parallel into vectors in index order, and every sum runs serially in that order.

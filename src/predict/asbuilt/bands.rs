@@ -1,9 +1,12 @@
-//! The toolpaths a print-route spec really writes, measured band by band: its G-code
+//! The toolpaths a print-route spec really writes, measured cell by cell: its G-code
 //! ([`crate::print::generate`]) read back ([`crate::print::parse`]), each layer's filament
-//! volume per unit area over its height in equal radial bands, and how closely the active
-//! beads follow the radial direction along which kappa is programmed. Timoshenko's formula
+//! volume per unit area over its height in cells of equal radial bands by equal bins along
+//! the ribbon, and the active beads' mean direction (their doubled angle, a line having no
+//! sense) and how closely they keep to it. Timoshenko's formula
 //! ([`crate::theory::timoshenko`], with equal moduli as [`crate::print::plan`] uses it)
-//! turns each band's plies into its reference curvature and its mid-surface shrink.
+//! turns each cell's plies into its reference curvature along the lines and its
+//! mid-surface strain; a band's summary is its cells summed along the ribbon, with the
+//! lines' mean cos^2 to radial as the share of their shrink along u.
 
 use crate::geom::Point;
 use crate::print::parse::Gcode;
