@@ -329,7 +329,7 @@ fn thin_from_thick(
     let start = std::time::Instant::now();
     let thick = Problem {
         thickness_mm: stage.t_from.unwrap_or(problem.thickness_mm),
-        ..*problem
+        ..problem.clone()
     };
     let topts = SolveOptions {
         geodesic: opts.geodesic || stage.coarse_geodesic,

@@ -288,7 +288,12 @@ fn polygon_case(sides: u32, rc: f64, triangles: usize) {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let p = predict_json(&dir.join("out").join("spec.toml"));
+    // The design's claim is the nominal prediction; the range's ends are other ribbons.
+    let p: serde_json::Value = serde_json::from_slice(&predict_stdout(
+        &dir.join("out").join("spec.toml"),
+        &["--json", "--no-range"],
+    ))
+    .unwrap();
     assert_eq!(p["regime"], "faceted");
     assert_eq!(p["facets"], sides);
     // The kept solution is the lowest of the distinct states found.
@@ -303,11 +308,16 @@ fn square_design_has_four_sides_and_its_circumradius() {
 }
 
 #[test]
-#[ignore = "faceted forward solves take minutes; docs/design.md has the command"]
-fn pentagon_to_octagon_designs_have_their_sides_or_are_refused() {
-    for n in [5, 6, 7] {
+fn pentagon_and_heptagon_designs_have_their_sides_and_circumradius() {
+    for n in [5, 7] {
         polygon_case(n, 60.0, 1000);
     }
+}
+
+#[test]
+#[ignore = "faceted forward solves take minutes; docs/design.md has the command"]
+fn hexagon_and_octagon_designs_have_their_sides_or_are_refused() {
+    polygon_case(6, 60.0, 1000);
     // At 80 mm the solver's count steps from 7 to 9 sides along R/w (kappa w and t held):
     // refused, naming the count and the nearest target found.
     assert_refused(

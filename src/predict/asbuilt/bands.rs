@@ -377,18 +377,25 @@ pub struct Cells {
     /// Bins along the ribbon.
     pub n_theta: usize,
     /// Timoshenko's curvature along the lines' mean direction.
+    #[serde(serialize_with = "compact::list")]
     pub kappa_per_mm: Vec<f64>,
     /// The active lines' mean direction from radial, towards increasing theta.
+    #[serde(serialize_with = "compact::list")]
     pub line_deg: Vec<f64>,
     /// Mid-surface strain along u.
+    #[serde(serialize_with = "compact::list")]
     pub radial_strain: Vec<f64>,
     /// Mid-surface strain along the ribbon.
+    #[serde(serialize_with = "compact::list")]
     pub hoop_strain: Vec<f64>,
     /// Mid-surface shear strain (radial, hoop).
+    #[serde(serialize_with = "compact::list")]
     pub shear_strain: Vec<f64>,
     /// The passive layer's volume over cell area x layer height.
+    #[serde(serialize_with = "compact::list")]
     pub passive_volume: Vec<f64>,
     /// Each active layer's volume over cell area x layer height, layer by layer.
+    #[serde(serialize_with = "compact::lists")]
     pub active_volume: Vec<Vec<f64>>,
 }
 
@@ -498,5 +505,34 @@ impl Plies {
             (p + a * self.radial_alignment) / h,
             (p + a * (1.0 - self.radial_alignment)) / h,
         ]
+    }
+}
+
+/// The cells' numbers to five significant digits in JSON: they come from beads a tenth of a
+/// millimetre wide, so further digits are noise, and a ribbon has thousands of cells.
+mod compact {
+    use serde::ser::{SerializeSeq, Serializer};
+
+    fn round(v: f64) -> f64 {
+        if v == 0.0 || !v.is_finite() {
+            return v;
+        }
+        format!("{v:.4e}").parse().unwrap_or(v)
+    }
+
+    pub fn list<S: Serializer>(v: &[f64], s: S) -> Result<S::Ok, S::Error> {
+        let mut seq = s.serialize_seq(Some(v.len()))?;
+        for &x in v {
+            seq.serialize_element(&round(x))?;
+        }
+        seq.end()
+    }
+
+    pub fn lists<S: Serializer>(v: &[Vec<f64>], s: S) -> Result<S::Ok, S::Error> {
+        let rounded: Vec<Vec<f64>> = v
+            .iter()
+            .map(|l| l.iter().map(|&x| round(x)).collect())
+            .collect();
+        serde::Serialize::serialize(&rounded, s)
     }
 }
