@@ -372,3 +372,51 @@ fn a_lowest_state_at_the_edge_of_the_seeds_is_seeded_further_out() {
         "{e}"
     );
 }
+
+/// `solver.rank_refinement`: the close faceted states are re-solved on a finer mesh graded at
+/// their own corners, and the list is ranked by it; the target mesh's U stays beside it.
+#[test]
+fn close_states_are_ranked_on_the_finer_mesh() {
+    let text = thin_ring(5.0, 900).replace(
+        "max_iterations",
+        "rank_refinement = [2.0]\nrank_within = 1.0\nmax_iterations",
+    );
+    let r = predict_json("states-rank", &text);
+    let states = r["states"].as_array().unwrap();
+    let refined: Vec<&Value> = states
+        .iter()
+        .filter(|s| s["refined"][0].is_object())
+        .collect();
+    assert!(refined.len() >= 2, "{states:?}");
+    let fine = |s: &Value| f(&s["refined"][0]["energy"]["total"]);
+    for (k, s) in refined.iter().enumerate() {
+        let l = &s["refined"][0];
+        // About twice the target mesh's triangles, and a state of the same ring: the finer
+        // mesh resolves the corners better, so U moves by a mesh error, not by a factor.
+        let tri = f(&l["triangles"]) / f(&s["triangles"]);
+        assert!((1.8..=2.2).contains(&tri), "{l}");
+        let du = fine(s) / f(&s["energy"]["total"]) - 1.0;
+        assert!(du.abs() < 0.25, "{s}");
+        if k > 0 && refined.iter().all(|s| s["refined"][0]["converged"] == true) {
+            assert!(
+                fine(s) >= fine(refined[k - 1]),
+                "not ranked by the fine U: {refined:?}"
+            );
+        }
+    }
+    // The contenders lead the list, and the lowest is the first.
+    assert!(states[0]["refined"][0].is_object());
+    assert_eq!(states[0]["lowest"], true);
+    assert_eq!(r["facets"], states[0]["facets"]);
+    assert_eq!(f(&r["energy"]["total"]), f(&states[0]["energy"]["total"]));
+    // The key is validated by name.
+    let bad = thin_ring(5.0, 900).replace(
+        "max_iterations",
+        "rank_refinement = [2.0, 1.5]\nmax_iterations",
+    );
+    let e = Spec::parse(&bad).unwrap_err().to_string();
+    assert!(
+        e.contains("solver.rank_refinement") && e.contains("increasing"),
+        "{e}"
+    );
+}

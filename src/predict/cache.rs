@@ -18,7 +18,7 @@ use std::path::{Path, PathBuf};
 /// 6: the mesh is stored as the solver's own type, stop reasons and starts typed.
 /// 7: every distinct converged state (`states`).
 /// 8: the estimated and measured memory (`memory`).
-pub(crate) const CACHE_VERSION: u32 = 11;
+pub(crate) const CACHE_VERSION: u32 = 12;
 
 /// A 128-bit FNV-1a hash (two 64-bit lanes with different offsets), hex encoded. Not
 /// cryptographic: it only has to tell inputs apart.
@@ -105,7 +105,9 @@ pub(crate) fn cache_key(i: &Inputs) -> String {
         .field("grading", &format!("{:?}", o.grading));
     h.field("candidates", &format!("{:?}", i.candidates))
         .field("fallback", &format!("{:?}", i.fallback))
-        .field("extra_seeds", &i.extra_seeds.to_string());
+        .field("extra_seeds", &i.extra_seeds.to_string())
+        .field("rank_refinement", &format!("{:?}", i.rank_refinement))
+        .f64("rank_within", i.rank_within);
     h.hex()
 }
 

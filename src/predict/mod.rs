@@ -2,7 +2,8 @@
 //! coarse for the ribbon is refused, [`coarse`]), check that its solve fits in memory
 //! ([`memory`]), solve it from the initial states that can matter ([`solve`]), classify the
 //! regime of each result ([`classify`]) beside the paper's analytic model ([`analytic`]), list the
-//! distinct states ([`states`]) and report them ([`record`]). Predictions are cached by a
+//! distinct states ([`states`]), re-solve the close ones on a finer mesh before ranking them
+//! ([`rank`]), and report them ([`record`]). Predictions are cached by a
 //! content hash of their inputs ([`cache`]).
 #![warn(missing_docs)]
 
@@ -13,6 +14,7 @@ pub mod cache;
 pub mod classify;
 pub(crate) mod coarse;
 pub mod memory;
+pub mod rank;
 pub mod record;
 pub(crate) mod regrade;
 pub mod resolve;

@@ -32,6 +32,15 @@ pub(crate) fn resolved(found: &[f64], graded_at: &[f64], core_rad: f64, closed: 
             .all(|&c| graded_at.iter().any(|&g| dist(c, g) <= core_rad))
 }
 
+/// A solution and the mesh it is on: the options that built it and the corners (theta,
+/// rad) its columns are graded at, which a finer re-solve prolongs it from.
+#[derive(Debug, Clone)]
+pub(crate) struct OnMesh {
+    pub(crate) sol: Solution,
+    pub(crate) options: shell::SolveOptions,
+    pub(crate) graded_at: Vec<f64>,
+}
+
 /// `sol` (solved with `options`), re-solved on meshes graded at its own corners while it is
 /// a converged faceted state whose corners the mesh does not resolve.
 pub(crate) fn regraded(
@@ -39,11 +48,17 @@ pub(crate) fn regraded(
     options: &shell::SolveOptions,
     mut sol: Solution,
     progress: Option<super::solve::ProgressFn>,
-) -> Result<Solution> {
+) -> Result<OnMesh> {
     let p = &i.problem;
     let refinement = match options.grading {
         Grading::SeedCorners(r) => r,
-        Grading::Uniform => return Ok(sol),
+        Grading::Uniform => {
+            return Ok(OnMesh {
+                sol,
+                options: options.clone(),
+                graded_at: Vec::new(),
+            })
+        }
     };
     let core_rad = refinement.core_half_widths * shell::corner_width_mm(p) / p.mid_radius_mm;
     let mut graded_at = shell::graded_corners(p, options);
@@ -61,5 +76,9 @@ pub(crate) fn regraded(
         opts = shell::regrading(&opts);
         graded_at = cls.corners_rad;
     }
-    Ok(sol)
+    Ok(OnMesh {
+        sol,
+        options: opts,
+        graded_at,
+    })
 }

@@ -30,6 +30,11 @@ pub struct Inputs {
     /// Polygon seeds a prediction may add past the edge of `candidates`' polygon range
     /// (`solver.extra_seeds`; 0 when the spec names its start).
     pub extra_seeds: usize,
+    /// Triangle factors of the finer meshes the close faceted states are ranked on
+    /// (`solver.rank_refinement`; empty: ranked on the target mesh).
+    pub rank_refinement: Vec<f64>,
+    /// The relative gap within which a faceted state is a close call (`solver.rank_within`).
+    pub rank_within: f64,
     /// The paper's analytic model of the same ribbon.
     pub analytic: Analytic,
     /// The mesh and tolerance chosen for `solver.tolerance_overcurvature` (None when the spec
@@ -165,6 +170,8 @@ pub fn inputs(spec: &Spec, profiles: &ProfileSet) -> Result<(Inputs, Vec<String>
         } else {
             0
         },
+        rank_refinement: spec.solver.rank_refinement.clone(),
+        rank_within: spec.solver.rank_within,
         analytic: an,
         accuracy,
     };

@@ -11,6 +11,7 @@ use crate::error::{Error, Result};
 use crate::numeric::{cross3 as cross, sub3 as sub};
 use crate::shell::{self, Solution};
 use crate::spec::{Initial, Span};
+use crate::theory::transitions::Regime;
 use rayon::prelude::*;
 
 /// Told about every accepted Newton step of every start (from several threads at once).
@@ -134,7 +135,16 @@ pub fn predict(i: &Inputs, progress: Option<ProgressFn>) -> Result<Prediction> {
         tried.solve(i, &[f], progress);
         crate::interrupt::check()?;
     }
-    let states = distinct(&tried.found, &i.analytic);
+    let mut states = distinct(&tried.found, &i.analytic);
+    if let Some(win) = super::rank::rank(i, &mut states, &tried.solved, progress) {
+        // The top-level keys describe the lowest state: its target-mesh solution.
+        if let Some((_, on)) = tried.solved.iter().find(|(c, _)| *c == win) {
+            let p = &i.problem;
+            let cls = classify_solution(&on.sol, p.span, p.mid_radius_mm, p.width_mm);
+            tried.best = Some((on.sol.clone(), cls));
+        }
+    }
+    crate::interrupt::check()?;
     let (sol, cls) = match tried.best {
         Some(b) => b,
         None => return Err(tried.first_err.unwrap_or(Error::NoInitialState)),
@@ -151,6 +161,9 @@ struct Tried {
     attempts: Vec<Attempt>,
     /// The converged ones, for the state list.
     found: Vec<Found>,
+    /// The converged faceted ones and their meshes, when close states are ranked on finer
+    /// meshes (`solver.rank_refinement`).
+    solved: Vec<(Initial, super::regrade::OnMesh)>,
     best: Option<(Solution, Classification)>,
     first_err: Option<Error>,
 }
@@ -159,7 +172,7 @@ impl Tried {
     /// Solve `candidates` in parallel and fold them in: converged first, then the lower
     /// energy (ties: first tried).
     fn solve(&mut self, i: &Inputs, candidates: &[Initial], progress: Option<ProgressFn>) {
-        let results: Vec<(Initial, Result<Solution>)> = candidates
+        let results: Vec<(Initial, Result<super::regrade::OnMesh>)> = candidates
             .par_iter()
             .map(|c| {
                 let mut o = i.options.clone();
@@ -172,7 +185,7 @@ impl Tried {
             .collect();
         for (c, r) in results {
             match r {
-                Ok(sol) => self.add(i, c, sol),
+                Ok(on) => self.add(i, c, on),
                 Err(e) => {
                     self.first_err.get_or_insert(e);
                 }
@@ -211,10 +224,14 @@ impl Tried {
         (!seeds.contains(&next)).then_some(Initial::Polygon { sides: next })
     }
 
-    fn add(&mut self, i: &Inputs, initial: Initial, sol: Solution) {
+    fn add(&mut self, i: &Inputs, initial: Initial, on: super::regrade::OnMesh) {
         // Facets as the classifier counts them, as for the chosen solution.
         let p = &i.problem;
-        let cls = classify_solution(&sol, p.span, p.mid_radius_mm, p.width_mm);
+        let cls = classify_solution(&on.sol, p.span, p.mid_radius_mm, p.width_mm);
+        if on.sol.converged && cls.regime == Regime::Faceted && !i.rank_refinement.is_empty() {
+            self.solved.push((initial, on.clone()));
+        }
+        let sol = on.sol;
         self.attempts.push(Attempt {
             initial,
             converged: sol.converged,
@@ -231,6 +248,7 @@ impl Tried {
                 energy: sol.energy,
                 overcurvature: sol.overcurvature,
                 stable: sol.stable,
+                triangles: sol.triangles,
             });
         }
         let better = match &self.best {

@@ -27,9 +27,17 @@ pub struct State {
     pub facets: Option<usize>,
     /// The classified regime of the state.
     pub regime: Regime,
-    /// U and its stretching and bending parts (of the first start that reached it).
+    /// U and its stretching and bending parts (of the first start that reached it), on
+    /// the target mesh.
     pub energy: Energy,
-    /// U minus the lowest state's U (0 for the lowest).
+    /// Triangles of the mesh `energy` is on.
+    #[serde(default)]
+    pub triangles: usize,
+    /// The same state re-solved on finer meshes graded at its own corners, coarsest first,
+    /// when it was a close call (`solver.rank_refinement`); empty otherwise.
+    #[serde(default)]
+    pub refined: Vec<Refined>,
+    /// U minus the lowest state's U on the target mesh (0 for the lowest there).
     pub gap_to_lowest: f64,
     /// `gap_to_lowest` over the lowest state's U.
     pub relative_gap: f64,
@@ -37,11 +45,29 @@ pub struct State {
     pub overcurvature: Option<f64>,
     /// A strict local minimum (positive definite true Hessian); null when not tested.
     pub stable: Option<bool>,
-    /// The lowest-energy state (the one the top-level keys describe when it converged).
+    /// The lowest-energy state (the one the top-level keys describe when it converged):
+    /// by the finest mesh its close competitors were all re-solved on, else the target mesh's.
     pub lowest: bool,
     /// The state the paper's rule predicts: in the faceted regime the polygon with the
     /// rounded number of sides of eq. theta, elsewhere the unfaceted shape.
     pub paper_rule: bool,
+}
+
+/// One state re-solved on a finer mesh.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Refined {
+    /// Triangles of the finer mesh.
+    pub triangles: usize,
+    /// U and its parts there.
+    pub energy: Energy,
+    /// U minus the lowest U among the states re-solved on this level (0 for that one).
+    pub relative_gap: f64,
+    /// Facets as the classifier counts them there (a state may turn into another).
+    pub facets: Option<usize>,
+    /// Whether this re-solve converged (the ranking uses converged levels only).
+    pub converged: bool,
+    /// Newton iterations of this re-solve alone.
+    pub iterations: usize,
 }
 
 /// A converged solve as the state list needs it.
@@ -53,6 +79,7 @@ pub(crate) struct Found {
     pub(crate) energy: Energy,
     pub(crate) overcurvature: Option<f64>,
     pub(crate) stable: Option<bool>,
+    pub(crate) triangles: usize,
 }
 
 /// The facets the paper's rule predicts: the rounded eq. theta count where the calibrated
@@ -102,6 +129,8 @@ pub(crate) fn distinct(found: &[Found], analytic: &Analytic) -> Vec<State> {
             facets: f.facets,
             regime: f.regime,
             energy: f.energy,
+            triangles: f.triangles,
+            refined: Vec::new(),
             gap_to_lowest: 0.0,
             relative_gap: 0.0,
             overcurvature: f.overcurvature,
@@ -149,6 +178,7 @@ mod test {
             },
             overcurvature: None,
             stable: Some(true),
+            triangles: 3500,
         }
     }
 

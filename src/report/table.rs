@@ -142,11 +142,17 @@ fn state_choice(r: &Record) -> String {
     let found = r.states.iter().position(|s| s.paper_rule);
     let where_rule = match found {
         Some(0) => ", the lowest".to_string(),
-        Some(k) => format!(
-            ", state {} (+{:.2}% above the lowest)",
-            k + 1,
-            100.0 * r.states[k].relative_gap
-        ),
+        Some(k) => {
+            // Ranked on a finer mesh, the gap that ranked it.
+            let s = &r.states[k];
+            let gap = match s.refined.last() {
+                Some(l) if l.converged && r.states[0].refined.len() == s.refined.len() => {
+                    l.relative_gap
+                }
+                _ => s.relative_gap,
+            };
+            format!(", state {} (+{:.2}% above the lowest)", k + 1, 100.0 * gap)
+        }
         None => ", not among the converged states".into(),
     };
     let lowest = r.states.first().map_or("none converged".into(), shape);
@@ -185,16 +191,31 @@ fn state_rows(r: &Record) -> Vec<(String, String)> {
                 .iter()
                 .map(crate::predict::record::initial_name)
                 .collect();
+            let finer: String = s
+                .refined
+                .iter()
+                .map(|l| {
+                    let facets = l.facets.map_or("no".into(), |n| n.to_string());
+                    let stop = if l.converged { "" } else { ", not converged" };
+                    format!(
+                        "; on {} triangles U = {:.4e} (+{:.2}%, {facets} facets{stop})",
+                        l.triangles,
+                        l.energy.total,
+                        100.0 * l.relative_gap
+                    )
+                })
+                .collect();
             (
                 format!("state {}", k + 1),
                 format!(
-                    "{}: U = {:.4e} (stretching {:.4e}, bending {:.4e}), +{:.2}% ({:+.3e}){lambda}{stable}; from {}",
+                    "{}: U = {:.4e} (stretching {:.4e}, bending {:.4e}), +{:.2}% ({:+.3e}) on {} triangles{lambda}{stable}{finer}; from {}",
                     shape(s),
                     s.energy.total,
                     s.energy.stretching,
                     s.energy.bending,
                     100.0 * s.relative_gap,
                     s.gap_to_lowest,
+                    s.triangles,
                     starts.join(", ")
                 ),
             )

@@ -160,10 +160,31 @@ pub fn solve_regraded(
     corners: &[f64],
     progress: Option<&(dyn Fn(Progress) + Sync)>,
 ) -> Result<Solution> {
-    let start = std::time::Instant::now();
     let (previous, previous_corners) = previous;
-    let from = build_model_at(problem, options, previous_corners)?;
-    let model = build_model_at(problem, &regrading(options), corners)?;
+    solve_prolonged(
+        problem,
+        (previous, options, previous_corners),
+        &regrading(options),
+        corners,
+        progress,
+    )
+}
+
+/// Solve on the mesh of `options` graded at `corners`, starting from `previous`'s state
+/// prolonged from the mesh it was solved on (`previous_options` graded at
+/// `previous_corners`): a re-grading at the same budget, or a finer mesh of a state already
+/// found. Iterations and wall time add to the previous solve's.
+pub fn solve_prolonged(
+    problem: &Problem,
+    previous: (&Solution, &SolveOptions, &[f64]),
+    options: &SolveOptions,
+    corners: &[f64],
+    progress: Option<&(dyn Fn(Progress) + Sync)>,
+) -> Result<Solution> {
+    let start = std::time::Instant::now();
+    let (previous, previous_options, previous_corners) = previous;
+    let from = build_model_at(problem, previous_options, previous_corners)?;
+    let model = build_model_at(problem, options, corners)?;
     let q0 = prolong::prolong(&from, &previous.state, &model);
     // Converged as far as the previous solve was: relative to its first gradient.
     let warm = SolveOptions {

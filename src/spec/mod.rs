@@ -154,7 +154,20 @@ pub struct SolverSettings {
     /// time, while the lowest state has as many sides as the most-sided seed tried (or as
     /// few as the fewest) (`solver.extra_seeds`; 0, the default, keeps the range).
     pub extra_seeds: usize,
+    /// Triangle factors (over `target_triangles`) of the finer meshes, graded at each
+    /// state's own corners, on which the close faceted states are re-solved, each from the
+    /// previous one's solution, and ranked by the last (`solver.rank_refinement`; empty,
+    /// the default, ranks on the target mesh).
+    pub rank_refinement: Vec<f64>,
+    /// The relative gap to the lowest state's U within which faceted states are re-solved
+    /// on the finer meshes (`solver.rank_within`).
+    pub rank_within: f64,
 }
+
+/// Faceted states within this fraction of the lowest state's U are re-solved on the finer
+/// meshes of `solver.rank_refinement` before they are ranked: the states of a thin ring lie
+/// a few percent apart, as close as the target mesh's error on their corners.
+pub const RANK_WITHIN_DEFAULT: f64 = 0.05;
 
 impl Default for SolverSettings {
     fn default() -> Self {
@@ -175,6 +188,8 @@ impl Default for SolverSettings {
             graded: false,
             as_built: false,
             extra_seeds: 0,
+            rank_refinement: Vec::new(),
+            rank_within: RANK_WITHIN_DEFAULT,
         }
     }
 }

@@ -86,6 +86,11 @@ pub struct SolverToml {
     pub as_built: Option<bool>,
     /// Polygon seeds past the edge of the nucleation range while the lowest state sits there.
     pub extra_seeds: Option<i64>,
+    /// Triangle factors of the finer meshes close faceted states are re-solved on before
+    /// they are ranked.
+    pub rank_refinement: Option<Vec<f64>>,
+    /// The relative energy gap to the lowest state within which a state is a close call.
+    pub rank_within: Option<f64>,
 }
 
 /// `initial = "flat" | "toroidal" | "overcurved"`, `initial = { lobes = 5, amplitude_mm = 0.5 }`

@@ -444,12 +444,46 @@ fn validate_solver(s: &raw::SolverToml) -> Result<SolverSettings> {
         }
         out.extra_seeds = n as usize;
     }
+    if let Some(levels) = &s.rank_refinement {
+        out.rank_refinement = validate_rank_refinement(levels)?;
+    }
+    if let Some(g) = s.rank_within {
+        out.rank_within = check_range(
+            "solver.rank_within",
+            g,
+            0.0,
+            1.0,
+            false,
+            true,
+            " (relative)",
+        )?;
+    }
     out.auto_initial = s.initial.is_none();
     out.initial = s
         .initial
         .as_ref()
         .map_or(Ok(Initial::Flat), validate_initial)?;
     Ok(out)
+}
+
+/// The finest re-solve `solver.rank_refinement` may ask for, in target meshes.
+const MAX_RANK_REFINEMENT: f64 = 16.0;
+
+/// `solver.rank_refinement`: increasing triangle factors above 1, at most
+/// [`MAX_RANK_REFINEMENT`] (each level is one more solve per close state).
+fn validate_rank_refinement(levels: &[f64]) -> Result<Vec<f64>> {
+    let mut last = 1.0;
+    for &f in levels {
+        if !(f.is_finite() && f > last && f <= MAX_RANK_REFINEMENT) {
+            return Err(Error::invalid(
+                "solver.rank_refinement",
+                format!("{levels:?}"),
+                format!("expected increasing factors of target_triangles, each above the previous (above 1 for the first) and at most {MAX_RANK_REFINEMENT}, e.g. [2.0] or [2.0, 4.0]"),
+            ));
+        }
+        last = f;
+    }
+    Ok(levels.to_vec())
 }
 
 /// `solver.route`: which fabricated curvature the prediction uses.
