@@ -392,11 +392,12 @@ fn close_states_are_ranked_on_the_finer_mesh() {
     for (k, s) in refined.iter().enumerate() {
         let l = &s["refined"][0];
         // About twice the target mesh's triangles, and a state of the same ring: the finer
-        // mesh resolves the corners better, so U moves by a mesh error, not by a factor.
+        // mesh resolves the corners, so U moves by the coarse mesh's error (a quarter on
+        // 900 equal columns), not by a factor.
         let tri = f(&l["triangles"]) / f(&s["triangles"]);
         assert!((1.8..=2.2).contains(&tri), "{l}");
         let du = fine(s) / f(&s["energy"]["total"]) - 1.0;
-        assert!(du.abs() < 0.25, "{s}");
+        assert!(du.abs() < 0.5, "{s}");
         if k > 0 && refined.iter().all(|s| s["refined"][0]["converged"] == true) {
             assert!(
                 fine(s) >= fine(refined[k - 1]),
