@@ -19,7 +19,8 @@ use std::path::{Path, PathBuf};
 /// 7: every distinct converged state (`states`).
 /// 8: the estimated and measured memory (`memory`).
 /// 12: as-built fields per (u, theta) cell, with the line direction and shear.
-pub(crate) const CACHE_VERSION: u32 = 12;
+/// 13: close faceted states ranked on finer meshes (`solver.rank_refinement`).
+pub(crate) const CACHE_VERSION: u32 = 13;
 
 /// A 128-bit FNV-1a hash (two 64-bit lanes with different offsets), hex encoded. Not
 /// cryptographic: it only has to tell inputs apart.
@@ -113,7 +114,9 @@ pub(crate) fn cache_key(i: &Inputs) -> String {
         .field("grading", &format!("{:?}", o.grading));
     h.field("candidates", &format!("{:?}", i.candidates))
         .field("fallback", &format!("{:?}", i.fallback))
-        .field("extra_seeds", &i.extra_seeds.to_string());
+        .field("extra_seeds", &i.extra_seeds.to_string())
+        .field("rank_refinement", &format!("{:?}", i.rank_refinement))
+        .f64("rank_within", i.rank_within);
     h.hex()
 }
 
