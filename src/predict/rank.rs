@@ -5,7 +5,8 @@
 //! [`MAX_CONTENDERS`]) are re-solved on finer meshes (`solver.rank_refinement`, factors of
 //! the target's triangles), each graded at the state's own corners and started from its own
 //! solution carried over ([`crate::shell::solve_prolonged`]), and ranked by the finest level
-//! they all converged on. A clear winner needs no re-solve.
+//! they all converged on ([`order`] says what happens to one that does not converge). A
+//! clear winner needs no re-solve.
 
 use super::regrade::OnMesh;
 use super::resolve::Inputs;
@@ -68,15 +69,13 @@ pub(crate) fn rank(
 }
 
 /// Fill each contender's per-level gaps and move the contenders, sorted by the deepest level
-/// all of them converged on, to the front. Returns the new lowest's first start when it
-/// changed.
+/// all of them converged on, to the front. A contender that did not converge on the first
+/// finer level is unresolved: it is left out of the ranking and follows the ranked ones,
+/// unless its energy there is already below the best converged one (Newton only lowers U,
+/// so it would end lower still), in which case no verdict is given. Returns the new
+/// lowest's first start when it changed.
 pub fn order(states: &mut Vec<State>, contenders: &[usize]) -> Option<Initial> {
     let converged_levels = |s: &State| s.refined.iter().take_while(|r| r.converged).count();
-    let depth = contenders
-        .iter()
-        .map(|&k| converged_levels(&states[k]))
-        .min()
-        .unwrap_or(0);
     let levels = contenders
         .iter()
         .map(|&k| states[k].refined.len())
@@ -95,13 +94,35 @@ pub fn order(states: &mut Vec<State>, contenders: &[usize]) -> Option<Initial> {
             }
         }
     }
-    if depth == 0 {
+    let (resolved, unresolved): (Vec<usize>, Vec<usize>) = contenders
+        .iter()
+        .partition(|&&k| converged_levels(&states[k]) > 0);
+    if resolved.len() < 2 {
         return None;
     }
+    let best_first_level = resolved
+        .iter()
+        .map(|&k| states[k].refined[0].energy.total)
+        .fold(f64::INFINITY, f64::min);
+    let lower_unconverged = unresolved.iter().any(|&k| {
+        states[k]
+            .refined
+            .first()
+            .is_some_and(|r| r.energy.total < best_first_level)
+    });
+    if lower_unconverged {
+        return None;
+    }
+    let depth = resolved
+        .iter()
+        .map(|&k| converged_levels(&states[k]))
+        .min()
+        .unwrap_or(0);
     let first = states[0].initials[0];
-    let mut ranked: Vec<State> = contenders.iter().map(|&k| states[k].clone()).collect();
+    let mut ranked: Vec<State> = resolved.iter().map(|&k| states[k].clone()).collect();
     let u = |s: &State| s.refined[depth - 1].energy.total;
     ranked.sort_by(|a, b| u(a).total_cmp(&u(b)).then(a.facets.cmp(&b.facets)));
+    ranked.extend(unresolved.iter().map(|&k| states[k].clone()));
     let rest = states
         .iter()
         .enumerate()
@@ -239,5 +260,30 @@ mod test {
         ];
         assert_eq!(order(&mut t, &[0, 1]), None);
         assert_eq!(t[0].facets, Some(5));
+    }
+
+    #[test]
+    fn a_state_unconverged_on_the_first_finer_level_is_left_out_unless_already_lower() {
+        // The R/w = 8 ring on equal columns: 9, 8, 7 sides on the target mesh; on the finer
+        // levels the 9-gon stops short, above the converged 8-gon.
+        let ring = |u9: f64| {
+            vec![
+                state(9, 6.0272, 6.0272, &[(u9, false)]),
+                state(8, 6.0969, 6.0272, &[(7.6169, true), (7.6770, false)]),
+                state(7, 6.2787, 6.0272, &[(7.7344, true), (7.7293, true)]),
+            ]
+        };
+        let mut s = ring(7.7037);
+        assert_eq!(
+            order(&mut s, &[0, 1, 2]),
+            Some(Initial::Polygon { sides: 8 })
+        );
+        let sides: Vec<_> = s.iter().map(|s| s.facets.unwrap()).collect();
+        assert_eq!(sides, [8, 7, 9]);
+        assert!(s[0].lowest && !s[2].lowest);
+        // Already below the best converged state while unconverged: no verdict.
+        let mut t = ring(7.60);
+        assert_eq!(order(&mut t, &[0, 1, 2]), None);
+        assert_eq!(t[0].facets, Some(9));
     }
 }
