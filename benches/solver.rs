@@ -291,19 +291,31 @@ fn coarse_to_fine(
         exact_below: stage.fine_exact_below.unwrap_or(opts.exact_below),
         ..opts.clone()
     };
-    let mut s = solve_model(&fm, q0, &fopts, None)?;
+    let s = solve_model(&fm, q0, &fopts, None)?;
     eprintln!(
         "coarse {} triangles: {} iterations, {:.3} s, U = {:.4e}; fine {} iterations",
         c.triangles, c.iterations, c.wall_s, c.energy.total, s.iterations
     );
-    let mid = ribbonfab::shell::measure::midline(&fm, &s.state);
+    Ok(second_stage(problem, &fm, s, &c, start))
+}
+
+/// A staged solve's second stage `s` on `fm`, with its lambda measured and the first
+/// stage's iterations and the whole wall time since `start` counted in.
+fn second_stage(
+    problem: &Problem,
+    fm: &ribbonfab::shell::model::Model,
+    mut s: Solution,
+    first: &Solution,
+    start: std::time::Instant,
+) -> Solution {
+    let mid = ribbonfab::shell::measure::midline(fm, &s.state);
     s.overcurvature = match problem.span {
         Span::Arc { opening_rad } => ribbonfab::shell::measure::overcurvature(&mid, opening_rad),
         Span::Closed => None,
     };
-    s.iterations += c.iterations;
+    s.iterations += first.iterations;
     s.wall_s = start.elapsed().as_secs_f64();
-    Ok(s)
+    s
 }
 
 /// What the staged solves (`--coarse`, `--t-from`) change between their stages.
@@ -341,17 +353,10 @@ fn thin_from_thick(
         exact_below: stage.fine_exact_below.unwrap_or(opts.exact_below),
         ..opts.clone()
     };
-    let mut s = solve_model(&fm, c.state.clone(), &fopts, None)?;
+    let s = solve_model(&fm, c.state.clone(), &fopts, None)?;
     eprintln!(
         "thick t = {} mm: {} iterations, U = {:.4e}; thin {} iterations",
         thick.thickness_mm, c.iterations, c.energy.total, s.iterations
     );
-    let mid = ribbonfab::shell::measure::midline(&fm, &s.state);
-    s.overcurvature = match problem.span {
-        Span::Arc { opening_rad } => ribbonfab::shell::measure::overcurvature(&mid, opening_rad),
-        Span::Closed => None,
-    };
-    s.iterations += c.iterations;
-    s.wall_s = start.elapsed().as_secs_f64();
-    Ok(s)
+    Ok(second_stage(problem, &fm, s, &c, start))
 }

@@ -42,6 +42,21 @@ pub struct Inputs {
     pub accuracy: Option<Choice>,
 }
 
+impl Inputs {
+    /// The uniform mesh's cells (across the width, along the ribbon) these inputs ask for.
+    pub fn resolution(&self) -> (usize, usize) {
+        let p = &self.problem;
+        let o = &self.options;
+        crate::shell::mesh::resolution(
+            p.width_mm,
+            p.mid_radius_mm * p.span.angle_rad(),
+            o.target_triangles,
+            o.mesh_size_mm,
+            p.span.is_closed(),
+        )
+    }
+}
+
 /// The route a spec's prediction uses when `[solver] route` is not given: the fabrication
 /// route the spec describes, else the target.
 pub(crate) fn default_route(spec: &Spec) -> Route {

@@ -396,14 +396,7 @@ pub fn end_mesh(end: &Inputs, nominal: &Inputs) -> Option<Choice> {
     }
     let c = accuracy::choose(end_tolerance(end, nominal), p.width_mm);
     let o = &end.options;
-    let length = p.mid_radius_mm * p.span.angle_rad();
-    let (across, _) = crate::shell::mesh::resolution(
-        p.width_mm,
-        length,
-        o.target_triangles,
-        o.mesh_size_mm,
-        p.span.is_closed(),
-    );
+    let (across, _) = end.resolution();
     let mut coarse = o.clone();
     c.apply(&mut coarse);
     (c.meets_target && c.across < across && super::coarse::check(p, &coarse, &end.analytic).is_ok())

@@ -139,7 +139,7 @@ impl Model {
             kappa_per_mm: kappa(c[0]),
             line_rad: 0.0,
         };
-        Self::build(mesh, geometry, &fields, None, poisson, thickness_mm)
+        Self::with_fields(mesh, geometry, &fields, None, poisson, thickness_mm)
     }
 
     /// [`Model::new`] on a mid-surface that shrinks in its plane: `strain(u)` = (e_r, e_h),
@@ -163,7 +163,7 @@ impl Model {
             let [er, eh] = strain(c[0]);
             [er, eh, 0.0]
         };
-        Self::build(
+        Self::with_fields(
             mesh,
             geometry,
             &fields,
@@ -178,17 +178,6 @@ impl Model {
     /// given, the in-plane strain `[e_r, e_h, e_rh]` at each edge's midpoint (abar from
     /// the stretched lengths, as in [`Model::with_strain`]).
     pub fn with_fields(
-        mesh: Mesh,
-        geometry: Geometry,
-        fields: &dyn Fn([f64; 2]) -> Fields,
-        strain: Option<&dyn Fn([f64; 2]) -> [f64; 3]>,
-        poisson: f64,
-        thickness_mm: f64,
-    ) -> Model {
-        Self::build(mesh, geometry, fields, strain, poisson, thickness_mm)
-    }
-
-    fn build(
         mesh: Mesh,
         geometry: Geometry,
         fields: &dyn Fn([f64; 2]) -> Fields,

@@ -128,17 +128,7 @@ pub fn measure_cells(spec: &Spec, profiles: &ProfileSet, bins: usize) -> Result<
 /// mesh, so that a cell is never smaller than a column (finer cells would only be averaged
 /// again by the faces).
 pub fn bins_for(inputs: &Inputs) -> usize {
-    let p = &inputs.problem;
-    let o = &inputs.options;
-    let length = p.mid_radius_mm * p.span.angle_rad();
-    let (_, along) = crate::shell::mesh::resolution(
-        p.width_mm,
-        length,
-        o.target_triangles,
-        o.mesh_size_mm,
-        p.span.is_closed(),
-    );
-    along.clamp(1, FIELD_BINS)
+    inputs.resolution().1.clamp(1, FIELD_BINS)
 }
 
 /// The route whose files the as-built prediction reads: print or cut, not the target.
