@@ -170,8 +170,8 @@ fn interleaved_sweeps_merge_into_a_finer_grid() {
 }
 
 /// A point that did not converge, re-run in another sweep with a larger budget: the merge
-/// keeps the converged row in its place, and an unconverged re-run does not displace a
-/// converged one.
+/// keeps the converged row in its place, whether the re-run is another sweep or the same
+/// one again, and an unconverged re-run does not displace a converged one.
 #[test]
 fn a_converged_rerun_supersedes_an_unconverged_row() {
     let sweep = Sweep::parse(SWEEP, "mini").unwrap();
@@ -204,7 +204,7 @@ fn a_converged_rerun_supersedes_an_unconverged_row() {
         .unwrap()
         .csv;
     let merged = dir.join("merged.csv");
-    for order in [[a.clone(), b.clone()], [b, a]] {
+    for order in [[a.clone(), b.clone()], [b, a.clone()]] {
         assert_eq!(runner::merge(&order, &merged).unwrap(), sweep.points.len());
         let rows = read_rows(&std::fs::read_to_string(&merged).unwrap());
         assert!(
@@ -213,6 +213,18 @@ fn a_converged_rerun_supersedes_an_unconverged_row() {
         );
         // With kappa w = 4 converged its boundary point is back: X_b = 4 on this grid.
         assert!(fit::boundary(&rows).iter().any(|p| p.kappa_w == 4.0));
+    }
+    // The same sweep re-run whole (same indices, same X) with a larger budget.
+    let again = runner::run(&sweep, &dir.join("c"), None, &fake)
+        .unwrap()
+        .csv;
+    for order in [[a.clone(), again.clone()], [again, a]] {
+        assert_eq!(runner::merge(&order, &merged).unwrap(), sweep.points.len());
+        let rows = read_rows(&std::fs::read_to_string(&merged).unwrap());
+        assert!(
+            rows.iter().all(|r| r.converged),
+            "an unconverged row is left"
+        );
     }
 }
 

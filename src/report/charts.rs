@@ -208,7 +208,7 @@ pub fn phase_chart(cal: &Calibration, points: &[Point]) -> String {
 pub fn phase_chart_with_ranges(cal: &Calibration, points: &[Point], ranges: &[Range]) -> String {
     let [[xmin, xmax], [ymin, ymax]] = phase_axes(points, ranges);
     let mut c = Chart::new(
-        "Phase diagram (shading: the calibrated model, eq. trans1 and trans2)",
+        "Phase diagram (model: eq. trans1, trans2)",
         Axis {
             min: xmin,
             max: xmax,

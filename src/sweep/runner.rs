@@ -189,7 +189,11 @@ pub fn merge(inputs: &[PathBuf], output: &Path) -> Result<usize> {
             // A point is its index within one sweep and its place on the phase plane, so the
             // shards of one sweep join and so do sweeps over interleaved grids.
             let same = |o: &Row| o.index == r.index && o.kappa_w == r.kappa_w && o.rtk2 == r.rtk2;
-            if rows.iter().any(same) {
+            if let Some(k) = rows.iter().position(same) {
+                // The same sweep run again with a larger budget: its converged row counts.
+                if !rows[k].converged && r.converged {
+                    rows[k] = r;
+                }
                 continue;
             }
             // A re-run of a point that did not converge (another sweep, a larger iteration
