@@ -13,6 +13,8 @@
 //! iterations. Staged solves: `--coarse-geodesic` bends only the coarse stage of `--coarse`,
 //! `--fine-exact-below X` sets the second stage's switch to the true Hessian, `--t-from T`
 //! solves at thickness T first and then at `--t` from there (continuation in thickness).
+//! `--buckle A K` adds an out-of-plane `A cos(K theta)` (mm) to the initial state (a
+//! polygon seed buckled into a saddle for K = 2; docs/solver.md, "Faceted rings").
 use ribbonfab::shell::{solve, Initial, Kappa, Problem, Solution, SolveOptions, Span};
 
 fn main() {
@@ -35,6 +37,7 @@ fn main() {
     let mut geodesic_on_stall = SolveOptions::default().geodesic_on_stall;
     let mut tolerance = SolveOptions::default().tolerance;
     let mut stage = Stage::default();
+    let mut buckle: Option<(f64, f64)> = None;
     let mut it = args.iter();
     while let Some(a) = it.next() {
         match a.as_str() {
@@ -71,6 +74,13 @@ fn main() {
             "--coarse-geodesic" => stage.coarse_geodesic = true,
             "--fine-exact-below" => stage.fine_exact_below = it.next().and_then(|v| v.parse().ok()),
             "--t-from" => stage.t_from = it.next().and_then(|v| v.parse().ok()),
+            "--buckle" => {
+                let mut number = || it.next().and_then(|v| v.parse().ok());
+                buckle = Some((
+                    number().expect("--buckle needs an amplitude (mm)"),
+                    number().expect("--buckle needs a lobe count"),
+                ))
+            }
             "--descent" => descent = it.next().and_then(|v| v.parse().ok()),
             "--toroidal" => initial = Initial::Toroidal,
             "--overcurved" => initial = Initial::Overcurved,
@@ -145,6 +155,7 @@ fn main() {
             .map(|_| match coarse {
                 Some(c) => coarse_to_fine(&problem, &opts, c, &stage),
                 None if stage.t_from.is_some() => thin_from_thick(&problem, &opts, &stage),
+                None if buckle.is_some() => buckled(&problem, &opts, buckle.unwrap_or_default()),
                 None => solve(&problem, &opts),
             })
             .collect();
@@ -297,6 +308,26 @@ fn coarse_to_fine(
         c.triangles, c.iterations, c.wall_s, c.energy.total, s.iterations
     );
     Ok(second_stage(problem, &fm, s, &c, start))
+}
+
+/// `--buckle A K`: the initial state with `A cos(K theta)` added to every vertex's height.
+fn buckled(
+    problem: &Problem,
+    opts: &SolveOptions,
+    (amplitude_mm, lobes): (f64, f64),
+) -> ribbonfab::error::Result<Solution> {
+    use ribbonfab::shell::{build_model, initial, solve_model};
+    let start = std::time::Instant::now();
+    let model = build_model(problem, opts)?;
+    let kappa = problem.kappa.at(problem.mid_radius_mm, 0.0);
+    let span = problem.span.angle_rad();
+    let mut q0 = initial::state(&model, opts.initial, kappa, span, problem.width_mm);
+    for (v, c) in model.mesh.coords.iter().enumerate() {
+        q0[3 * v + 2] += amplitude_mm * (lobes * c[1]).cos();
+    }
+    let mut s = solve_model(&model, q0, opts, None)?;
+    s.wall_s = start.elapsed().as_secs_f64();
+    Ok(s)
 }
 
 /// A staged solve's second stage `s` on `fm`, with its lambda measured and the first

@@ -211,6 +211,7 @@ mod test {
             stable: Some(true),
             lowest: false,
             paper_rule: false,
+            within_count_spread: false,
         }
     }
 

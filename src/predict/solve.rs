@@ -136,7 +136,9 @@ pub fn predict(i: &Inputs, progress: Option<ProgressFn>) -> Result<Prediction> {
         crate::interrupt::check()?;
     }
     let mut states = distinct(&tried.found, &i.analytic);
-    if let Some(win) = super::rank::rank(i, &mut states, &tried.solved, progress) {
+    let ranked = super::rank::rank(i, &mut states, &tried.solved, progress);
+    super::states::mark_close_counts(&mut states);
+    if let Some(win) = ranked {
         // The top-level keys describe the lowest state: its target-mesh solution.
         if let Some((_, on)) = tried.solved.iter().find(|(c, _)| *c == win) {
             let p = &i.problem;

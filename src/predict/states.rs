@@ -2,6 +2,11 @@
 //! intermediate regimes have several local minima (polygons with different numbers of sides,
 //! eq. theta), and which one a ribbon takes depends on how it nucleates. The user is shown
 //! them all, sorted by energy, beside the one the paper's rule (eq. theta) predicts.
+//!
+//! The minima of one side count are themselves many: a thin closed ring's stable states with
+//! the same number of facets, reached from seeds buckled differently out of plane, spread
+//! over about [`COUNT_SPREAD_RELATIVE`] in U (docs/solver.md, "Faceted rings"). A state of
+//! another count that close to the lowest is marked: energy does not tell the two apart.
 
 use super::analytic::Analytic;
 use super::record::initial_text_list;
@@ -16,6 +21,10 @@ use serde::{Deserialize, Serialize};
 /// polygons of a ring differ by several percent; rotated copies of one polygon agree to
 /// round-off.
 pub const SAME_STATE_RELATIVE: f64 = 1e-6;
+
+/// The spread in U of the stable minima of one side count of a thin closed ring, as a
+/// fraction of U (docs/solver.md, "Faceted rings": 0.9-2.1% on the rings measured).
+pub const COUNT_SPREAD_RELATIVE: f64 = 0.02;
 
 /// One distinct converged state.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -51,6 +60,37 @@ pub struct State {
     /// The state the paper's rule predicts: in the faceted regime the polygon with the
     /// rounded number of sides of eq. theta, elsewhere the unfaceted shape.
     pub paper_rule: bool,
+    /// A faceted state with another number of facets than the lowest (faceted) one, within
+    /// [`COUNT_SPREAD_RELATIVE`] above it ([`State::gap_over`]): as close as the minima of
+    /// one count lie to each other, so the energy does not decide between the two counts.
+    #[serde(default)]
+    pub within_count_spread: bool,
+}
+
+impl State {
+    /// This state's relative gap above `lowest`: on the finest mesh both were re-solved on
+    /// (`solver.rank_refinement`) when both converged there, else on the target mesh.
+    pub fn gap_over(&self, lowest: &State) -> f64 {
+        match self.refined.last() {
+            Some(l) if l.converged && lowest.refined.len() == self.refined.len() => l.relative_gap,
+            _ => self.relative_gap,
+        }
+    }
+}
+
+/// Mark the faceted states of another count than the lowest (`states[0]`, faceted) that lie
+/// within [`COUNT_SPREAD_RELATIVE`] above it.
+pub(crate) fn mark_close_counts(states: &mut [State]) {
+    let Some((lowest, rest)) = states.split_first_mut() else {
+        return;
+    };
+    lowest.within_count_spread = false;
+    for s in rest {
+        s.within_count_spread = lowest.facets.is_some()
+            && s.facets.is_some()
+            && s.facets != lowest.facets
+            && s.gap_over(lowest) <= COUNT_SPREAD_RELATIVE;
+    }
 }
 
 /// One state re-solved on a finer mesh.
@@ -137,6 +177,7 @@ pub(crate) fn distinct(found: &[Found], analytic: &Analytic) -> Vec<State> {
             stable: f.stable,
             lowest: false,
             paper_rule: f.facets == rule,
+            within_count_spread: false,
         });
     }
     states.sort_by(|a, b| {
@@ -155,6 +196,7 @@ pub(crate) fn distinct(found: &[Found], analytic: &Analytic) -> Vec<State> {
             0.0
         };
     }
+    mark_close_counts(&mut states);
     states
 }
 
@@ -234,6 +276,42 @@ mod test {
             found(p(7), Some(7), 1.0 + 3.0 * SAME_STATE_RELATIVE),
         ];
         assert_eq!(distinct(&g, &analytic(7.0, Regime::Faceted)).len(), 2);
+    }
+
+    #[test]
+    fn another_count_within_the_spread_of_one_count_is_marked() {
+        let p = |sides| Initial::Polygon { sides };
+        let f = [
+            found(p(7), Some(7), 1.0),
+            // Same count as the lowest: a second minimum of it, not a rival count.
+            found(Initial::Flat, Some(7), 1.005),
+            found(p(8), Some(8), 1.015),
+            found(p(6), Some(6), 1.03),
+            found(Initial::Toroidal, None, 1.001),
+        ];
+        let s = distinct(&f, &analytic(7.0, Regime::Faceted));
+        let marked: Vec<_> = s
+            .iter()
+            .map(|s| (s.facets, s.within_count_spread))
+            .collect();
+        assert_eq!(
+            marked,
+            [
+                (Some(7), false),
+                (None, false),
+                (Some(7), false),
+                (Some(8), true),
+                (Some(6), false)
+            ]
+        );
+        // Nothing is marked behind an unfaceted lowest state.
+        let g = [
+            found(Initial::Toroidal, None, 1.0),
+            found(p(3), Some(3), 1.001),
+        ];
+        assert!(distinct(&g, &analytic(3.0, Regime::Toroidal))
+            .iter()
+            .all(|s| !s.within_count_spread));
     }
 
     #[test]

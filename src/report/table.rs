@@ -144,13 +144,7 @@ fn state_choice(r: &Record) -> String {
         Some(0) => ", the lowest".to_string(),
         Some(k) => {
             // Ranked on a finer mesh, the gap that ranked it.
-            let s = &r.states[k];
-            let gap = match s.refined.last() {
-                Some(l) if l.converged && r.states[0].refined.len() == s.refined.len() => {
-                    l.relative_gap
-                }
-                _ => s.relative_gap,
-            };
+            let gap = r.states[k].gap_over(&r.states[0]);
             format!(", state {} (+{:.2}% above the lowest)", k + 1, 100.0 * gap)
         }
         None => ", not among the converged states".into(),
@@ -166,8 +160,17 @@ fn state_choice(r: &Record) -> String {
         }
         _ => String::new(),
     };
+    let close = match r.states.iter().find(|s| s.within_count_spread) {
+        Some(s) => format!(
+            "; {} is only {:.2}% above, as close as the minima of one count lie (about {:.0}%): the energy does not decide between the counts (docs/solver.md, \"Faceted rings\")",
+            shape(s),
+            100.0 * s.gap_over(&r.states[0]),
+            100.0 * crate::predict::states::COUNT_SPREAD_RELATIVE
+        ),
+        None => String::new(),
+    };
     format!(
-        "{lowest} / {rule}{where_rule}; {} distinct{edge}",
+        "{lowest} / {rule}{where_rule}; {} distinct{edge}{close}",
         r.states.len()
     )
 }
