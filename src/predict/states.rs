@@ -18,12 +18,12 @@ use serde::{Deserialize, Serialize};
 /// Two converged states with the same facets and regime whose total energies differ by less
 /// than this fraction are one state. Newton stops at |g|/|g0| below its tolerance, so U is
 /// converged far closer than this (U's error is quadratic in the gradient's), while distinct
-/// polygons of a ring differ by several percent; rotated copies of one polygon agree to
-/// round-off.
+/// minima differ by far more (those of one count by up to a few percent); rotated copies of
+/// one polygon agree to round-off.
 pub const SAME_STATE_RELATIVE: f64 = 1e-6;
 
 /// The spread in U of the stable minima of one side count of a thin closed ring, as a
-/// fraction of U (docs/solver.md, "Faceted rings": 0.9-2.1% on the rings measured).
+/// fraction of U: the widest spread measured in docs/solver.md, "Faceted rings", rounded.
 pub const COUNT_SPREAD_RELATIVE: f64 = 0.02;
 
 /// One distinct converged state.
