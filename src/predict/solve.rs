@@ -137,7 +137,9 @@ pub fn predict(i: &Inputs, progress: Option<ProgressFn>) -> Result<Prediction> {
     }
     let mut states = distinct(&tried.found, &i.analytic);
     let ranked = super::rank::rank(i, &mut states, &tried.solved, progress);
-    super::states::mark_close_counts(&mut states);
+    let p = &i.problem;
+    let area_mm2 = p.mid_radius_mm * p.width_mm * p.span.angle_rad();
+    super::states::mark_close_counts(&mut states, area_mm2, shell::corner_width_mm(p));
     if let Some(win) = ranked {
         // The top-level keys describe the lowest state: its target-mesh solution.
         if let Some((_, on)) = tried.solved.iter().find(|(c, _)| *c == win) {

@@ -3,10 +3,12 @@
 //! eq. theta), and which one a ribbon takes depends on how it nucleates. The user is shown
 //! them all, sorted by energy, beside the one the paper's rule (eq. theta) predicts.
 //!
-//! The minima of one side count are themselves many: a thin closed ring's stable states with
-//! the same number of facets, reached from seeds buckled differently out of plane, spread
-//! over about [`COUNT_SPREAD_RELATIVE`] in U (docs/solver.md, "Faceted rings"). A state of
-//! another count that close to the lowest is marked: energy does not tell the two apart.
+//! On a mesh whose cells are longer than a corner is wide, the minima of one side count are
+//! themselves many: a thin closed ring's stable states with the same number of facets,
+//! reached from seeds buckled differently out of plane, spread over about
+//! [`COUNT_SPREAD_RELATIVE`] in U, where on a mesh that resolves the corners they nearly
+//! coincide (docs/solver.md, "Faceted rings"). On such a mesh a state of another count that
+//! close to the lowest is marked: the mesh's energy does not tell the two apart.
 
 use super::analytic::Analytic;
 use super::record::initial_text_list;
@@ -22,8 +24,9 @@ use serde::{Deserialize, Serialize};
 /// one polygon agree to round-off.
 pub const SAME_STATE_RELATIVE: f64 = 1e-6;
 
-/// The spread in U of the stable minima of one side count of a thin closed ring, as a
-/// fraction of U: the widest spread measured in docs/solver.md, "Faceted rings", rounded.
+/// The spread in U of the stable minima of one side count of a thin closed ring on a mesh
+/// that does not resolve its corners, as a fraction of U: the widest spread measured in
+/// docs/solver.md, "Faceted rings", rounded.
 pub const COUNT_SPREAD_RELATIVE: f64 = 0.02;
 
 /// One distinct converged state.
@@ -61,8 +64,9 @@ pub struct State {
     /// rounded number of sides of eq. theta, elsewhere the unfaceted shape.
     pub paper_rule: bool,
     /// A faceted state with another number of facets than the lowest (faceted) one, within
-    /// [`COUNT_SPREAD_RELATIVE`] above it ([`State::gap_over`]): as close as the minima of
-    /// one count lie to each other, so the energy does not decide between the two counts.
+    /// [`COUNT_SPREAD_RELATIVE`] above it ([`State::gap_over`]) on a mesh whose cells are
+    /// longer than the corners are wide: as close as the minima of one count lie to each
+    /// other there, so that mesh's energy does not decide between the two counts.
     #[serde(default)]
     pub within_count_spread: bool,
 }
@@ -71,16 +75,34 @@ impl State {
     /// This state's relative gap above `lowest`: on the finest mesh both were re-solved on
     /// (`solver.rank_refinement`) when both converged there, else on the target mesh.
     pub fn gap_over(&self, lowest: &State) -> f64 {
-        match self.refined.last() {
-            Some(l) if l.converged && lowest.refined.len() == self.refined.len() => l.relative_gap,
-            _ => self.relative_gap,
-        }
+        self.ranked_level(lowest)
+            .map_or(self.relative_gap, |l| l.relative_gap)
+    }
+
+    /// The triangles of the mesh [`State::gap_over`] compares on.
+    fn gap_triangles(&self, lowest: &State) -> usize {
+        self.ranked_level(lowest)
+            .map_or(self.triangles, |l| l.triangles)
+    }
+
+    fn ranked_level(&self, lowest: &State) -> Option<&Refined> {
+        self.refined
+            .last()
+            .filter(|l| l.converged && lowest.refined.len() == self.refined.len())
     }
 }
 
+/// Whether the near-square cells of a mesh of `triangles` over a reference area of
+/// `area_mm2` are longer than a faceted ribbon's corners are wide (`corner_width_mm`,
+/// sqrt(t w)).
+pub fn corners_unresolved(triangles: usize, area_mm2: f64, corner_width_mm: f64) -> bool {
+    triangles > 0 && (2.0 * area_mm2 / triangles as f64).sqrt() > corner_width_mm
+}
+
 /// Mark the faceted states of another count than the lowest (`states[0]`, faceted) that lie
-/// within [`COUNT_SPREAD_RELATIVE`] above it.
-pub(crate) fn mark_close_counts(states: &mut [State]) {
+/// within [`COUNT_SPREAD_RELATIVE`] above it on a mesh that does not resolve the corners of a
+/// ribbon of reference area `area_mm2` ([`corners_unresolved`]).
+pub(crate) fn mark_close_counts(states: &mut [State], area_mm2: f64, corner_width_mm: f64) {
     let Some((lowest, rest)) = states.split_first_mut() else {
         return;
     };
@@ -89,7 +111,8 @@ pub(crate) fn mark_close_counts(states: &mut [State]) {
         s.within_count_spread = lowest.facets.is_some()
             && s.facets.is_some()
             && s.facets != lowest.facets
-            && s.gap_over(lowest) <= COUNT_SPREAD_RELATIVE;
+            && s.gap_over(lowest) <= COUNT_SPREAD_RELATIVE
+            && corners_unresolved(s.gap_triangles(lowest), area_mm2, corner_width_mm);
     }
 }
 
@@ -196,7 +219,6 @@ pub(crate) fn distinct(found: &[Found], analytic: &Analytic) -> Vec<State> {
             0.0
         };
     }
-    mark_close_counts(&mut states);
     states
 }
 
@@ -289,7 +311,11 @@ mod test {
             found(p(6), Some(6), 1.03),
             found(Initial::Toroidal, None, 1.001),
         ];
-        let s = distinct(&f, &analytic(7.0, Regime::Faceted));
+        // A ring R = 50, w = 10 (area 1000 pi mm^2), corners sqrt(t w) = 0.71 mm wide: the
+        // states' 3500 triangles are cells of 1.3 mm.
+        let (area, corner) = (1000.0 * std::f64::consts::PI, 0.5f64.sqrt());
+        let mut s = distinct(&f, &analytic(7.0, Regime::Faceted));
+        mark_close_counts(&mut s, area, corner);
         let marked: Vec<_> = s
             .iter()
             .map(|s| (s.facets, s.within_count_spread))
@@ -304,14 +330,20 @@ mod test {
                 (Some(6), false)
             ]
         );
-        // Nothing is marked behind an unfaceted lowest state.
+        // On a mesh of cells finer than the corners nothing is marked.
+        for st in &mut s {
+            st.triangles = 14000;
+        }
+        mark_close_counts(&mut s, area, corner);
+        assert!(s.iter().all(|s| !s.within_count_spread));
+        // Nor behind an unfaceted lowest state.
         let g = [
             found(Initial::Toroidal, None, 1.0),
             found(p(3), Some(3), 1.001),
         ];
-        assert!(distinct(&g, &analytic(3.0, Regime::Toroidal))
-            .iter()
-            .all(|s| !s.within_count_spread));
+        let mut t = distinct(&g, &analytic(3.0, Regime::Toroidal));
+        mark_close_counts(&mut t, area, corner);
+        assert!(t.iter().all(|s| !s.within_count_spread));
     }
 
     #[test]

@@ -162,7 +162,7 @@ fn state_choice(r: &Record) -> String {
     };
     let close = match r.states.iter().find(|s| s.within_count_spread) {
         Some(s) => format!(
-            "; {} is only {:.2}% above, as close as the minima of one count lie (about {:.0}%): the energy does not decide between the counts (docs/solver.md, \"Faceted rings\")",
+            "; {} is only {:.2}% above, as close as the minima of one count lie on a mesh this coarse (about {:.0}%): its energy does not decide between the counts; a finer mesh does (docs/solver.md, \"Faceted rings\")",
             shape(s),
             100.0 * s.gap_over(&r.states[0]),
             100.0 * crate::predict::states::COUNT_SPREAD_RELATIVE
