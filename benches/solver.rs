@@ -155,8 +155,10 @@ fn main() {
             .map(|_| match coarse {
                 Some(c) => coarse_to_fine(&problem, &opts, c, &stage),
                 None if stage.t_from.is_some() => thin_from_thick(&problem, &opts, &stage),
-                None if buckle.is_some() => buckled(&problem, &opts, buckle.unwrap_or_default()),
-                None => solve(&problem, &opts),
+                None => match buckle {
+                    Some(b) => buckled(&problem, &opts, b),
+                    None => solve(&problem, &opts),
+                },
             })
             .collect();
         match &runs[0] {

@@ -143,7 +143,6 @@ pub fn predict(i: &Inputs, progress: Option<ProgressFn>) -> Result<Prediction> {
     if let Some(win) = ranked {
         // The top-level keys describe the lowest state: its target-mesh solution.
         if let Some((_, on)) = tried.solved.iter().find(|(c, _)| *c == win) {
-            let p = &i.problem;
             let cls = classify_solution(&on.sol, p.span, p.mid_radius_mm, p.width_mm);
             tried.best = Some((on.sol.clone(), cls));
         }
