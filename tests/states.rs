@@ -242,6 +242,79 @@ fn cells_longer_than_half_a_facet_are_refused_only_where_the_ribbon_can_facet() 
     );
 }
 
+/// On the default mesh a ribbon that can facet gets `ROWS_PER_RADIAN` rows across per radian
+/// of kappa w, for its rolled cross-section, with fewer columns for the same budget. A spec
+/// that names its mesh, or a ribbon beyond the intermediate band, keeps near-square cells;
+/// where that many rows would leave columns longer than half a facet (eq. theta), fewer rows
+/// are taken rather than the ribbon refused.
+#[test]
+fn the_default_mesh_of_a_ribbon_that_can_facet_has_rows_for_its_rolled_cross_section() {
+    use ribbonfab::predict::resolve::ROWS_PER_RADIAN;
+    let ring_at = |r: f64, t: f64, kw: f64, solver: &str| {
+        format!("name = \"c\"\n[ribbon]\nmid_radius_mm = {r:?}\nwidth_mm = 10.0\nclosed = true\nkappa_w = {kw:?}\nthickness_mm = {t:?}\npoisson = 0.5\n{solver}")
+    };
+    let ring = |t: f64, kw: f64, solver: &str| ring_at(50.0, t, kw, solver);
+    let grid = |text: &str| {
+        let (i, _) = inputs(&Spec::parse(text).unwrap(), &ProfileSet::bundled())
+            .unwrap_or_else(|e| panic!("{text}: {e}"));
+        let m = ribbonfab::shell::build_model(&i.problem, &i.options).unwrap();
+        (m.mesh.nu - 1, m.mesh.nt, m.mesh.faces.len(), i)
+    };
+    // The faceted scene's ring: near-square cells give it 8 rows, pi / 8 rad each.
+    let (across, along, faces, i) = grid(&ring(0.05, PI, ""));
+    assert_eq!(across, 12);
+    assert!(PI / across as f64 <= 1.0 / ROWS_PER_RADIAN);
+    assert!((faces as f64 / 3500.0 - 1.0).abs() < 0.02, "{faces} faces");
+    assert_eq!(2 * across * along, faces);
+    assert!(i.analytic.sides > 4.0);
+    let (named, ..) = grid(&ring(0.05, PI, "[solver]\ntarget_triangles = 3500\n"));
+    assert_eq!(named, 8);
+    let (sized, ..) = grid(&ring(0.05, PI, "[solver]\nmesh_size_mm = 1.25\n"));
+    assert_eq!(sized, 8);
+    // Thick enough to stay toroidal beyond the band: a surface of revolution needs no rows.
+    let (thick, _, _, i) = grid(&ring(2.0, PI, ""));
+    assert_eq!(i.options.min_across, 0);
+    assert_eq!(thick, 8);
+    // Strongly curved thin rings: the full rule, or the most rows whose columns still draw
+    // each facet with two cells and are not too long for their width.
+    let mut backed_off = 0;
+    for (r, kw) in [
+        (50.0, 2.0 * PI),
+        (50.0, 12.0),
+        (200.0, 12.0),
+        (400.0, 8.0),
+        (400.0, 12.0),
+    ] {
+        let (across, along, _, i) = grid(&ring_at(r, 0.01, kw, ""));
+        let rule = (ROWS_PER_RADIAN * kw).ceil() as usize;
+        let facet_mm = r * i.analytic.theta_c_rad;
+        let column_mm = |along: usize| std::f64::consts::TAU * r / along as f64;
+        // The facet rule and the shell's cell aspect (at most 100 times longer than wide).
+        let fits = |across: usize, along: usize| {
+            column_mm(along) <= 0.5 * facet_mm && column_mm(along) <= 100.0 * 10.0 / across as f64
+        };
+        assert!(fits(across, along), "R = {r}, kappa w = {kw}");
+        if i.options.min_across < rule {
+            backed_off += 1;
+            let (_, fewer) = ribbonfab::shell::mesh::resolution(
+                10.0,
+                std::f64::consts::TAU * r,
+                3500,
+                None,
+                across + 2,
+                true,
+            );
+            assert!(
+                !fits(across + 2, fewer),
+                "R = {r}, kappa w = {kw}: {across} rows"
+            );
+        } else {
+            assert!(across >= rule, "R = {r}, kappa w = {kw}: {across} rows");
+        }
+    }
+    assert!(backed_off > 0);
+}
+
 /// No bundled example spec, scene ribbon or sweep point is refused.
 #[test]
 fn no_bundled_example_is_refused_as_too_coarse() {

@@ -605,6 +605,7 @@ fn solve_refused_grid(c: &Corner) -> Solution {
         p.mid_radius_mm * p.span.angle_rad(),
         c.triangles,
         None,
+        0,
         p.span.is_closed(),
     );
     solve_on_grid(c, across, along)
@@ -715,6 +716,7 @@ fn stress_slow_corners_measurement() {
             p.mid_radius_mm * p.span.angle_rad(),
             c.triangles,
             None,
+            0,
             p.span.is_closed(),
         )
     };

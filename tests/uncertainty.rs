@@ -612,6 +612,7 @@ fn the_bundled_high_end_shows_its_regime_from_the_flat_start() {
             length,
             o.target_triangles,
             o.mesh_size_mm,
+            o.min_across,
             false,
         )
         .0

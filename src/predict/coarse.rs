@@ -29,8 +29,9 @@ fn too_coarse(
     an: &Analytic,
     target_triangles: usize,
     mesh_size_mm: Option<f64>,
+    min_across: usize,
 ) -> Option<String> {
-    if let Some(why) = shell_too_coarse(problem, target_triangles, mesh_size_mm) {
+    if let Some(why) = shell_too_coarse(problem, target_triangles, mesh_size_mm, min_across) {
         return Some(why);
     }
     let length = problem.mid_radius_mm * problem.span.angle_rad();
@@ -39,6 +40,7 @@ fn too_coarse(
         length,
         target_triangles,
         mesh_size_mm,
+        min_across,
         problem.span.is_closed(),
     );
     let longest = longest_facet_cell_mm(problem, an)?;
@@ -55,10 +57,17 @@ fn too_coarse(
 /// Refuse `options`' mesh when it is too coarse for the ribbon (the shell's rules and the
 /// facet rule).
 pub(crate) fn check(problem: &Problem, options: &SolveOptions, an: &Analytic) -> Result<()> {
-    match too_coarse(problem, an, options.target_triangles, options.mesh_size_mm) {
+    let rows = options.min_across;
+    match too_coarse(
+        problem,
+        an,
+        options.target_triangles,
+        options.mesh_size_mm,
+        rows,
+    ) {
         None => Ok(()),
         Some(why) => Err(refusal(problem, options, why, &|n, h| {
-            too_coarse(problem, an, n, h).is_none()
+            too_coarse(problem, an, n, h, rows).is_none()
         })),
     }
 }

@@ -52,6 +52,7 @@ impl Inputs {
             p.mid_radius_mm * p.span.angle_rad(),
             o.target_triangles,
             o.mesh_size_mm,
+            o.min_across,
             p.span.is_closed(),
         )
     }
@@ -166,6 +167,9 @@ pub fn inputs(spec: &Spec, profiles: &ProfileSet) -> Result<(Inputs, Vec<String>
         _ => None,
     };
     let an = analytic(&problem);
+    if !spec.solver.resolution_given && accuracy.is_none() {
+        options.min_across = rolled_rows(&problem, &options, &an);
+    }
     super::coarse::check(&problem, &options, &an)?;
     let (candidates, fallback) = if spec.solver.auto_initial {
         nucleation_candidates(&an, r.span)
@@ -191,6 +195,37 @@ pub fn inputs(spec: &Spec, profiles: &ProfileSet) -> Result<(Inputs, Vec<String>
         accuracy,
     };
     Ok((inputs, warnings))
+}
+
+/// Rows of cells across the width per radian the rolled cross-section turns, on the default
+/// mesh of a ribbon that can facet. Its tubular sections roll across the width to kappa
+/// (eq. abbb) and their corners unroll them again. The near-square cells of the default
+/// budget leave a long thin ring few rows for that, which lowers U by more for states with
+/// more or sharper corners, and so can reorder the states; the same budget spent on more
+/// rows and fewer columns comes far closer to a finer mesh's energies (docs/solver.md,
+/// "Rows across a faceted ring").
+pub const ROWS_PER_RADIAN: f64 = 3.5;
+
+/// The rows across the default mesh of `problem` (0: near-square cells): [`ROWS_PER_RADIAN`]
+/// kappa w where the ribbon can facet, fewer while the columns that leaves fail `coarse`'s
+/// check (too long for the facets or for their width), none beyond the intermediate band.
+fn rolled_rows(problem: &Problem, options: &SolveOptions, an: &Analytic) -> usize {
+    if beyond_band(an) {
+        return 0;
+    }
+    let kappa_w = crate::shell::check::kappa_w(problem);
+    let mut rows = (ROWS_PER_RADIAN * kappa_w).ceil() as usize;
+    let passes = |rows: usize| {
+        let o = SolveOptions {
+            min_across: rows,
+            ..options.clone()
+        };
+        super::coarse::check(problem, &o, an).is_ok()
+    };
+    while rows > 0 && !passes(rows) {
+        rows = rows.saturating_sub(2);
+    }
+    rows
 }
 
 /// Whether the start `initial` of `i` bends its Gauss-Newton steps along their geodesic

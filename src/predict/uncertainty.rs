@@ -346,6 +346,7 @@ fn intermediate_end(end: &mut Inputs, nominal: &Inputs) {
         length,
         o.target_triangles,
         o.mesh_size_mm,
+        o.min_across,
         false,
     );
     let cell_along_mm = INTERMEDIATE_END_ASPECT * p.width_mm / INTERMEDIATE_END_ACROSS as f64;

@@ -75,6 +75,7 @@ fn cells(problem: &Problem, options: &SolveOptions) -> (usize, usize) {
         problem.mid_radius_mm * span,
         options.target_triangles,
         options.mesh_size_mm,
+        options.min_across,
         problem.span.is_closed(),
     )
 }

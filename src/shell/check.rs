@@ -31,7 +31,7 @@ pub(crate) const TURN_PER_ROW_MAX: f64 = 2.0;
 pub(crate) const FRUSTRATED_KAPPA_W: f64 = 1.0;
 
 /// The largest |kappa| w across the width (the turn the cross-section must take).
-fn kappa_w(problem: &Problem) -> f64 {
+pub(crate) fn kappa_w(problem: &Problem) -> f64 {
     let (r, h) = (problem.mid_radius_mm, 0.5 * problem.width_mm);
     [-h, 0.0, h]
         .iter()
@@ -45,6 +45,7 @@ pub(crate) fn too_coarse(
     problem: &Problem,
     target_triangles: usize,
     mesh_size_mm: Option<f64>,
+    min_across: usize,
 ) -> Option<String> {
     let length = problem.mid_radius_mm * problem.span.angle_rad();
     let closed = problem.span.is_closed();
@@ -53,6 +54,7 @@ pub(crate) fn too_coarse(
         length,
         target_triangles,
         mesh_size_mm,
+        min_across,
         closed,
     );
     let kw = kappa_w(problem);
@@ -109,10 +111,16 @@ pub(crate) fn refusal(
 
 /// Refuse a grid too coarse for the ribbon (the module's rules).
 pub(crate) fn check(problem: &Problem, options: &SolveOptions) -> Result<()> {
-    match too_coarse(problem, options.target_triangles, options.mesh_size_mm) {
+    let rows = options.min_across;
+    match too_coarse(
+        problem,
+        options.target_triangles,
+        options.mesh_size_mm,
+        rows,
+    ) {
         None => Ok(()),
         Some(why) => Err(refusal(problem, options, why, &|n, h| {
-            too_coarse(problem, n, h).is_none()
+            too_coarse(problem, n, h, rows).is_none()
         })),
     }
 }

@@ -162,17 +162,22 @@ impl Mesh {
 
 /// Grid resolution (cells across, cells along) for a domain of width `w` and length `l`:
 /// near-square cells, an even number across (so the midline is a vertex row), and about
-/// `target_triangles` faces, or cells of side `mesh_size_mm` when given.
+/// `target_triangles` faces, or cells of side `mesh_size_mm` when given. `min_across` cells
+/// across at least (0: no minimum): the columns are then fewer, so the faces stay about
+/// `target_triangles`; a given `mesh_size_mm` is kept as it is.
 pub fn resolution(
     width_mm: f64,
     length_mm: f64,
     target_triangles: usize,
     mesh_size_mm: Option<f64>,
+    min_across: usize,
     closed: bool,
 ) -> (usize, usize) {
     let across_exact = match mesh_size_mm {
         Some(h) => width_mm / h,
-        None => (0.5 * target_triangles as f64 * width_mm / length_mm).sqrt(),
+        None => (0.5 * target_triangles as f64 * width_mm / length_mm)
+            .sqrt()
+            .max(min_across as f64),
     };
     let across = (2.0 * (0.5 * across_exact).ceil()).max(2.0) as usize;
     let along_exact = match mesh_size_mm {
@@ -193,8 +198,16 @@ pub fn cell_size_mm(
     length_mm: f64,
     target_triangles: usize,
     mesh_size_mm: Option<f64>,
+    min_across: usize,
     closed: bool,
 ) -> (f64, f64) {
-    let (across, along) = resolution(width_mm, length_mm, target_triangles, mesh_size_mm, closed);
+    let (across, along) = resolution(
+        width_mm,
+        length_mm,
+        target_triangles,
+        mesh_size_mm,
+        min_across,
+        closed,
+    );
     (width_mm / across as f64, length_mm / along as f64)
 }

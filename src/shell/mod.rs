@@ -66,6 +66,7 @@ pub fn build_model_at(problem: &Problem, options: &SolveOptions, corners: &[f64]
         length,
         options.target_triangles,
         options.mesh_size_mm,
+        options.min_across,
         closed,
     );
     let graded = matches!(options.grading, Grading::SeedCorners(_)) && !corners.is_empty();

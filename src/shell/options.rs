@@ -12,6 +12,9 @@ pub struct SolveOptions {
     pub target_triangles: usize,
     /// Edge length across the width, when given (overrides `target_triangles`).
     pub mesh_size_mm: Option<f64>,
+    /// Cells across the width at least this many (0: near-square cells), with fewer columns
+    /// for the same `target_triangles`; ignored when `mesh_size_mm` is given.
+    pub min_across: usize,
     /// Stop when |g| / |g0| falls below this.
     pub tolerance: f64,
     /// Newton's iteration budget.
@@ -44,6 +47,7 @@ impl Default for SolveOptions {
         SolveOptions {
             target_triangles: 3500,
             mesh_size_mm: None,
+            min_across: 0,
             tolerance: d.tolerance,
             max_iterations: d.max_iterations,
             initial: Initial::Flat,
