@@ -15,6 +15,8 @@
 //! solves at thickness T first and then at `--t` from there (continuation in thickness).
 //! `--buckle A K` adds an out-of-plane `A cos(K theta)` (mm) to the initial state (a
 //! polygon seed buckled into a saddle for K = 2; docs/solver.md, "Faceted rings").
+//! `--across N` puts at least N cells across the width, with fewer columns for the same
+//! triangles (docs/solver.md, "Rows across a faceted ring").
 use ribbonfab::shell::{solve, Initial, Kappa, Problem, Solution, SolveOptions, Span};
 
 fn main() {
@@ -38,6 +40,7 @@ fn main() {
     let mut tolerance = SolveOptions::default().tolerance;
     let mut stage = Stage::default();
     let mut buckle: Option<(f64, f64)> = None;
+    let mut min_across = SolveOptions::default().min_across;
     let mut it = args.iter();
     while let Some(a) = it.next() {
         match a.as_str() {
@@ -80,6 +83,12 @@ fn main() {
                     number().expect("--buckle needs an amplitude (mm)"),
                     number().expect("--buckle needs a lobe count"),
                 ))
+            }
+            "--across" => {
+                min_across = it
+                    .next()
+                    .and_then(|v| v.parse().ok())
+                    .expect("--across needs a cell count")
             }
             "--descent" => descent = it.next().and_then(|v| v.parse().ok()),
             "--toroidal" => initial = Initial::Toroidal,
@@ -142,6 +151,7 @@ fn main() {
     for n in sizes {
         let opts = SolveOptions {
             target_triangles: n,
+            min_across,
             initial,
             exact_below,
             max_iterations,
