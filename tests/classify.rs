@@ -57,7 +57,39 @@ fn five_corners_make_five_facets() {
     let c = classify(&f, 0.0, TAU, true, 180, 0.1, 1.0, 1.3);
     // Equal peaks 2 pi/5 = 1.257 rad apart with a 1.3 rad separation: the first is kept, its
     // neighbours on both sides are suppressed, the next one survives: 2 of 5.
-    assert_eq!(c.facets, Some(2));
+    assert_eq!(c.corners_rad.len(), 2);
+    // Two straight tubes cannot close a ring: two corners are defects, not two facets.
+    assert_eq!(c.regime, Regime::Intermediate);
+    assert_eq!(c.facets, None);
+}
+
+/// A ring with one or two sharp corners over a small background is no polygon (straight
+/// tubes close into a ring only as three or more); three corners are a triangle.
+#[test]
+fn a_ring_needs_three_corners_to_be_faceted() {
+    for (count, facets) in [(1, None), (2, None), (3, Some(3))] {
+        let f = ring(
+            |t| {
+                let mut v = 0.05;
+                for k in 0..count {
+                    let c = (k as f64 + 0.3) * TAU / count as f64;
+                    let d = (t - c + TAU / 2.0).rem_euclid(TAU) - TAU / 2.0;
+                    v += (-(d / 0.03).powi(2)).exp();
+                }
+                v
+            },
+            3000,
+        );
+        let c = classify(&f, 0.0, TAU, true, 180, 0.1, 1.0, 0.1);
+        assert_eq!(c.corners_rad.len(), count);
+        assert_eq!(c.facets, facets, "{count} corners");
+        let regime = if facets.is_some() {
+            Regime::Faceted
+        } else {
+            Regime::Intermediate
+        };
+        assert_eq!(c.regime, regime, "{count} corners");
+    }
 }
 
 #[test]

@@ -10,7 +10,8 @@
 //!   (`U_S <= FACETED_STRETCH_RATIO U_B`): the paper's polygons have "stretching energy
 //!   density vanishing almost everywhere", only at the corners;
 //! - intermediate: localised defects on a shape that still stretches (an overcurved torus
-//!   with defects, or edge wrinkles); it has no tubular sections, so `facets` is None.
+//!   with defects, or edge wrinkles), or a closed ring with fewer than three corners (no
+//!   polygon of straight tubes); it has no tubular sections, so `facets` is None.
 //!
 //! Corners closer than `min_separation_rad` are one corner (non-maximum suppression, the
 //! highest kept): the caller passes a fraction of the facet angle theta_c (eq. theta).
@@ -239,7 +240,10 @@ fn classify_bins(
     } else {
         corners.len() + 1
     };
-    let faceted = stretching <= FACETED_STRETCH_RATIO * bending;
+    // Straight tubes close into a ring only as a polygon of three or more: one or two
+    // corners on a ring are defects of a curved shape, not a polygon's.
+    let polygon = !closed || corners.len() >= 3;
+    let faceted = polygon && stretching <= FACETED_STRETCH_RATIO * bending;
     Classification {
         regime: if faceted {
             Regime::Faceted
