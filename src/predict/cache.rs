@@ -21,6 +21,8 @@ use std::path::{Path, PathBuf};
 /// 12: as-built fields per (u, theta) cell, with the line direction and shear.
 /// 13: close faceted states ranked on finer meshes (`solver.rank_refinement`).
 /// 14: states of another count within one count's spread (`states[].within_count_spread`).
+/// 15: rows across the default mesh of a ribbon that can facet (`SolveOptions::min_across`).
+/// 16: a closed ring with one or two corners is intermediate, not faceted.
 pub(crate) const CACHE_VERSION: u32 = 16;
 
 /// A 128-bit FNV-1a hash (two 64-bit lanes with different offsets), hex encoded. Not
