@@ -236,7 +236,7 @@ fn classify_bins(
         };
     }
     let sections = if closed {
-        corners.len().max(1)
+        corners.len()
     } else {
         corners.len() + 1
     };

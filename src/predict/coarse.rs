@@ -54,6 +54,19 @@ fn too_coarse(
     })
 }
 
+/// Whether `options`' mesh passes [`check`] (without building the refusal and its
+/// suggestions).
+pub(crate) fn passes(problem: &Problem, options: &SolveOptions, an: &Analytic) -> bool {
+    too_coarse(
+        problem,
+        an,
+        options.target_triangles,
+        options.mesh_size_mm,
+        options.min_across,
+    )
+    .is_none()
+}
+
 /// Refuse `options`' mesh when it is too coarse for the ribbon (the shell's rules and the
 /// facet rule).
 pub(crate) fn check(problem: &Problem, options: &SolveOptions, an: &Analytic) -> Result<()> {

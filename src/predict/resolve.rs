@@ -220,7 +220,7 @@ fn rolled_rows(problem: &Problem, options: &SolveOptions, an: &Analytic) -> usiz
             min_across: rows,
             ..options.clone()
         };
-        super::coarse::check(problem, &o, an).is_ok()
+        super::coarse::passes(problem, &o, an)
     };
     while rows > 0 && !passes(rows) {
         rows = rows.saturating_sub(2);

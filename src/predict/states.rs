@@ -92,9 +92,9 @@ impl State {
     }
 }
 
-/// Whether the near-square cells of a mesh of `triangles` over a reference area of
-/// `area_mm2` are longer than a faceted ribbon's corners are wide (`corner_width_mm`,
-/// sqrt(t w)).
+/// Whether the cells of a mesh of `triangles` over a reference area of `area_mm2` (the side
+/// of a square of their mean area) are longer than a faceted ribbon's corners are wide
+/// (`corner_width_mm`, sqrt(t w)).
 pub(crate) fn corners_unresolved(triangles: usize, area_mm2: f64, corner_width_mm: f64) -> bool {
     triangles > 0 && (2.0 * area_mm2 / triangles as f64).sqrt() > corner_width_mm
 }

@@ -356,7 +356,7 @@ fn intermediate_end(end: &mut Inputs, nominal: &Inputs) {
         mesh_size_mm: None,
         ..o.clone()
     };
-    if INTERMEDIATE_END_ACROSS < across && super::coarse::check(p, &coarse, &end.analytic).is_ok() {
+    if INTERMEDIATE_END_ACROSS < across && super::coarse::passes(p, &coarse, &end.analytic) {
         end.options = coarse;
     }
 }
@@ -400,7 +400,7 @@ pub fn end_mesh(end: &Inputs, nominal: &Inputs) -> Option<Choice> {
     let (across, _) = end.resolution();
     let mut coarse = o.clone();
     c.apply(&mut coarse);
-    (c.meets_target && c.across < across && super::coarse::check(p, &coarse, &end.analytic).is_ok())
+    (c.meets_target && c.across < across && super::coarse::passes(p, &coarse, &end.analytic))
         .then_some(c)
 }
 
