@@ -280,3 +280,46 @@ fn bench_refuses_a_folder_with_results_and_defaults_to_a_new_one() {
         dir.join("ribbonfab-bench-2")
     );
 }
+
+/// The faceted ring's ladder is meshed as `predict` meshes it by default, 12 rows across
+/// (3.5 per radian of kappa w = pi) and the columns of the budget, every rung with that
+/// cell aspect; each rung starts from the default solve's state carried over, so the rung
+/// of the default's own mesh only polishes that state.
+#[test]
+fn the_faceted_ladder_keeps_predicts_cells_and_starts_from_its_state() {
+    use ribbonfab::bench::{cases, ladder};
+    let case = cases::all()
+        .unwrap()
+        .into_iter()
+        .find(|c| c.id == "faceted-ring")
+        .unwrap();
+    let plan = ladder::Plan {
+        across: vec![6, 12],
+        tolerances: vec![1e-9],
+        tolerance_sweep_max_across: 0,
+        slow_max_across: 12,
+        max_iterations: 200,
+    };
+    let r = ladder::run_case(&case, &plan, &mut |_| {}).unwrap();
+    let d = &r.default_run;
+    // 12 rows by 146 columns: predict's default budget of 3500.
+    assert_eq!(d.triangles, 2 * 12 * 146);
+    assert_eq!(d.facets, Some(6));
+    let [six, twelve] = &r.runs[..] else {
+        panic!("{:?}", r.runs)
+    };
+    // Half the rows and half the columns (73, made even around the ring).
+    assert_eq!((six.across, six.triangles), (6, 2 * 6 * 74));
+    assert_eq!(twelve.triangles, d.triangles);
+    // Carried over onto its own mesh the default state is already the minimum: polishing
+    // it to a tighter tolerance moves U by far less than any mesh step does.
+    assert!(twelve.iterations >= d.iterations);
+    assert!(
+        ((twelve.value - d.value) / d.value).abs() < 1e-8,
+        "{} {}",
+        twelve.value,
+        d.value
+    );
+    assert!(((six.value - d.value) / d.value).abs() > 1e-3);
+    assert!(twelve.stop == shell::StopReason::Converged && six.stop == twelve.stop);
+}

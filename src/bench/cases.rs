@@ -6,10 +6,9 @@
 //! lambda, so its measured quantity is the energy U (eq. energy); it is seeded with the
 //! faceted ansatz of six sides, as facet nucleation needs (it reaches the lowest energy of
 //! the 4-, 5- and 6-sided seeds, where a lobed seed leaves the ladder without a monotone
-//! energy). Its meshes are graded at the seed's corners (`shell::grade`). The latex ribbon
-//! is the
-//! example spec `examples/latex-half-ring.toml` with the radial curvature kappa(r) of its
-//! stretched strips.
+//! energy). Its meshes keep the cells of `predict`'s default mesh, and each starts from
+//! the default mesh's solved state ([`Rungs::Continued`]). The latex ribbon is the example spec
+//! `examples/latex-half-ring.toml` with the radial curvature kappa(r) of its stretched strips.
 
 use crate::error::Result;
 use crate::profile::ProfileSet;
@@ -55,6 +54,22 @@ pub struct Case {
     /// A slow case (hundreds of Newton iterations per solve): the ladder stops at
     /// [`super::ladder::Plan::slow_max_across`] and skips the tolerance sweep.
     pub slow: bool,
+    /// How the rungs are meshed and started.
+    pub rungs: Rungs,
+}
+
+/// How a case's rungs are meshed and where each starts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Rungs {
+    /// Near-square cells graded at the seed's corners, every rung solved from the case's
+    /// initial state.
+    Cold,
+    /// The cells of `predict`'s default mesh (its rows across a ring that can facet) scaled,
+    /// their aspect kept, every rung started from the default solve's state carried over
+    /// (`shell::solve_prolonged`). A thin ring has many stable states within a few percent
+    /// of one another, and a cold start on each mesh lands in whichever is nearest; carried
+    /// over, each rung re-solves the state `predict` finds, as far as its mesh keeps it.
+    Continued,
 }
 
 fn half_ring(kappa_w: f64) -> Problem {
@@ -78,6 +93,7 @@ pub fn half_ring_half_pi() -> Case {
         initial: Initial::Flat,
         quantity: Quantity::Overcurvature,
         slow: false,
+        rungs: Rungs::Cold,
     }
 }
 
@@ -90,6 +106,7 @@ pub(crate) fn half_ring_pi() -> Case {
         initial: Initial::Flat,
         quantity: Quantity::Overcurvature,
         slow: false,
+        rungs: Rungs::Cold,
     }
 }
 
@@ -98,7 +115,7 @@ pub(crate) fn faceted_ring() -> Case {
     let w = 10.0;
     Case {
         id: "faceted-ring",
-        title: "closed ring R=50 w=10 t=0.05 nu=0.5, kappa w = pi (6-sided polygon seed, graded at its corners)".into(),
+        title: "closed ring R=50 w=10 t=0.05 nu=0.5, kappa w = pi (6-sided polygon seed; the default mesh's cells, each mesh started from its state)".into(),
         problem: Problem {
             mid_radius_mm: 50.0,
             width_mm: w,
@@ -110,6 +127,7 @@ pub(crate) fn faceted_ring() -> Case {
         initial: Initial::Polygon { sides: 6 },
         quantity: Quantity::Energy,
         slow: true,
+        rungs: Rungs::Continued,
     }
 }
 
@@ -138,6 +156,7 @@ pub(crate) fn latex_half_ring() -> Result<Case> {
         initial: Initial::Flat,
         quantity: Quantity::Overcurvature,
         slow: false,
+        rungs: Rungs::Cold,
     })
 }
 

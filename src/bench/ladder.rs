@@ -8,7 +8,7 @@
 //! extrapolation of the three meshes before those gives a second estimate, and the gap
 //! between the two says how far to trust the first.
 
-use super::cases::{Case, Quantity};
+use super::cases::{Case, Quantity, Rungs};
 use super::richardson::{self, Extrapolation};
 use crate::error::{Error, Result};
 use crate::shell::{self, SolveOptions, StopReason};
@@ -38,7 +38,7 @@ impl Plan {
             across: vec![2, 4, 6, 8, 12, 16, 24],
             tolerances: vec![1e-2, 1e-4, 1e-9],
             tolerance_sweep_max_across: 12,
-            slow_max_across: 16,
+            slow_max_across: 24,
             max_iterations: 200,
         }
     }
@@ -58,7 +58,7 @@ impl Plan {
             across: vec![2, 4, 6, 8, 12, 16, 24, 32],
             tolerances: vec![1e-2, 1e-4, 1e-6, 1e-9],
             tolerance_sweep_max_across: 16,
-            slow_max_across: 24,
+            slow_max_across: 32,
             max_iterations: 200,
         }
     }
@@ -132,8 +132,9 @@ pub struct CaseResult {
     pub estimate: Option<Estimate>,
     /// The energy's estimate (the same as `estimate` for energy cases).
     pub energy_estimate: Option<Estimate>,
-    /// The solve with the spec defaults (`target_triangles = 3500`, tolerance 1e-8), for
-    /// comparison with the ladder (its `across` is 0: the mesh comes from the target count).
+    /// The solve with the spec defaults (`target_triangles = 3500`, tolerance 1e-8, and for a
+    /// [`Rungs::Continued`] case `predict`'s rows), for comparison with the ladder (its `across` is 0: the mesh
+    /// comes from the target count).
     pub default_run: Run,
 }
 
@@ -254,35 +255,15 @@ fn estimate(runs: &[&Run], symbol: &'static str, get: impl Fn(&Run) -> f64) -> O
 
 /// Run one case over a plan. `each` is called after every solve (progress output).
 pub fn run_case(case: &Case, plan: &Plan, each: &mut dyn FnMut(&Run)) -> Result<CaseResult> {
-    let mut runs = Vec::new();
-    let reference_tol = plan
-        .tolerances
-        .iter()
-        .copied()
-        .fold(f64::INFINITY, f64::min);
-    for &across in &plan.across {
-        if case.slow && across > plan.slow_max_across {
-            continue;
+    let (runs, default_run) = match case.rungs {
+        Rungs::Cold => {
+            let runs = cold_runs(case, plan, each)?;
+            let default_run = solve_with(case, 0, &default_options(case))?;
+            each(&default_run);
+            (runs, default_run)
         }
-        for &tol in &plan.tolerances {
-            if tol != reference_tol && (case.slow || across > plan.tolerance_sweep_max_across) {
-                continue;
-            }
-            // A slow case needs hundreds of iterations per rung; an unconverged rung would
-            // put Newton's error into the extrapolation, so it gets the solver's own budget.
-            let budget = if case.slow {
-                plan.max_iterations
-                    .max(SolveOptions::default().max_iterations)
-            } else {
-                plan.max_iterations
-            };
-            let run = solve_one(case, across, tol, budget)?;
-            each(&run);
-            runs.push(run);
-        }
-    }
-    let default_run = solve_with(case, 0, &default_options(case))?;
-    each(&default_run);
+        Rungs::Continued => continued_runs(case, plan, each)?,
+    };
     let mut res = CaseResult {
         case: case.clone(),
         runs,
@@ -299,6 +280,97 @@ pub fn run_case(case: &Case, plan: &Plan, each: &mut dyn FnMut(&Run)) -> Result<
     res.estimate = est;
     res.energy_estimate = energy_est;
     Ok(res)
+}
+
+fn reference_tolerance(plan: &Plan) -> f64 {
+    plan.tolerances
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// The Newton budget of a case's rungs: a slow case needs hundreds of iterations per rung,
+/// and an unconverged rung would put Newton's error into the extrapolation, so it gets the
+/// solver's own budget.
+fn budget(case: &Case, plan: &Plan) -> usize {
+    if case.slow {
+        plan.max_iterations
+            .max(SolveOptions::default().max_iterations)
+    } else {
+        plan.max_iterations
+    }
+}
+
+/// The cells across of the plan's meshes for this case, coarsest first.
+fn ladder_across(case: &Case, plan: &Plan) -> Vec<usize> {
+    plan.across
+        .iter()
+        .copied()
+        .filter(|&n| !case.slow || n <= plan.slow_max_across)
+        .collect()
+}
+
+fn cold_runs(case: &Case, plan: &Plan, each: &mut dyn FnMut(&Run)) -> Result<Vec<Run>> {
+    let mut runs = Vec::new();
+    let reference_tol = reference_tolerance(plan);
+    for across in ladder_across(case, plan) {
+        for &tol in &plan.tolerances {
+            if tol != reference_tol && (case.slow || across > plan.tolerance_sweep_max_across) {
+                continue;
+            }
+            let run = solve_one(case, across, tol, budget(case, plan))?;
+            each(&run);
+            runs.push(run);
+        }
+    }
+    Ok(runs)
+}
+
+/// The default solve, then every rung at the reference tolerance started from the default's
+/// state carried over (the rung of the default's own cells across polishes it). A rung's
+/// iterations and time include the default solve's: they are what its answer cost. Returns
+/// the runs, coarsest first, and the default run.
+fn continued_runs(case: &Case, plan: &Plan, each: &mut dyn FnMut(&Run)) -> Result<(Vec<Run>, Run)> {
+    let p = &case.problem;
+    let default = default_options(case);
+    let first = shell::solve(p, &default)?;
+    let default_run = run_of(case, 0, &default, &first)?;
+    each(&default_run);
+    let (n0, c0) = shell::mesh::resolution(
+        p.width_mm,
+        p.mid_radius_mm * p.span.angle_rad(),
+        default.target_triangles,
+        default.mesh_size_mm,
+        default.min_across,
+        p.span.is_closed(),
+    );
+    let mut runs = Vec::new();
+    for n in ladder_across(case, plan) {
+        let o = SolveOptions {
+            target_triangles: 2 * n * scaled_columns(n, (n0, c0), p.span.is_closed()),
+            mesh_size_mm: None,
+            min_across: n,
+            tolerance: reference_tolerance(plan),
+            max_iterations: budget(case, plan),
+            ..default.clone()
+        };
+        let sol = shell::solve_prolonged(p, (&first, &default, &[]), &o, &[], None)?;
+        let run = run_of(case, n, &o, &sol)?;
+        each(&run);
+        runs.push(run);
+    }
+    Ok((runs, default_run))
+}
+
+/// The columns of a rung of `n` cells across that keep the cell aspect of a mesh of `n0`
+/// by `c0` cells: the nearest count, even around a ring (which the mesh requires).
+fn scaled_columns(n: usize, (n0, c0): (usize, usize), closed: bool) -> usize {
+    let c = n as f64 * c0 as f64 / n0 as f64;
+    if closed {
+        (2.0 * (0.5 * c).round()).max(4.0) as usize
+    } else {
+        c.round().max(2.0) as usize
+    }
 }
 
 /// The solve options of one rung.
@@ -318,12 +390,20 @@ pub(crate) fn options(
     }
 }
 
-/// The spec-default solve options with the case's initial state.
+/// The spec-default solve options with the case's initial state: a [`Rungs::Cold`] case's
+/// graded at the seed's corners, a [`Rungs::Continued`] case's `predict`'s own default mesh
+/// (equal columns, its rows across a ring that can facet).
 pub(crate) fn default_options(case: &Case) -> SolveOptions {
-    SolveOptions {
+    let o = SolveOptions {
         initial: case.initial,
-        grading: shell::Grading::SeedCorners(shell::Refinement::DEFAULT),
         ..SolveOptions::default()
+    };
+    match case.rungs {
+        Rungs::Cold => SolveOptions {
+            grading: shell::Grading::SeedCorners(shell::Refinement::DEFAULT),
+            ..o
+        },
+        Rungs::Continued => crate::predict::resolve::default_mesh(&case.problem, &o),
     }
 }
 
@@ -353,7 +433,10 @@ fn facets(case: &Case, sol: &shell::Solution) -> Option<usize> {
 }
 
 fn solve_with(case: &Case, across: usize, o: &SolveOptions) -> Result<Run> {
-    let sol = shell::solve(&case.problem, o)?;
+    run_of(case, across, o, &shell::solve(&case.problem, o)?)
+}
+
+fn run_of(case: &Case, across: usize, o: &SolveOptions, sol: &shell::Solution) -> Result<Run> {
     let value = match case.quantity {
         Quantity::Energy => sol.energy.total,
         Quantity::Overcurvature => sol
@@ -369,7 +452,7 @@ fn solve_with(case: &Case, across: usize, o: &SolveOptions) -> Result<Run> {
         stop: sol.stop,
         overcurvature: sol.overcurvature,
         energy: sol.energy.total,
-        facets: facets(case, &sol),
+        facets: facets(case, sol),
         value,
     })
 }

@@ -234,6 +234,12 @@ const METHOD: &str = "## Method\n\n\
 - Each case is solved on a ladder of structured meshes given by n, the cells across the \
 width (mesh size h = w/n, so the triangle count grows as n^2), and at several Newton \
 tolerances |g|/|g0| (the tolerance sweep runs on the smaller meshes only).\n\
+- The faceted ring is meshed as `predict` meshes it by default (equal columns, more rows \
+across than near-square cells: docs/solver.md, \"Rows across a faceted ring\"), every rung \
+with the default mesh's cell aspect, and every rung starts from the default solve's state \
+carried over: a thin ring has many stable states within a few percent of one another, and a \
+cold start on each mesh would land in whichever is nearest. Its rungs' iterations and times \
+include the default solve's.\n\
 - The converged value is the Richardson extrapolation of the three finest meshes at the \
 tightest tolerance, with the observed order p solved from \
 (f1-f2)/(f2-f3) = (h1^p-h2^p)/(h2^p-h3^p), h = N^(-1/2) for N triangles (for a constant \
@@ -241,7 +247,7 @@ ratio r this is p = ln((f1-f2)/(f2-f3))/ln r). The three meshes one step coarser
 second estimate; their gap bounds the estimate's own error.\n\
 - Errors are relative to that estimate; a run is on the Pareto front (*) when no other run \
 of the case is both faster and more accurate. Wall time is one solve (mesh, model, Newton, \
-measurements).\n\
+measurements), and for a faceted rung the default solve before it.\n\
 - Where the three finest meshes do not converge monotonically (a faceted state's energy can \
 move between nearby minima from one mesh to the next), there is no extrapolation: errors \
 are then relative to the finest mesh, whose gap to the next finest says how far that is \

@@ -228,6 +228,15 @@ fn rolled_rows(problem: &Problem, options: &SolveOptions, an: &Analytic) -> usiz
     rows
 }
 
+/// The options of `problem`'s default mesh: `options` (which name no mesh) with the rows
+/// across that a spec naming neither `target_triangles` nor `mesh_size_mm` gets.
+pub fn default_mesh(problem: &Problem, options: &SolveOptions) -> SolveOptions {
+    SolveOptions {
+        min_across: rolled_rows(problem, options, &analytic(problem)),
+        ..options.clone()
+    }
+}
+
 /// Whether the start `initial` of `i` bends its Gauss-Newton steps along their geodesic
 /// acceleration: a closed ring's flat start beside polygon seeds. Rolling up from flat, a thin
 /// ring's straight Gauss-Newton steps are cut to a small fraction (U grows along them like
