@@ -2,8 +2,9 @@
 //! measured quantity set against the Richardson estimate of its converged value.
 //!
 //! Meshes are given by the number of cells across the width (even, so a vertex row lies on
-//! the midline); the mesh size is h = w / across and the cells along follow from it, so the
-//! triangle count grows as across^2. The converged value is extrapolated (see
+//! the midline); the mesh size is h = w / across and the cells along follow from it (or,
+//! for a [`Rungs::Continued`] case, from the default mesh's cell aspect), so the triangle
+//! count grows as across^2. The converged value is extrapolated (see
 //! [`super::richardson`]) from the three finest meshes at the tightest tolerance; the
 //! extrapolation of the three meshes before those gives a second estimate, and the gap
 //! between the two says how far to trust the first.
@@ -132,9 +133,9 @@ pub struct CaseResult {
     pub estimate: Option<Estimate>,
     /// The energy's estimate (the same as `estimate` for energy cases).
     pub energy_estimate: Option<Estimate>,
-    /// The solve with the spec defaults (`target_triangles = 3500`, tolerance 1e-8, and for a
-    /// [`Rungs::Continued`] case `predict`'s rows), for comparison with the ladder (its `across` is 0: the mesh
-    /// comes from the target count).
+    /// The solve with the spec defaults (`target_triangles = 3500`, tolerance 1e-8, and for
+    /// a [`Rungs::Continued`] case `predict`'s rows), for comparison with the ladder (its
+    /// `across` is 0: the mesh comes from the target count).
     pub default_run: Run,
 }
 
@@ -421,8 +422,8 @@ pub(crate) fn solve_one(
     )
 }
 
-/// The facets of a solve: on a mesh graded at the seed's corners, as the prediction's
-/// classifier counts them (it bins by angle, so fine and coarse columns weigh alike).
+/// The facets of a solve started from a polygon seed, as the prediction's classifier counts
+/// them (it bins by angle, so graded columns weigh as equal ones do).
 fn facets(case: &Case, sol: &shell::Solution) -> Option<usize> {
     let p = &case.problem;
     let corners = shell::initial::corners_rad(case.initial, p.span.angle_rad(), p.span.is_closed());
