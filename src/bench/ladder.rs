@@ -337,14 +337,7 @@ fn continued_runs(case: &Case, plan: &Plan, each: &mut dyn FnMut(&Run)) -> Resul
     let first = shell::solve(p, &default)?;
     let default_run = run_of(case, 0, &default, &first)?;
     each(&default_run);
-    let (n0, c0) = shell::mesh::resolution(
-        p.width_mm,
-        p.mid_radius_mm * p.span.angle_rad(),
-        default.target_triangles,
-        default.mesh_size_mm,
-        default.min_across,
-        p.span.is_closed(),
-    );
+    let (n0, c0) = shell::budget::cells(p, &default);
     let mut runs = Vec::new();
     for n in ladder_across(case, plan) {
         let o = SolveOptions {

@@ -45,16 +45,7 @@ pub struct Inputs {
 impl Inputs {
     /// The uniform mesh's cells (across the width, along the ribbon) these inputs ask for.
     pub fn resolution(&self) -> (usize, usize) {
-        let p = &self.problem;
-        let o = &self.options;
-        crate::shell::mesh::resolution(
-            p.width_mm,
-            p.mid_radius_mm * p.span.angle_rad(),
-            o.target_triangles,
-            o.mesh_size_mm,
-            o.min_across,
-            p.span.is_closed(),
-        )
+        crate::shell::budget::cells(&self.problem, &self.options)
     }
 }
 

@@ -67,8 +67,8 @@ impl Estimate {
     }
 }
 
-/// Cells (across, along) of the mesh a solve of `problem` with `options` builds.
-fn cells(problem: &Problem, options: &SolveOptions) -> (usize, usize) {
+/// Cells (across, along) of the uniform mesh a solve of `problem` with `options` builds.
+pub fn cells(problem: &Problem, options: &SolveOptions) -> (usize, usize) {
     let span = problem.span.angle_rad();
     mesh::resolution(
         problem.width_mm,
