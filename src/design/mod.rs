@@ -31,7 +31,9 @@ const POLYGON_TRIANGLES: usize = 1000;
 
 /// The polygon seeds a polygon design's spec lets `predict` add past the edge of its
 /// nucleation range (`solver.extra_seeds`): the n-gon must be the lowest state found with
-/// n + 1 and beyond tried, not only the lowest of eq. theta's n - 1..n + 1.
+/// the counts on both sides of it tried (a closed ring's range is eq. theta's count and one
+/// more; the edge rule adds one fewer when the fewest-sided seed's state is lowest, and more
+/// sides while the most-sided one's is).
 const POLYGON_EXTRA_SEEDS: usize = 3;
 
 /// The route with what its limits need.

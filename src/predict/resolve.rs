@@ -254,10 +254,15 @@ pub(crate) fn rolls_along_geodesic(i: &Inputs, initial: Initial) -> bool {
 /// solves from flat as well (the returned fallback).
 ///
 /// In the intermediate band or the faceted regime, add faceted seeds (polygons of straight
-/// rolled tubes) with one side fewer, the predicted number of sides (eq. theta) and one more:
-/// on thin rings they converge in far fewer iterations than lobed seeds, which may not
-/// converge at all. An open arc also starts pre-overcurved by eq. lambda, as the paper's runs
-/// did, which can end below the energy the flat start reaches.
+/// rolled tubes): on thin rings they converge in far fewer iterations than lobed seeds, which
+/// may not converge at all. An open arc tries the predicted number of sides (eq. theta), one
+/// fewer and one more, and also starts pre-overcurved by eq. lambda, as the paper's runs did,
+/// which can end below the energy the flat start reaches. A closed ring tries the predicted
+/// number and one more: its lowest state has as many sides as eq. theta's count or more (the
+/// thin rings' energy falls with more sides past it), so the seed with one side fewer only
+/// adds the highest state at the cost of a solve. When the predicted count is lowest, the
+/// seed one side fewer is still tried where `solver.extra_seeds` allows (the edge rule of
+/// [`super::predict`]), as a polygon design's spec does.
 pub fn nucleation_candidates(an: &Analytic, span: Span) -> (Vec<Initial>, Option<Initial>) {
     // Above the intermediate band: no facets expected.
     if beyond_band(an) {
@@ -272,7 +277,7 @@ pub fn nucleation_candidates(an: &Analytic, span: Span) -> (Vec<Initial>, Option
     }
     let n = an.sides.round().max(1.0) as i64;
     let lo = match span {
-        Span::Closed => (n - 1).max(3),
+        Span::Closed => n.max(3),
         Span::Arc { .. } => (n - 1).max(1),
     };
     for sides in lo..=(n + 1).max(lo) {
