@@ -228,21 +228,18 @@ pub fn default_mesh(problem: &Problem, options: &SolveOptions) -> SolveOptions {
     }
 }
 
-/// Whether the start `initial` of `i` bends its Gauss-Newton steps along their geodesic
-/// acceleration: a closed ring's flat start beside polygon seeds. Rolling up from flat, a thin
-/// ring's straight Gauss-Newton steps are cut to a small fraction (U grows along them like
-/// the fourth power of the step, the rolling's second-order stretch, which the linearised
-/// model misses); the acceleration follows the rolling and takes several times fewer
-/// iterations. It may end in another local minimum than the straight path, higher or lower,
-/// which does not matter here: the polygon seeds, solved straight (the acceleration lengthens
-/// their creep along the corners' soft modes), are what find the low faceted states, and every
-/// state found is reported.
+/// Whether the start `initial` of `i` bends its steps along their geodesic acceleration: a
+/// closed ring's flat start. Rolling up from flat, a thin ring's straight Gauss-Newton steps
+/// are cut to a small fraction (U grows along them like the fourth power of the step, the
+/// rolling's second-order stretch, which the linearised model misses); the acceleration
+/// follows the rolling and takes several times fewer iterations. Near the minimum of an
+/// intermediate ring the true-Hessian steps run along long curved valleys and, straight,
+/// creep for thousands of iterations; bent, they converge. It may end in another local
+/// minimum than the straight path, higher or lower, which does not matter beside polygon
+/// seeds: they, solved straight (the acceleration lengthens their creep along the corners'
+/// soft modes), are what find the low faceted states, and every state found is reported.
 pub(crate) fn rolls_along_geodesic(i: &Inputs, initial: Initial) -> bool {
-    initial == Initial::Flat
-        && i.problem.span == Span::Closed
-        && i.candidates
-            .iter()
-            .any(|c| matches!(c, Initial::Polygon { .. }))
+    initial == Initial::Flat && i.problem.span == Span::Closed
 }
 
 /// The starts to try, and the one to fall back to.

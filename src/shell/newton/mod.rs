@@ -69,11 +69,11 @@ pub struct NewtonSettings {
     /// At convergence, test the true Hessian and leave saddle points along their direction of
     /// negative curvature at most this many times (0: accept any stationary point).
     pub max_saddle_escapes: usize,
-    /// Bend Gauss-Newton steps along their geodesic acceleration (the second-order
-    /// correction that keeps the strains of a large rotation unchanged); the true-Hessian
-    /// steps near the minimum stay straight. Off by default: it halves the iterations of
-    /// toroidal arcs and cuts those of thin ribbons from flat sixfold, but reaches other,
-    /// slightly higher minima there and is slower from polygon seeds.
+    /// Bend every step, Gauss-Newton and true-Hessian, along its geodesic acceleration (the
+    /// second-order correction that keeps the strains of a large rotation unchanged). Off
+    /// by default: it halves the iterations of toroidal arcs and cuts those of thin ribbons
+    /// from flat sixfold, but reaches other, slightly higher minima there and is slower
+    /// from polygon seeds.
     pub geodesic: bool,
     /// Bend Gauss-Newton steps along their geodesic acceleration only once straight ones
     /// stall: after [`STALL_STEPS`] straight steps in a row cut to [`STALL_LENGTH`] or less,
@@ -201,9 +201,12 @@ pub fn minimize(
             }
             break;
         }
-        let bend =
-            settings.geodesic || (settings.geodesic_on_stall && run.stalled_steps >= STALL_STEPS);
-        let accel = (bend && !exact).then(|| {
+        // A bent solve bends its true-Hessian steps too: near a closed ring's minimum they
+        // follow long curved valleys of nearly isometric motion, where straight steps are
+        // cut to a fraction and creep. A stall-triggered bend keeps them straight.
+        let stalled = settings.geodesic_on_stall && run.stalled_steps >= STALL_STEPS;
+        let bend = settings.geodesic || (stalled && !exact);
+        let accel = bend.then(|| {
             let _c = clock(&clocks.solve);
             sys.acceleration(&run.q, &d)
         });
