@@ -23,7 +23,8 @@ use std::path::{Path, PathBuf};
 /// 14: states of another count within one count's spread (`states[].within_count_spread`).
 /// 15: rows across the default mesh of a ribbon that can facet (`SolveOptions::min_across`).
 /// 16: a closed ring with one or two corners is intermediate, not faceted.
-pub(crate) const CACHE_VERSION: u32 = 16;
+/// 17: a closed ring's flat start bends its true-Hessian steps too, with or without seeds.
+pub(crate) const CACHE_VERSION: u32 = 17;
 
 /// A 128-bit FNV-1a hash (two 64-bit lanes with different offsets), hex encoded. Not
 /// cryptographic: it only has to tell inputs apart.
