@@ -8,8 +8,8 @@
 //! initial state, `--descent N` for N steps of steepest descent (the paper's method) with
 //! lambda along the way, `--coarse N` to solve on N triangles first and prolongate that
 //! state to each target mesh (coarse-to-fine continuation), `--geodesic` for
-//! Gauss-Newton steps along their geodesic acceleration, `--geodesic-on-stall` for that only
-//! once straight steps stall, `--tol X` for Newton's tolerance, `--history` for U every 10
+//! every step (Gauss-Newton and true-Hessian) along its geodesic acceleration,
+//! `--geodesic-on-stall` for the Gauss-Newton steps only once straight ones stall, `--tol X` for Newton's tolerance, `--history` for U every 10
 //! iterations. Staged solves: `--coarse-geodesic` bends only the coarse stage of `--coarse`,
 //! `--fine-exact-below X` sets the second stage's switch to the true Hessian, `--t-from T`
 //! solves at thickness T first and then at `--t` from there (continuation in thickness).

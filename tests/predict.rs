@@ -64,7 +64,8 @@ fn ring_r_over_w_10_facets_as_eq_theta_predicts() {
 }
 
 /// Near or in the faceted regime an open arc is also started overcurved (the paper's check),
-/// a ring is not (it cannot overcurve in plane); both get polygons of n - 1 to n + 1 sides.
+/// a ring is not (it cannot overcurve in plane). An arc gets polygons of n - 1 to n + 1
+/// sides, a ring of n and n + 1: its seed with one side fewer never gave the lowest state.
 #[test]
 fn faceted_arcs_also_start_overcurved_and_rings_do_not() {
     use ribbonfab::spec::Initial;
@@ -81,6 +82,41 @@ fn faceted_arcs_also_start_overcurved_and_rings_do_not() {
     let (ring, _) = inputs(&ring_spec(10.0, 3000), &ProfileSet::bundled()).unwrap();
     assert!(!ring.candidates.contains(&Initial::Overcurved));
     assert_eq!(ring.candidates[0], Initial::Flat);
+    // 2 pi / theta_c = 7.14 sides: polygons of 7 and 8.
+    let mut expected = vec![Initial::Flat];
+    expected.extend([7, 8].map(|sides| Initial::Polygon { sides }));
+    assert_eq!(ring.candidates, expected);
+}
+
+/// An intermediate ring's flat start converges: near its minimum the straight true-Hessian
+/// steps run along a long curved valley and creep (at 1200 triangles they had not converged
+/// after 1500 iterations); bent along their geodesic acceleration, as a closed ring's flat
+/// start is, they follow it. The ring (R/w = 10, kappa w = 2, X = R t kappa^2 = 0.56) is
+/// toroidal by the transition model, so the flat start is the only one solved.
+#[test]
+fn an_intermediate_rings_flat_start_converges_along_its_valley() {
+    use ribbonfab::spec::Initial;
+    let spec = Spec::parse(
+        "[ribbon]\nmid_radius_mm = 100\nwidth_mm = 10\nclosed = true\nthickness_mm = 0.140585325\nkappa_w = 2\npoisson = 0.5\n[solver]\ntarget_triangles = 1200\nmax_iterations = 400\n",
+    )
+    .unwrap();
+    let (i, _) = inputs(&spec, &ProfileSet::bundled()).unwrap();
+    assert_eq!(i.candidates, vec![Initial::Flat]);
+    let p = predict(&i, None).unwrap();
+    assert!(
+        p.record.converged && p.record.stable == Some(true),
+        "{} after {} iterations, stable {:?}",
+        p.record.stop.as_str(),
+        p.record.iterations,
+        p.record.stable
+    );
+    // Not faceted; the cross-section rolls to about the reference kappa (0.2 /mm).
+    assert_ne!(p.record.regime, Regime::Faceted);
+    let kappa = p.record.cross_section_curvature_per_mm;
+    assert!(
+        (kappa - 0.2).abs() < 0.02,
+        "cross-section curvature {kappa}"
+    );
 }
 
 /// The reference half-ring (R = 100, w = 10, t = 0.5, kappa w = pi/2, nu = 0.5) with

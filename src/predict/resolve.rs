@@ -233,8 +233,9 @@ pub fn default_mesh(problem: &Problem, options: &SolveOptions) -> SolveOptions {
 /// are cut to a small fraction (U grows along them like the fourth power of the step, the
 /// rolling's second-order stretch, which the linearised model misses); the acceleration
 /// follows the rolling and takes several times fewer iterations. Near the minimum of an
-/// intermediate ring the true-Hessian steps run along long curved valleys and, straight,
-/// creep for thousands of iterations; bent, they converge. It may end in another local
+/// intermediate ring the true-Hessian steps run along long curved valleys, where straight
+/// steps are cut short and creep for thousands of iterations; bent, they follow the
+/// valley. It may end in another local
 /// minimum than the straight path, higher or lower, which does not matter beside polygon
 /// seeds: they, solved straight (the acceleration lengthens their creep along the corners'
 /// soft modes), are what find the low faceted states, and every state found is reported.
@@ -255,9 +256,10 @@ pub(crate) fn rolls_along_geodesic(i: &Inputs, initial: Initial) -> bool {
 /// may not converge at all. An open arc tries the predicted number of sides (eq. theta), one
 /// fewer and one more, and also starts pre-overcurved by eq. lambda, as the paper's runs did,
 /// which can end below the energy the flat start reaches. A closed ring tries the predicted
-/// number and one more: its lowest state has as many sides as eq. theta's count or more (the
-/// thin rings' energy falls with more sides past it), so the seed with one side fewer only
-/// adds the highest state at the cost of a solve. When the predicted count is lowest, the
+/// number and one more: on the rings measured (docs/solver.md) its lowest state had as many
+/// sides as eq. theta's count or more (the thin rings' energy falls with more sides past
+/// it), and the seed with one side fewer only added the highest state at the cost of a
+/// solve. When the predicted count is lowest, the
 /// seed one side fewer is still tried where `solver.extra_seeds` allows (the edge rule of
 /// [`super::predict`]), as a polygon design's spec does.
 pub fn nucleation_candidates(an: &Analytic, span: Span) -> (Vec<Initial>, Option<Initial>) {

@@ -30,9 +30,10 @@ pub struct SolveOptions {
     pub exact_below: f64,
     /// Saddle points left along negative curvature before giving up (0: no Hessian test).
     pub max_saddle_escapes: usize,
-    /// Bend Gauss-Newton steps along their geodesic acceleration (off by default).
+    /// Bend every step, Gauss-Newton and true-Hessian, along its geodesic acceleration (off
+    /// by default); see [`NewtonSettings::geodesic`].
     pub geodesic: bool,
-    /// Bend them only once straight steps stall (off by default); see
+    /// Bend the Gauss-Newton steps only once straight ones stall (off by default); see
     /// [`NewtonSettings::geodesic_on_stall`].
     pub geodesic_on_stall: bool,
     /// The |g0| the tolerance is relative to (None: the first iterate's); see
