@@ -9,7 +9,9 @@
 //! lambda along the way, `--coarse N` to solve on N triangles first and prolongate that
 //! state to each target mesh (coarse-to-fine continuation), `--geodesic` for
 //! every step (Gauss-Newton and true-Hessian) along its geodesic acceleration,
-//! `--geodesic-on-stall` for the Gauss-Newton steps only once straight ones stall, `--tol X` for Newton's tolerance, `--history` for U every 10
+//! `--geodesic-on-stall` for the Gauss-Newton steps only once straight ones stall,
+//! `--geodesic-exact` for the true-Hessian steps only (what `predict` does on a closed
+//! ring's polygon seeds), `--tol X` for Newton's tolerance, `--history` for U every 10
 //! iterations. Staged solves: `--coarse-geodesic` bends only the coarse stage of `--coarse`,
 //! `--fine-exact-below X` sets the second stage's switch to the true Hessian, `--t-from T`
 //! solves at thickness T first and then at `--t` from there (continuation in thickness).
@@ -37,6 +39,7 @@ fn main() {
     let mut history = false;
     let mut geodesic = SolveOptions::default().geodesic;
     let mut geodesic_on_stall = SolveOptions::default().geodesic_on_stall;
+    let mut geodesic_exact = SolveOptions::default().geodesic_exact;
     let mut tolerance = SolveOptions::default().tolerance;
     let mut stage = Stage::default();
     let mut buckle: Option<(f64, f64)> = None;
@@ -72,6 +75,7 @@ fn main() {
             "--history" => history = true,
             "--geodesic" => geodesic = true,
             "--geodesic-on-stall" => geodesic_on_stall = true,
+            "--geodesic-exact" => geodesic_exact = true,
             "--tol" => tolerance = it.next().and_then(|v| v.parse().ok()).expect("a number"),
             "--coarse" => coarse = it.next().and_then(|v| v.parse().ok()),
             "--coarse-geodesic" => stage.coarse_geodesic = true,
@@ -157,6 +161,7 @@ fn main() {
             max_iterations,
             geodesic,
             geodesic_on_stall,
+            geodesic_exact,
             tolerance,
             ..SolveOptions::default()
         };

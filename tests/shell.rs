@@ -1341,3 +1341,55 @@ fn geodesic_on_stall_bends_only_a_stalled_solve() {
         straight.energy.total
     );
 }
+
+/// Bending only the true-Hessian steps leaves the Gauss-Newton steps that form a polygon
+/// seed's corners as they were (the same iterates to the bit until the true Hessian takes
+/// over at |g| / |g0| = `exact_below`), and on a thin closed ring's 12-sided seed, whose
+/// straight true-Hessian steps creep along the corners' soft valley, it reaches the same
+/// strict minimum (U to 1e-6) in at most two thirds of the iterations.
+#[test]
+fn geodesic_exact_bends_only_the_true_hessian_steps() {
+    use std::sync::Mutex;
+    let ring = Problem {
+        mid_radius_mm: 100.0,
+        width_mm: 10.0,
+        span: Span::Closed,
+        thickness_mm: 0.05,
+        poisson: 0.5,
+        kappa: Kappa::Constant(PI / 10.0),
+    };
+    let solve = |bent: bool| {
+        let opts = SolveOptions {
+            target_triangles: 900,
+            min_across: 6,
+            initial: shell::Initial::Polygon { sides: 12 },
+            geodesic_exact: bent,
+            ..Default::default()
+        };
+        let seen = Mutex::new(Vec::new());
+        let record = |p: shell::Progress| seen.lock().unwrap().push(p);
+        let sol = shell::solve_with_progress(&ring, &opts, Some(&record)).unwrap();
+        assert!(sol.converged, "{:?}", sol.stop);
+        assert_eq!(sol.stable, Some(true));
+        check_history(&sol);
+        (sol, seen.into_inner().unwrap(), opts.exact_below)
+    };
+    let ((straight, s_seen, exact_below), (bent, b_seen, _)) = (solve(false), solve(true));
+    let first_exact = s_seen
+        .iter()
+        .position(|p| p.gradient_norm < exact_below)
+        .expect("the straight solve reaches the true-Hessian phase");
+    assert!(
+        first_exact > 3,
+        "the Gauss-Newton phase is {first_exact} steps"
+    );
+    assert_eq!(s_seen[..=first_exact], b_seen[..=first_exact]);
+    assert!(
+        3 * bent.iterations <= 2 * straight.iterations,
+        "{} against {} iterations",
+        bent.iterations,
+        straight.iterations
+    );
+    let (u, ub) = (straight.energy.total, bent.energy.total);
+    assert!((ub - u).abs() < 1e-6 * u, "U {ub:e} against {u:e}");
+}

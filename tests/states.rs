@@ -376,9 +376,10 @@ fn an_unknown_grading_is_refused_by_name() {
 }
 
 /// `solver.extra_seeds`: while the lowest state has as many sides as the most-sided polygon
-/// seed tried, one more side is seeded (one at a time, at most that many), so the answer is
-/// not the edge of a fixed range unless the bound is hit. The nucleation range's own solves
-/// are the default prediction's, so the lowest state can only fall.
+/// seed tried, one more side is seeded, and while it has as few as the fewest-sided, one
+/// fewer (down to 3 on a ring): one at a time, at most that many, so the answer is not the
+/// edge of the range tried unless the bound is hit. The nucleation range's own solves are
+/// the default prediction's, so the lowest state can only fall.
 #[test]
 fn a_lowest_state_at_the_edge_of_the_seeds_is_seeded_further_out() {
     let text = thin_ring(5.0, 900).replace("max_iterations", "extra_seeds = 3\nmax_iterations");
@@ -409,25 +410,35 @@ fn a_lowest_state_at_the_edge_of_the_seeds_is_seeded_further_out() {
             .min_by(|a, b| a.0.total_cmp(&b.0))
             .unwrap()
     };
+    // The fewest- and most-sided polygon seeds among the first k attempts.
+    let range = |k: usize| {
+        let s: Vec<u64> = attempts[..k].iter().filter_map(seed).collect();
+        (*s.iter().min().unwrap(), *s.iter().max().unwrap())
+    };
     let n_given = i.candidates.len();
-    let mut top = *given.iter().max().unwrap();
     let extras = &attempts[n_given..];
     for (k, a) in extras.iter().enumerate() {
-        // Each extra seed follows a lowest state at the top edge, one side past it.
+        // Each extra seed follows a lowest state at an edge, one side past it.
         let (_, m) = lowest(n_given + k);
         let m = m.expect("a faceted lowest state");
-        assert!(
-            m >= top,
-            "seeded {a} with the lowest at {m} sides inside ..{top}"
-        );
-        assert_eq!(seed(a), Some(m + 1), "{a}");
-        top = top.max(m + 1);
+        let (lo, hi) = range(n_given + k);
+        let next = if m >= hi {
+            m + 1
+        } else if m <= lo && m > 3 {
+            m - 1
+        } else {
+            panic!("seeded {a} with the lowest at {m} sides inside {lo}..{hi}")
+        };
+        assert_eq!(seed(a), Some(next), "{a}");
     }
     assert!(extras.len() <= 3);
     let (u_end, m_end) = lowest(attempts.len());
     if extras.len() < 3 {
+        // Stopped before the bound: the lowest is inside the range tried (or at 3 sides).
+        let (lo, hi) = range(attempts.len());
+        let m = m_end.unwrap_or(0);
         assert!(
-            m_end.unwrap_or(0) < top,
+            (lo < m && m < hi) || (m <= lo && m <= 3),
             "stopped at the edge: {attempts:?}"
         );
     }
@@ -435,7 +446,7 @@ fn a_lowest_state_at_the_edge_of_the_seeds_is_seeded_further_out() {
     assert_eq!(f(&r["energy"]["total"]), u_end);
     assert!(u_end <= lowest(n_given).0);
     assert_eq!(r["facets"].as_u64(), m_end);
-    // This ring's lowest sits at the range's top on this mesh, so the search runs.
+    // This ring's lowest sits at an edge of the range on this mesh, so the search runs.
     assert!(!extras.is_empty(), "{attempts:?}");
     // The key is validated by name.
     let bad = thin_ring(5.0, 900).replace("max_iterations", "extra_seeds = 9\nmax_iterations");

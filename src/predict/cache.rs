@@ -24,7 +24,8 @@ use std::path::{Path, PathBuf};
 /// 15: rows across the default mesh of a ribbon that can facet (`SolveOptions::min_across`).
 /// 16: a closed ring with one or two corners is intermediate, not faceted.
 /// 17: a closed ring's flat start bends its true-Hessian steps too, with or without seeds.
-pub(crate) const CACHE_VERSION: u32 = 17;
+/// 18: a closed ring's polygon seeds bend their true-Hessian steps.
+pub(crate) const CACHE_VERSION: u32 = 18;
 
 /// A 128-bit FNV-1a hash (two 64-bit lanes with different offsets), hex encoded. Not
 /// cryptographic: it only has to tell inputs apart.
@@ -115,6 +116,7 @@ pub(crate) fn cache_key(i: &Inputs) -> String {
         .f64("exact_below", o.exact_below)
         .field("saddle_escapes", &o.max_saddle_escapes.to_string())
         .field("geodesic", &o.geodesic.to_string())
+        .field("geodesic_exact", &o.geodesic_exact.to_string())
         .field("grading", &format!("{:?}", o.grading));
     h.field("candidates", &format!("{:?}", i.candidates))
         .field("fallback", &format!("{:?}", i.fallback))

@@ -235,12 +235,23 @@ pub fn default_mesh(problem: &Problem, options: &SolveOptions) -> SolveOptions {
 /// follows the rolling and takes several times fewer iterations. Near the minimum of an
 /// intermediate ring the true-Hessian steps run along long curved valleys, where straight
 /// steps are cut short and creep for thousands of iterations; bent, they follow the
-/// valley. It may end in another local
-/// minimum than the straight path, higher or lower, which does not matter beside polygon
-/// seeds: they, solved straight (the acceleration lengthens their creep along the corners'
-/// soft modes), are what find the low faceted states, and every state found is reported.
+/// valley. It may end in another local minimum than the straight path, higher or lower,
+/// which does not matter beside polygon seeds: they, whose corners form in straight
+/// Gauss-Newton steps ([`follows_valley`]), are what find the low faceted states, and
+/// every state found is reported.
 pub(crate) fn rolls_along_geodesic(i: &Inputs, initial: Initial) -> bool {
     initial == Initial::Flat && i.problem.span == Span::Closed
+}
+
+/// Whether every start of `i` bends its true-Hessian steps: a closed ring's. Near a
+/// faceted ring's minimum, straight true-Hessian steps are taken in full yet creep along a
+/// soft curved valley (the corners' pattern shifting along the ring) for hundreds of
+/// iterations; bent, they follow it to the same state, or to one beside it within a
+/// tenth of a percent in U (docs/solver.md, "A closed ring's polygon seeds"). The
+/// Gauss-Newton steps that form a seed's corners stay straight: bent, they carry the seed
+/// off to another state. An open arc's true-Hessian steps were not measured to creep.
+pub(crate) fn follows_valley(i: &Inputs) -> bool {
+    i.problem.span == Span::Closed
 }
 
 /// The starts to try, and the one to fall back to.

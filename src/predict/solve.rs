@@ -5,7 +5,7 @@
 use super::classify::{classify, Classification, FaceSample};
 use super::memory;
 use super::record::{Attempt, KappaRecord, Prediction, Record};
-use super::resolve::{rolls_along_geodesic, Inputs};
+use super::resolve::{follows_valley, rolls_along_geodesic, Inputs};
 use super::states::{distinct, Found};
 use crate::error::{Error, Result};
 use crate::numeric::{cross3 as cross, sub3 as sub};
@@ -181,6 +181,7 @@ impl Tried {
                 let mut o = i.options.clone();
                 o.initial = *c;
                 o.geodesic |= rolls_along_geodesic(i, *c);
+                o.geodesic_exact |= follows_valley(i);
                 let sol = shell::solve_with_progress(&i.problem, &o, progress)
                     .and_then(|s| super::regrade::regraded(i, &o, s, progress));
                 (*c, sol)

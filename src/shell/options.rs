@@ -36,6 +36,9 @@ pub struct SolveOptions {
     /// Bend the Gauss-Newton steps only once straight ones stall (off by default); see
     /// [`NewtonSettings::geodesic_on_stall`].
     pub geodesic_on_stall: bool,
+    /// Bend the true-Hessian steps (off by default); see
+    /// [`NewtonSettings::geodesic_exact`].
+    pub geodesic_exact: bool,
     /// The |g0| the tolerance is relative to (None: the first iterate's); see
     /// [`NewtonSettings::reference_gradient`].
     pub reference_gradient: Option<f64>,
@@ -58,6 +61,7 @@ impl Default for SolveOptions {
             max_saddle_escapes: d.max_saddle_escapes,
             geodesic: d.geodesic,
             geodesic_on_stall: d.geodesic_on_stall,
+            geodesic_exact: d.geodesic_exact,
             reference_gradient: d.reference_gradient,
         }
     }
@@ -74,6 +78,7 @@ impl SolveOptions {
             max_saddle_escapes: self.max_saddle_escapes,
             geodesic: self.geodesic,
             geodesic_on_stall: self.geodesic_on_stall,
+            geodesic_exact: self.geodesic_exact,
             reference_gradient: self.reference_gradient,
         }
     }

@@ -82,6 +82,13 @@ pub struct NewtonSettings {
     /// severalfold but, like `geodesic`, can end in another nearby minimum, and changes the
     /// state some polygon seeds reach (docs/solver.md, "The rolling phase").
     pub geodesic_on_stall: bool,
+    /// Bend the true-Hessian steps along their geodesic acceleration, the Gauss-Newton
+    /// steps as `geodesic` and `geodesic_on_stall` say. Near a faceted ring's minimum,
+    /// straight true-Hessian steps are taken in full yet creep along a soft curved valley
+    /// (the corners moving along the ring), for hundreds of iterations; bent they follow
+    /// it. The Gauss-Newton phase before, which forms the corners of a polygon seed, stays
+    /// straight: bent, it carries a seed off to another state. Off by default.
+    pub geodesic_exact: bool,
     /// The |g0| the tolerance is relative to, when given: a warm start (a state carried over
     /// from another mesh) begins near a minimum, and a tolerance relative to its own small
     /// first gradient would ask for far more than the cold solve did.
@@ -98,6 +105,7 @@ impl Default for NewtonSettings {
             max_saddle_escapes: 8,
             geodesic: false,
             geodesic_on_stall: false,
+            geodesic_exact: false,
             reference_gradient: None,
         }
     }
@@ -201,11 +209,11 @@ pub fn minimize(
             }
             break;
         }
-        // A bent solve bends its true-Hessian steps too: near a closed ring's minimum they
-        // follow long curved valleys of nearly isometric motion, where straight steps are
-        // cut to a fraction and creep. A stall-triggered bend keeps them straight.
+        // Near a closed ring's minimum the true-Hessian steps follow long curved valleys of
+        // nearly isometric motion, where straight steps creep; a stall-triggered bend keeps
+        // them straight unless `geodesic_exact` says otherwise.
         let stalled = settings.geodesic_on_stall && run.stalled_steps >= STALL_STEPS;
-        let bend = settings.geodesic || (stalled && !exact);
+        let bend = settings.geodesic || (exact && settings.geodesic_exact) || (stalled && !exact);
         let accel = bend.then(|| {
             let _c = clock(&clocks.solve);
             sys.acceleration(&run.q, &d)
