@@ -249,7 +249,9 @@ pub(crate) fn rolls_along_geodesic(i: &Inputs, initial: Initial) -> bool {
 /// iterations; bent, they follow it to the same state, or to one beside it within a
 /// tenth of a percent in U (docs/solver.md, "A closed ring's polygon seeds"). The
 /// Gauss-Newton steps that form a seed's corners stay straight: bent, they carry the seed
-/// off to another state. An open arc's true-Hessian steps were not measured to creep.
+/// off to another state. An open arc keeps straight steps: on the intermediate half-ring,
+/// bent, its polygon seeds converge several times faster but to states up to 1.5% higher,
+/// and its lowest state is lost.
 pub(crate) fn follows_valley(i: &Inputs) -> bool {
     i.problem.span == Span::Closed
 }
