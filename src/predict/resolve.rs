@@ -245,13 +245,12 @@ pub(crate) fn rolls_along_geodesic(i: &Inputs, initial: Initial) -> bool {
 
 /// Whether every start of `i` bends its true-Hessian steps: a closed ring's. Near a
 /// faceted ring's minimum, straight true-Hessian steps are taken in full yet creep along a
-/// soft curved valley (the corners' pattern shifting along the ring) for hundreds of
-/// iterations; bent, they follow it to the same state, or to one beside it within a
-/// tenth of a percent in U (docs/solver.md, "A closed ring's polygon seeds"). The
-/// Gauss-Newton steps that form a seed's corners stay straight: bent, they carry the seed
-/// off to another state. An open arc keeps straight steps: on the intermediate half-ring,
-/// bent, its polygon seeds converge several times faster but to states up to 1.5% higher,
-/// and its lowest state is lost.
+/// soft curved valley (the corners' pattern shifting along the ring); bent, they follow
+/// it to the same state or to one just beside it (docs/solver.md, "A closed ring's
+/// polygon seeds"). The Gauss-Newton steps that form a seed's corners stay straight: bent,
+/// they carry the seed off to another state. An open arc keeps straight steps: on an
+/// intermediate half-ring its bent polygon seeds converge faster but to higher states,
+/// and the lowest state is lost.
 pub(crate) fn follows_valley(i: &Inputs) -> bool {
     i.problem.span == Span::Closed
 }

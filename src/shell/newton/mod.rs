@@ -85,9 +85,9 @@ pub struct NewtonSettings {
     /// Bend the true-Hessian steps along their geodesic acceleration, the Gauss-Newton
     /// steps as `geodesic` and `geodesic_on_stall` say. Near a faceted ring's minimum,
     /// straight true-Hessian steps are taken in full yet creep along a soft curved valley
-    /// (the corners moving along the ring), for hundreds of iterations; bent they follow
-    /// it. The Gauss-Newton phase before, which forms the corners of a polygon seed, stays
-    /// straight: bent, it carries a seed off to another state. Off by default.
+    /// (the corners moving along the ring); bent, they follow it. The Gauss-Newton phase
+    /// before, which forms the corners of a polygon seed, stays straight: bent, it carries
+    /// a seed off to another state. Off by default.
     pub geodesic_exact: bool,
     /// The |g0| the tolerance is relative to, when given: a warm start (a state carried over
     /// from another mesh) begins near a minimum, and a tolerance relative to its own small
