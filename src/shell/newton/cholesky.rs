@@ -24,6 +24,8 @@ pub(crate) struct Cholesky {
     shifted: Vec<f64>,
     /// The ladder rung of the last [`Cholesky::factor_shifted`] when it needed a shift.
     last_rung: Option<usize>,
+    /// The rung of the last shifted factorisation, kept across unshifted ones.
+    recent_rung: Option<usize>,
     /// Numeric factorisations attempted, failed ones included.
     pub(crate) factorisations: usize,
 }
@@ -68,6 +70,7 @@ impl Cholesky {
             solve_mem,
             shifted: Vec::new(),
             last_rung: None,
+            recent_rung: None,
             factorisations: 0,
         })
     }
@@ -118,7 +121,10 @@ impl Cholesky {
     /// call starts by testing rung k - 1. When that fails, the climb starts at rung k
     /// (success is monotone in sigma, so no lower rung can succeed): two factorisations
     /// instead of k + 2. When it succeeds, the shift fell and [`Cholesky::descend`] finds
-    /// how far, so the shift is the smallest that works either way.
+    /// how far, so the shift is the smallest that works either way. After unshifted
+    /// factorisations, an indefinite matrix is probed the same way next to the rung last
+    /// needed rather than climbed to from the bottom: indefinite steps come in runs of
+    /// about the same shift, with unshifted ones between.
     pub(crate) fn factor_shifted(
         &mut self,
         pattern: SymbolicSparseColMatRef<'_, usize>,
@@ -137,12 +143,21 @@ impl Cholesky {
             }
         }
         self.last_rung = None;
-        if from == 0 && self.factor(SparseColMatRef::new(pattern, values)) {
-            return Ok(0.0);
+        if from == 0 {
+            if self.factor(SparseColMatRef::new(pattern, values)) {
+                return Ok(0.0);
+            }
+            if let Some(m) = self.recent_rung.filter(|&m| m > 0 && m < rungs.len()) {
+                if self.factor_with_shift(pattern, diag_pos, values, rungs[m - 1]) {
+                    return Ok(self.walk_down(pattern, diag_pos, values, &rungs, m - 1, true));
+                }
+                from = m;
+            }
         }
         for (k, &sigma) in rungs.iter().enumerate().skip(from) {
             if self.factor_with_shift(pattern, diag_pos, values, sigma) {
                 self.last_rung = Some(k);
+                self.recent_rung = Some(k);
                 return Ok(sigma);
             }
         }
@@ -163,8 +178,22 @@ impl Cholesky {
         if self.factor(SparseColMatRef::new(pattern, values)) {
             return 0.0;
         }
+        self.walk_down(pattern, diag_pos, values, rungs, ok, false)
+    }
+
+    /// The smallest shift that factors when rung `ok` is known to and the unshifted matrix
+    /// does not: down the ladder from `ok` while rungs factor, the factor of the shift
+    /// returned left in place (`in_place`: rung `ok`'s factor is the one held now).
+    fn walk_down(
+        &mut self,
+        pattern: SymbolicSparseColMatRef<'_, usize>,
+        diag_pos: &[usize],
+        values: &[f64],
+        rungs: &[f64],
+        ok: usize,
+        mut in_place: bool,
+    ) -> f64 {
         let mut lowest = ok;
-        let mut in_place = false;
         while lowest > 0 {
             in_place = self.factor_with_shift(pattern, diag_pos, values, rungs[lowest - 1]);
             if !in_place {
@@ -177,6 +206,7 @@ impl Cholesky {
             self.factor_with_shift(pattern, diag_pos, values, rungs[lowest]);
         }
         self.last_rung = Some(lowest);
+        self.recent_rung = Some(lowest);
         rungs[lowest]
     }
 
@@ -277,6 +307,12 @@ mod tests {
         let pd = [4.0, 1.0, 3.0];
         assert_eq!(same_shift_as_fresh(&mut chol, &pd), 2);
         assert_eq!(same_shift_as_fresh(&mut chol, &pd), 1);
+        // Indefinite again after unshifted steps: the unshifted try, then next to the rung
+        // last needed (its lower neighbour fails, it succeeds), not the climb from 1e-10.
+        assert_eq!(same_shift_as_fresh(&mut chol, &deep), 3);
+        same_shift_as_fresh(&mut chol, &pd);
+        // A milder one after unshifted steps: found going down from there.
+        same_shift_as_fresh(&mut chol, &mild);
     }
 
     #[test]
