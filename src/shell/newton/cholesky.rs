@@ -138,8 +138,12 @@ impl Cholesky {
             if !self.factor_with_shift(pattern, diag_pos, values, rungs[k - 1]) {
                 from = k;
             } else {
+                // The shift fell; it often falls to zero at once.
                 self.last_rung = None;
-                return Ok(self.descend(pattern, diag_pos, values, &rungs, k - 1));
+                if self.factor(SparseColMatRef::new(pattern, values)) {
+                    return Ok(0.0);
+                }
+                return Ok(self.descend(pattern, diag_pos, values, &rungs, k - 1, false));
             }
         }
         self.last_rung = None;
@@ -149,7 +153,7 @@ impl Cholesky {
             }
             if let Some(m) = self.recent_rung.filter(|&m| m > 0 && m < rungs.len()) {
                 if self.factor_with_shift(pattern, diag_pos, values, rungs[m - 1]) {
-                    return Ok(self.walk_down(pattern, diag_pos, values, &rungs, m - 1, true));
+                    return Ok(self.descend(pattern, diag_pos, values, &rungs, m - 1, true));
                 }
                 from = m;
             }
@@ -164,27 +168,10 @@ impl Cholesky {
         Err(Error::Solver("Hessian factorisation failed".into()))
     }
 
-    /// The smallest shift that factors when rung `ok` is known to: the unshifted matrix
-    /// first (the shift often falls to zero at once), then down the ladder from `ok` while
-    /// rungs factor. The factor left in place is the one of the shift returned.
-    fn descend(
-        &mut self,
-        pattern: SymbolicSparseColMatRef<'_, usize>,
-        diag_pos: &[usize],
-        values: &[f64],
-        rungs: &[f64],
-        ok: usize,
-    ) -> f64 {
-        if self.factor(SparseColMatRef::new(pattern, values)) {
-            return 0.0;
-        }
-        self.walk_down(pattern, diag_pos, values, rungs, ok, false)
-    }
-
     /// The smallest shift that factors when rung `ok` is known to and the unshifted matrix
     /// does not: down the ladder from `ok` while rungs factor, the factor of the shift
     /// returned left in place (`in_place`: rung `ok`'s factor is the one held now).
-    fn walk_down(
+    fn descend(
         &mut self,
         pattern: SymbolicSparseColMatRef<'_, usize>,
         diag_pos: &[usize],
