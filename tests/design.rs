@@ -316,15 +316,11 @@ fn pentagon_and_heptagon_designs_have_their_sides_and_circumradius() {
 
 #[test]
 #[ignore = "faceted forward solves take minutes; docs/design.md has the command"]
-fn hexagon_and_octagon_designs_have_their_sides_or_are_refused() {
+fn hexagon_and_octagon_designs_have_their_sides_and_circumradius() {
     polygon_case(6, 60.0, 1000);
-    // At 80 mm the solver's count steps from 7 to 9 sides along R/w (kappa w and t held):
-    // refused, naming the count and the nearest target found.
-    assert_refused(
-        "[target]\nshape = \"polygon\"\nsides = 8\ncircumradius_mm = 80.0\n[make]\nroute = \"print\"\n",
-        "design-8",
-        "target.sides",
-    );
+    // On a coarse mesh the octagon's count steps from 7 to 9 sides along R/w; the design's
+    // own mesh resolves the 8-gon as the lowest state between them.
+    polygon_case(8, 80.0, 3500);
 }
 
 /// After its first round a polygon's search moves R/w alone: the ring for another count

@@ -25,9 +25,11 @@ use serde_json::{Map, Value};
 use target::{Make, Shape, Target};
 
 /// The default mesh of the forward solves (written into the spec's `[solver]`): tori are
-/// smooth, faceted rings need enough triangles along the ring to resolve the corners.
+/// smooth; a faceted ring gets `predict`'s own default, whose rows across resolve the
+/// corners well enough to rank states a few percent apart (a coarser mesh, whose corners
+/// cost more, can rank a count that lies between two others above both).
 const TORUS_TRIANGLES: usize = 2000;
-const POLYGON_TRIANGLES: usize = 1000;
+const POLYGON_TRIANGLES: usize = crate::spec::DEFAULT_TRIANGLES;
 
 /// The polygon seeds a polygon design's spec lets `predict` add past the edge of its
 /// nucleation range (`solver.extra_seeds`): the n-gon must be the lowest state found with

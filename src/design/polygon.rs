@@ -46,8 +46,8 @@ const BRACKET_CLOSED: f64 = 0.02;
 /// The circumradius tolerance: half the 3% the design promises.
 pub(crate) const CIRCUM_TOLERANCE: f64 = 0.015;
 
-/// What one round's prediction found: the lowest state's sides and circumradius, and the
-/// ring (R, w, kappa w, t) it came from.
+/// What one round's prediction found: the lowest state's sides and circumradius, the ring
+/// (R, w, kappa w, t) it came from, and how long the prediction took.
 #[derive(Debug, Clone, Copy, serde::Serialize)]
 struct Round {
     facets: Option<usize>,
@@ -56,6 +56,7 @@ struct Round {
     width_mm: f64,
     kappa_w: f64,
     thickness_mm: f64,
+    wall_s: f64,
 }
 
 /// Where a polygon round leaves the two design variables, eq. theta's (fractional) count
@@ -157,6 +158,7 @@ pub fn polygon(d: &mut Designer) -> Result<Design> {
             width_mm: p.width_mm,
             kappa_w: p.kappa_per_mm * p.width_mm,
             thickness_mm: pred.record.thickness_mm,
+            wall_s: pred.record.wall_s,
         };
         found.push(r);
         let (score, error) = measured_polygon(&pred, n, rc);
@@ -313,6 +315,7 @@ mod test {
             width_mm: w,
             kappa_w: 4.32,
             thickness_mm: 0.15,
+            wall_s: 1.0,
         };
         let found = [
             f(Some(10), Some(58.0), 60.0, 11.8),
