@@ -272,14 +272,17 @@ fn target_errors_name_the_field() {
     }
 }
 
-/// Design a `sides`-gon of circumradius `rc` and check the written spec with `predict`:
-/// its lowest-energy state found has exactly that many sides, the circumradius is within
-/// 3%.
-fn polygon_case(sides: u32, rc: f64, triangles: usize) {
+/// Design a `sides`-gon of circumradius `rc` (on `triangles`, else the default mesh) and
+/// check the written spec with `predict`: its lowest-energy state found has exactly that
+/// many sides, with both neighbouring counts tried, and the circumradius is within 3%.
+fn polygon_case(sides: u32, rc: f64, triangles: Option<usize>) {
     let dir = common::tempdir(&format!("design-poly{sides}"));
+    let mesh = triangles.map_or(String::new(), |n| {
+        format!("[solver]\ntarget_triangles = {n}\n")
+    });
     let out = design_cmd(
         &format!(
-            "name = \"p{sides}\"\n[target]\nshape = \"polygon\"\nsides = {sides}\ncircumradius_mm = {rc}\n[make]\nroute = \"print\"\n[solver]\ntarget_triangles = {triangles}\n"
+            "name = \"p{sides}\"\n[target]\nshape = \"polygon\"\nsides = {sides}\ncircumradius_mm = {rc}\n[make]\nroute = \"print\"\n{mesh}"
         ),
         &dir,
     );
@@ -296,31 +299,47 @@ fn polygon_case(sides: u32, rc: f64, triangles: usize) {
     .unwrap();
     assert_eq!(p["regime"], "faceted");
     assert_eq!(p["facets"], sides);
-    // The kept solution is the lowest of the distinct states found.
+    // The kept solution is the lowest of the distinct states found, and the counts on both
+    // sides of it were seeded.
     assert_eq!(p["states"][0]["facets"], sides);
+    let seeded: Vec<String> = p["attempts"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|a| a["initial"].as_str().unwrap().to_string())
+        .collect();
+    for m in [sides - 1, sides + 1] {
+        assert!(seeded.contains(&format!("polygon={m}")), "{seeded:?}");
+    }
+    let spec = std::fs::read_to_string(dir.join("out").join("spec.toml")).unwrap();
+    assert_eq!(
+        spec.contains("target_triangles"),
+        triangles.is_some(),
+        "{spec}"
+    );
     let c = p["circumradius_mm"].as_f64().unwrap();
     assert!((c / rc - 1.0).abs() < 0.03, "{c}");
 }
 
 #[test]
 fn square_design_has_four_sides_and_its_circumradius() {
-    polygon_case(4, 30.0, 1000);
+    polygon_case(4, 30.0, Some(1000));
 }
 
 #[test]
-fn pentagon_and_heptagon_designs_have_their_sides_and_circumradius() {
-    for n in [5, 7] {
-        polygon_case(n, 60.0, 1000);
+fn pentagon_heptagon_and_octagon_designs_have_their_sides_and_circumradius() {
+    for (n, rc) in [(5, 60.0), (7, 60.0), (8, 80.0)] {
+        polygon_case(n, rc, None);
     }
 }
 
 #[test]
 #[ignore = "faceted forward solves take minutes; docs/design.md has the command"]
-fn hexagon_and_octagon_designs_have_their_sides_and_circumradius() {
-    polygon_case(6, 60.0, 1000);
-    // On a coarse mesh the octagon's count steps from 7 to 9 sides along R/w; the design's
-    // own mesh resolves the 8-gon as the lowest state between them.
-    polygon_case(8, 80.0, 3500);
+fn hexagon_and_coarse_mesh_designs_have_their_sides_and_circumradius() {
+    polygon_case(6, 60.0, None);
+    for n in [5, 7] {
+        polygon_case(n, 60.0, Some(1000));
+    }
 }
 
 /// After its first round a polygon's search moves R/w alone: the ring for another count

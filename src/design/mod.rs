@@ -24,12 +24,12 @@ use guess::Params;
 use serde_json::{Map, Value};
 use target::{Make, Shape, Target};
 
-/// The default mesh of the forward solves (written into the spec's `[solver]`): tori are
-/// smooth; a faceted ring gets `predict`'s own default, whose rows across resolve the
-/// corners well enough to rank states a few percent apart (a coarser mesh, whose corners
-/// cost more, can rank a count that lies between two others above both).
+/// The default mesh of a torus's forward solves (written into the spec's `[solver]`): tori
+/// are smooth. A polygon's spec names no mesh, so its forward solves and the user's
+/// `predict` take the default one, whose rows across resolve the corners well enough to rank
+/// states a few percent apart (a coarser mesh, whose corners cost more, can rank a count
+/// that lies between two others above both).
 const TORUS_TRIANGLES: usize = 2000;
-const POLYGON_TRIANGLES: usize = crate::spec::DEFAULT_TRIANGLES;
 
 /// The polygon seeds a polygon design's spec lets `predict` add past the edge of its
 /// nucleation range (`solver.extra_seeds`): the n-gon must be the lowest state found with
@@ -89,8 +89,8 @@ pub struct Designer<'a> {
     pub profiles: &'a ProfileSet,
     /// The route and its limits.
     pub fab: Fab,
-    /// The forward solves' mesh.
-    pub triangles: usize,
+    /// The forward solves' triangle count; None: `predict`'s default mesh.
+    pub triangles: Option<usize>,
     /// Forward predictions run so far.
     pub solves: usize,
 }
@@ -132,9 +132,9 @@ impl<'a> Designer<'a> {
                 thickness_mm: cut_thickness(target, profiles)?,
             },
         };
-        let triangles = target.target_triangles.unwrap_or(match target.shape {
-            Shape::Torus { .. } => TORUS_TRIANGLES,
-            Shape::Polygon { .. } => POLYGON_TRIANGLES,
+        let triangles = target.target_triangles.or(match target.shape {
+            Shape::Torus { .. } => Some(TORUS_TRIANGLES),
+            Shape::Polygon { .. } => None,
         });
         Ok(Designer {
             target,
@@ -195,10 +195,9 @@ impl<'a> Designer<'a> {
             }
         }
         let mut solver = toml::Table::new();
-        solver.insert(
-            "target_triangles".into(),
-            Value::Integer(self.triangles as i64),
-        );
+        if let Some(n) = self.triangles {
+            solver.insert("target_triangles".into(), Value::Integer(n as i64));
+        }
         if let Shape::Polygon { .. } = t.shape {
             solver.insert(
                 "extra_seeds".into(),

@@ -169,13 +169,10 @@ pub struct SolverSettings {
 /// a few percent apart, as close as the target mesh's error on their corners.
 pub const RANK_WITHIN_DEFAULT: f64 = 0.05;
 
-/// The mesh's triangle count when a spec names neither `target_triangles` nor `mesh_size_mm`.
-pub const DEFAULT_TRIANGLES: usize = 3500;
-
 impl Default for SolverSettings {
     fn default() -> Self {
         SolverSettings {
-            target_triangles: DEFAULT_TRIANGLES,
+            target_triangles: 3500,
             mesh_size_mm: None,
             tolerance: 1e-8,
             // Thin, strongly curved ribbons crawl from a flat start (several hundred Newton
