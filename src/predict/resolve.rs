@@ -229,18 +229,29 @@ pub fn default_mesh(problem: &Problem, options: &SolveOptions) -> SolveOptions {
 }
 
 /// Whether the start `initial` of `i` bends its steps along their geodesic acceleration: a
-/// closed ring's flat start. Rolling up from flat, a thin ring's straight Gauss-Newton steps
-/// are cut to a small fraction (U grows along them like the fourth power of the step, the
-/// rolling's second-order stretch, which the linearised model misses); the acceleration
-/// follows the rolling and takes several times fewer iterations. Near the minimum of an
-/// intermediate ring the true-Hessian steps run along long curved valleys, where straight
-/// steps are cut short and creep for thousands of iterations; bent, they follow the
-/// valley. It may end in another local minimum than the straight path, higher or lower,
-/// which does not matter beside polygon seeds: they, whose corners form in straight
-/// Gauss-Newton steps ([`follows_valley`]), are what find the low faceted states, and
-/// every state found is reported.
+/// closed ring's flat start, and the flat and overcurved starts of an arc's nucleation
+/// range. Rolling up from flat (or unrolling from the torus), a thin ribbon's straight
+/// Gauss-Newton steps are cut to a small fraction (U grows along them like the fourth power
+/// of the step, the rolling's second-order stretch, which the linearised model misses); the
+/// acceleration follows the rolling and takes several times fewer iterations. Near the
+/// minimum of an intermediate ring the true-Hessian steps run along long curved valleys,
+/// where straight steps are cut short and creep for thousands of iterations; bent, they
+/// follow the valley. It may end in another local minimum than the straight path, higher
+/// or lower, which does not matter beside polygon seeds: they, whose corners form in
+/// straight Gauss-Newton steps ([`follows_valley`]), are what find the low faceted states,
+/// and every state found is reported. An arc's lone start (the torus above the band, or
+/// the start a spec names) keeps straight steps: nothing beside it would find what a bent
+/// path missed.
 pub(crate) fn rolls_along_geodesic(i: &Inputs, initial: Initial) -> bool {
-    initial == Initial::Flat && i.problem.span == Span::Closed
+    let beside_seeds = i
+        .candidates
+        .iter()
+        .any(|c| matches!(c, Initial::Polygon { .. }));
+    match initial {
+        Initial::Flat => i.problem.span == Span::Closed || beside_seeds,
+        Initial::Overcurved => beside_seeds,
+        _ => false,
+    }
 }
 
 /// Whether every start of `i` bends its true-Hessian steps: a closed ring's. Near a
