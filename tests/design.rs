@@ -274,7 +274,7 @@ fn target_errors_name_the_field() {
 
 /// Design a `sides`-gon of circumradius `rc` (on `triangles`, else the default mesh) and
 /// check the written spec with `predict`: its lowest-energy state found has exactly that
-/// many sides, with both neighbouring counts tried, and the circumradius is within 3%.
+/// many sides, with seeds on both sides of the count tried, and the circumradius is within 3%.
 fn polygon_case(sides: u32, rc: f64, triangles: Option<usize>) {
     let dir = common::tempdir(&format!("design-poly{sides}"));
     let mesh = triangles.map_or(String::new(), |n| {
@@ -299,18 +299,25 @@ fn polygon_case(sides: u32, rc: f64, triangles: Option<usize>) {
     .unwrap();
     assert_eq!(p["regime"], "faceted");
     assert_eq!(p["facets"], sides);
-    // The kept solution is the lowest of the distinct states found, and the counts on both
-    // sides of it were seeded.
+    // The kept solution is the lowest of the distinct states found, and seeds with fewer
+    // and with more sides were tried (the edge rule's promise: not the edge of the range).
     assert_eq!(p["states"][0]["facets"], sides);
-    let seeded: Vec<String> = p["attempts"]
+    let seeded: Vec<u32> = p["attempts"]
         .as_array()
         .unwrap()
         .iter()
-        .map(|a| a["initial"].as_str().unwrap().to_string())
+        .filter_map(|a| {
+            a["initial"]
+                .as_str()?
+                .strip_prefix("polygon=")?
+                .parse()
+                .ok()
+        })
         .collect();
-    for m in [sides - 1, sides + 1] {
-        assert!(seeded.contains(&format!("polygon={m}")), "{seeded:?}");
-    }
+    assert!(
+        seeded.iter().any(|&m| m < sides) && seeded.iter().any(|&m| m > sides),
+        "{seeded:?}"
+    );
     let spec = std::fs::read_to_string(dir.join("out").join("spec.toml")).unwrap();
     assert_eq!(
         spec.contains("target_triangles"),
