@@ -25,6 +25,7 @@ use std::path::{Path, PathBuf};
 /// 16: a closed ring with one or two corners is intermediate, not faceted.
 /// 17: a closed ring's flat start bends its true-Hessian steps too, with or without seeds.
 /// 18: a closed ring's polygon seeds bend their true-Hessian steps.
+/// 19: an arc's flat and overcurved starts beside polygon seeds bend their steps.
 pub(crate) const CACHE_VERSION: u32 = 19;
 
 /// A 128-bit FNV-1a hash (two 64-bit lanes with different offsets), hex encoded. Not

@@ -47,6 +47,14 @@ impl Inputs {
     pub fn resolution(&self) -> (usize, usize) {
         crate::shell::budget::cells(&self.problem, &self.options)
     }
+
+    /// How many polygon seeds the candidates hold (two or more: a nucleation range).
+    pub(crate) fn polygon_candidates(&self) -> usize {
+        self.candidates
+            .iter()
+            .filter(|c| matches!(c, Initial::Polygon { .. }))
+            .count()
+    }
 }
 
 /// The route a spec's prediction uses when `[solver] route` is not given: the fabrication
@@ -243,10 +251,7 @@ pub fn default_mesh(problem: &Problem, options: &SolveOptions) -> SolveOptions {
 /// the start a spec names) keeps straight steps: nothing beside it would find what a bent
 /// path missed.
 pub(crate) fn rolls_along_geodesic(i: &Inputs, initial: Initial) -> bool {
-    let beside_seeds = i
-        .candidates
-        .iter()
-        .any(|c| matches!(c, Initial::Polygon { .. }));
+    let beside_seeds = i.polygon_candidates() > 0;
     match initial {
         Initial::Flat => i.problem.span == Span::Closed || beside_seeds,
         Initial::Overcurved => beside_seeds,

@@ -206,12 +206,7 @@ impl Tried {
     /// the solver can find.
     fn further_seed(&self, i: &Inputs) -> Option<Initial> {
         let seeds = super::states::polygon_seeds(&self.attempts);
-        let given = i
-            .candidates
-            .iter()
-            .filter(|c| matches!(c, Initial::Polygon { .. }))
-            .count();
-        if given < 2 {
+        if i.polygon_candidates() < 2 {
             return None;
         }
         let (b, cls) = self.best.as_ref()?;
